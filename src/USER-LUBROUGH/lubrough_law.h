@@ -1,0 +1,296 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   LAMMPS - Large-scale Atomic/Molecular Massively Parallel Simulator
+   https://www.lammps.org/, Sandia National Laboratories
+   LAMMPS development team: developers@lammps.org
+
+   This software is distributed under the GNU General Public License.
+   See the README file in the top-level LAMMPS directory.
+------------------------------------------------------------------------- */
+
+/* ----------------------------------------------------------------------
+   Contributing authors: the LubRough developers
+   The lubricated rough-contact law of Chevremont, Chareyre & Bodiguel,
+   free of LAMMPS bookkeeping so that unit tests can call it directly.
+   Equations: doc/pair_lubrough.rst and the model specification.
+------------------------------------------------------------------------- */
+
+#ifndef LUBROUGH_LAW_H
+#define LUBROUGH_LAW_H
+
+#include <cmath>
+
+namespace LubRough {
+
+static constexpr double PI = 3.14159265358979323846;
+static constexpr int MAX_SUBSTEP_LEVELS = 4;
+static constexpr double GAP_FLOOR = 1.0e-12;    // u >= GAP_FLOOR * h_c (see normal_step)
+
+/* ----------------------------------------------------------------------
+   a tiny fixed-size vector: the law needs dot, cross, scale and norm only
+------------------------------------------------------------------------- */
+
+struct Vec3 {
+  double x, y, z;
+};
+
+inline Vec3 operator+(const Vec3 &a, const Vec3 &b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+inline Vec3 operator-(const Vec3 &a, const Vec3 &b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+inline Vec3 operator-(const Vec3 &a) { return {-a.x, -a.y, -a.z}; }
+inline Vec3 operator*(double s, const Vec3 &a) { return {s * a.x, s * a.y, s * a.z}; }
+inline double dot(const Vec3 &a, const Vec3 &b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline Vec3 cross(const Vec3 &a, const Vec3 &b)
+{
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+inline double norm(const Vec3 &a) { return std::sqrt(dot(a, a)); }
+
+/* project v onto the plane normal to the unit vector n, keep its magnitude
+   (the tangential history of LAMMPS' linear_history model) */
+
+inline Vec3 rotate_into_plane(const Vec3 &v, const Vec3 &n)
+{
+  const double mag2 = dot(v, v);
+  if (mag2 == 0.0) return v;
+  const Vec3 p = v - dot(v, n) * n;
+  const double pmag2 = dot(p, p);
+  if (pmag2 == 0.0) return {0.0, 0.0, 0.0};
+  return std::sqrt(mag2 / pmag2) * p;
+}
+
+/* ----------------------------------------------------------------------
+   resistance coefficients
+------------------------------------------------------------------------- */
+
+// squeeze coefficient nu = (3/2) pi eta a^2 (mean radius) or 6 pi eta R*^2 (exact two-sphere)
+inline double squeeze_coeff(double eta, double a) { return 1.5 * PI * eta * a * a; }
+
+// tangential lubrication (Frankel-Acrivos form of the reference implementation), gap u > 0
+inline double tangential_coeff(double eta, double a, double u)
+{
+  return 0.5 * PI * eta * (-2.0 * a + (2.0 * a + u) * std::log1p(2.0 * a / u));
+}
+
+// rolling and twisting resistances; zero for u >= a
+inline double rolling_coeff(double eta, double a, double u)
+{
+  if (u >= a) return 0.0;
+  return PI * eta * a * a * (1.5 * a + 0.126 * u) * std::log(a / u);
+}
+inline double twisting_coeff(double eta, double a, double u)
+{
+  if (u >= a) return 0.0;
+  return PI * eta * a * a * u * std::log(a / u);
+}
+
+/* ----------------------------------------------------------------------
+   normal element: k_n u_e = F_l + F_c with u_n = u + u_e,
+     nu du/dt = u [ k_n (u_n - u) + k_eps max(0, h_c - u) ]
+   integrated with the theta-method (exact quadratic step)
+------------------------------------------------------------------------- */
+
+struct NormalParams {
+  double nu;       // squeeze coefficient (force * time)
+  double kn;       // series (surface) stiffness
+  double keps;     // asperity stiffness; 0 when the contact effect is off
+  double hc;       // contact threshold h_c = 2 eps a
+  double theta;    // 0.5 trapezoidal ... 1 backward Euler
+  double umin;     // smallest representable gap (floor against underflow in a collapsed gap)
+};
+
+struct NormalState {
+  double u;    // true gap (> 0)
+  double q;    // nu du/dt at the end of the last step
+};
+
+struct NormalStats {
+  int nsub;        // elementary solves (1 without sub-stepping)
+  int fallback;    // backward-Euler fallbacks
+  int floored;     // 1 if the gap hit the floor umin
+};
+
+namespace detail {
+
+  // positive root of u^2 + b u + c = 0 closest to uprev; false if none
+  inline bool positive_root(double b, double c, double uprev, double &u)
+  {
+    const double disc = b * b - 4.0 * c;
+    if (!(disc >= 0.0)) return false;
+    const double s = std::sqrt(disc);
+    const double qq = -0.5 * (b + (b >= 0.0 ? s : -s));
+    double r1 = qq, r2 = (qq != 0.0) ? c / qq : 0.0;
+    const bool p1 = r1 > 0.0 && std::isfinite(r1), p2 = r2 > 0.0 && std::isfinite(r2);
+    if (p1 && p2)
+      u = (std::fabs(r1 - uprev) <= std::fabs(r2 - uprev)) ? r1 : r2;
+    else if (p1)
+      u = r1;
+    else if (p2)
+      u = r2;
+    else
+      return false;
+    return true;
+  }
+
+  // coefficients of the linearised right-hand side for a contact status
+  inline void coefficients(const NormalParams &p, double un, bool contact, double &keff, double &une)
+  {
+    if (contact && p.keps > 0.0) {
+      keff = p.kn + p.keps;
+      une = (p.kn * un + p.keps * p.hc) / keff;
+    } else {
+      keff = p.kn;
+      une = un;
+    }
+  }
+
+  // one theta-step with a given contact status; false when no positive root exists
+  inline bool theta_solve(const NormalParams &p, double theta, bool contact, double un, double dt,
+                          const NormalState &prev, NormalState &next)
+  {
+    double keff, une;
+    coefficients(p, un, contact, keff, une);
+    const double w = p.nu / (dt * keff);
+    const double b = w / theta - une;
+    const double c = -((1.0 - theta) * prev.q / keff + w * prev.u) / theta;
+    double u;
+    if (!positive_root(b, c, prev.u, u)) return false;
+    next.u = u;
+    next.q = keff * u * (une - u);
+    return true;
+  }
+
+  // theta-step with the contact-status correction (one re-solve)
+  inline bool step_once(const NormalParams &p, double theta, double un, double dt,
+                        const NormalState &prev, NormalState &next)
+  {
+    const bool status = (p.keps > 0.0) && prev.u < p.hc;
+    if (!theta_solve(p, theta, status, un, dt, prev, next)) return false;
+    const bool newstatus = (p.keps > 0.0) && next.u < p.hc;
+    // the status changed within the step: solve once more with the other coefficients and keep
+    // that result; no root there fails the step (it is then sub-stepped)
+    if (newstatus != status) return theta_solve(p, theta, newstatus, un, dt, prev, next);
+    return true;
+  }
+
+  inline void step_recursive(const NormalParams &p, double un, double dt, int level, NormalState &s,
+                             NormalStats &stats)
+  {
+    NormalState next;
+    if (step_once(p, p.theta, un, dt, s, next)) {
+      s = next;
+      stats.nsub++;
+      return;
+    }
+    if (level < MAX_SUBSTEP_LEVELS) {
+      step_recursive(p, un, 0.5 * dt, level + 1, s, stats);
+      step_recursive(p, un, 0.5 * dt, level + 1, s, stats);
+      return;
+    }
+    // backward Euler: c < 0, so exactly one positive root exists
+    step_once(p, 1.0, un, dt, s, next);
+    s = next;
+    stats.nsub++;
+    stats.fallback++;
+  }
+
+}    // namespace detail
+
+/* advance the gap state over dt to the undeformed gap un (end of step).
+   With theta = 1 no sub-stepping is ever needed. */
+
+inline NormalStats normal_step(const NormalParams &p, double un, double dt, NormalState &s)
+{
+  NormalStats stats{0, 0, 0};
+  detail::step_recursive(p, un, dt, 0, s, stats);
+  if (s.u < p.umin) {
+    // a gap loaded far beyond the asperities' capacity decays exponentially without bound; hold it
+    // at umin (the element then acts as the spring k_n) and report it
+    double keff, une;
+    detail::coefficients(p, un, (p.keps > 0.0) && p.umin < p.hc, keff, une);
+    s.u = p.umin;
+    s.q = keff * s.u * (une - s.u);
+    stats.floored = 1;
+  }
+  return stats;
+}
+
+/* the state of a pair that has just come into range: u = u_n, q = nu du_n/dt;
+   the normal force is zero on this first step */
+
+inline NormalState normal_first(const NormalParams &p, double un, double undot)
+{
+  return {un, p.nu * undot};
+}
+
+/* forces of the normal element, positive = repulsive.
+   lubrication part -q/u, asperity part keps max(0, hc - u); they sum to kn (u - un) */
+
+inline double normal_lub_force(const NormalState &s) { return -s.q / s.u; }
+inline double normal_contact_force(const NormalParams &p, const NormalState &s)
+{
+  return (s.u < p.hc) ? p.keps * (p.hc - s.u) : 0.0;
+}
+
+/* without normal lubrication the element is algebraic:
+   k_n (u_n - u) = -k_eps max(0, h_c - u) */
+
+inline double normal_gap_nolub(const NormalParams &p, double un)
+{
+  if (un >= p.hc || p.keps <= 0.0) return un;
+  return (p.kn * un + p.keps * p.hc) / (p.kn + p.keps);
+}
+
+/* ----------------------------------------------------------------------
+   tangential element: spring k_t in series with (Coulomb slider || dashpot nu_t),
+   backward Euler. F is the force on sphere i, ds = v_t dt the tangential
+   displacement of i relative to j. Returns the contact (slider) part in fc;
+   the lubrication (dashpot) part is F - fc.
+     - out of contact / no friction: F = (F_p - k_t ds) nu_t / (nu_t + k_t dt)
+     - stick (|F_p - k_t ds| <= cap):  F = F_p - k_t ds, all contact
+     - slip: fc = cap T/|T|, F = (k_t (fc dt - ds nu_t) + F_p nu_t) / (k_t dt + nu_t)
+------------------------------------------------------------------------- */
+
+struct TangentialResult {
+  Vec3 f;     // total tangential force on i
+  Vec3 fc;    // its contact (friction) part
+  bool slip;
+};
+
+inline TangentialResult tangential_step(const Vec3 &fprev, const Vec3 &ds, double kt, double nut,
+                                        double dt, bool friction, double cap)
+{
+  TangentialResult r;
+  r.slip = false;
+  if (friction) {
+    const Vec3 trial = fprev - kt * ds;
+    const double tmag = norm(trial);
+    if (tmag <= cap) {
+      r.f = trial;
+      r.fc = trial;
+      return r;
+    }
+    r.slip = true;
+    r.fc = (cap / tmag) * trial;
+    const double denom = kt * dt + nut;
+    r.f = (1.0 / denom) * (kt * (dt * r.fc - nut * ds) + nut * fprev);
+    return r;
+  }
+  r.fc = {0.0, 0.0, 0.0};
+  if (nut > 0.0)
+    r.f = (nut / (nut + kt * dt)) * (fprev - kt * ds);
+  else
+    r.f = {0.0, 0.0, 0.0};
+  return r;
+}
+
+/* ----------------------------------------------------------------------
+   rotational elements (rolling, twisting): torque M on i with relative rate
+   Omega = omega_j - omega_i; a rotational spring k in series with the
+   resistance c, backward Euler (never limits the time step):
+     M = (M_p + k Omega dt) c / (c + k dt)
+------------------------------------------------------------------------- */
+
+inline double maxwell_factor(double c, double k, double dt) { return c / (c + k * dt); }
+
+}    // namespace LubRough
+
+#endif

@@ -1,0 +1,96 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   LAMMPS - Large-scale Atomic/Molecular Massively Parallel Simulator
+   https://www.lammps.org/, Sandia National Laboratories
+   LAMMPS development team: developers@lammps.org
+
+   This software is distributed under the GNU General Public License.
+   See the README file in the top-level LAMMPS directory.
+------------------------------------------------------------------------- */
+
+#ifdef PAIR_CLASS
+// clang-format off
+PairStyle(lubrough,PairLubrough);
+// clang-format on
+#else
+
+#ifndef LMP_PAIR_LUBROUGH_H
+#define LMP_PAIR_LUBROUGH_H
+
+#include "pair.h"
+
+namespace LAMMPS_NS {
+
+class PairLubrough : public Pair {
+ public:
+  // effect bits: the compiled kernel is selected from the active set
+  enum { LUBN = 1, CONTACT = 2, FRICTION = 4, LUBT = 8, ROLL = 16, TWIST = 32, NEFFECTS = 6 };
+  // layout of pvector (what compute pair lubrough returns)
+  enum { NPART = 4, NSTRESS = 36, NCOUNT = 6 };
+  enum { CONTACT_NORMAL = 0, CONTACT_TANGENTIAL = 1, LUB_NORMAL = 2, LUB_TANGENTIAL = 3 };
+
+  PairLubrough(class LAMMPS *);
+  ~PairLubrough() override;
+
+  void compute(int, int) override;
+  void settings(int, char **) override;
+  void coeff(int, char **) override;
+  void init_style() override;
+  double init_one(int, int) override;
+  void write_restart(FILE *) override;
+  void read_restart(FILE *) override;
+  void write_restart_settings(FILE *) override;
+  void read_restart_settings(FILE *) override;
+  void write_data(FILE *) override;
+  void write_data_all(FILE *) override;
+  double single(int, int, int, int, double, double, double, double &) override;
+  void transfer_history(double *, double *, int, int) override;
+  void finish() override;
+  void *extract(const char *, int &) override;
+  double memory_usage() override;
+
+  // per-step split of the pair virial sum(l (x) f), full 3x3 row-major, per part
+  double wsplit[NPART][9];
+
+  template <int EFF> void eval(int history_update);
+  using KernelFn = void (PairLubrough::*)(int);
+
+ protected:
+  double eta;          // fluid viscosity
+  double cut_lub;      // lubrication range in units of the mean radius
+  double theta;        // theta of the gap integrator
+  double keps_ratio;   // asperity stiffness / k_n
+  double kroll;        // rotational spring of the roll/twist elements: kroll k_t a^2
+  int effects;         // active effect bits
+  int size_history;    // doubles of history per pair
+  int exact_radius;    // 1: exact two-sphere prefactors, 0: mean radius (reference model)
+
+  // history layout (offsets into a pair's values, -1 if absent)
+  int h_u, h_q, h_ft, h_mr, h_tw;
+
+  // per type pair input (as given by pair_coeff; 0 if mixed)
+  double **kn_in, **kt_in, **mu_in, **eps_in;
+  int **kn_mode, **kt_mode;    // kn_mode: 0 kn, 1 Young's modulus; kt_mode: 0 kt, 1 kt/kn
+  // per type pair, derived in init_one(); "side" arrays hold the value of the first type's atom
+  double **kn_side, **kt_val, **mu_val, **eps_side, **cutsq_pair;
+  int **kn_e, **kt_ratio;
+
+  double *onerad, *maxrad;    // per-type largest radius
+  class FixNeighHistory *fix_history;
+  class FixDummy *fix_dummy;
+  std::string history_id;
+
+  // diagnostics of the last compute() (rank-local; summed over ranks by compute pair)
+  double umin_ratio;    // smallest u/h_c seen during the run (rank-local)
+  bigint ncollapse_run, nfloor_run;
+  int dt_warned, dt_check;
+
+  void allocate();
+  int history_size() const;
+  double stable_timestep(double &kmax, double &mmin);
+
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

@@ -1,0 +1,270 @@
+// Unit tests of the LAMMPS-free law header against analytic results (../shared references, §2.3,
+// §4.1, §4.5) and against conservation/dissipation properties. No LAMMPS involved.
+
+#include "lubrough_law.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+using namespace LubRough;
+
+namespace {
+
+// solve the series element under a constant compressive load F: k_n (u_n - u) = -F holds at the
+// end of each step, so u_n = u - F/k_n is found by fixed-point iteration around the implicit step
+double step_constant_force(const NormalParams &p, double F, double dt, NormalState &s)
+{
+  const NormalState prev = s;
+  double un = prev.u - F / p.kn;
+  for (int it = 0; it < 200; it++) {
+    NormalState t = prev;
+    normal_step(p, un, dt, t);
+    const double unew = t.u - F / p.kn;
+    s = t;
+    if (std::fabs(unew - un) <= 1e-15 * std::fabs(un) + 1e-300) break;
+    un = unew;
+  }
+  return un;
+}
+
+NormalParams reference_params(double theta)
+{
+  NormalParams p;
+  p.nu = squeeze_coeff(1.0, 1.0);    // 1.5 pi
+  p.kn = 1.0e3;
+  p.keps = 1.0e3;
+  p.hc = 2.0e-3;
+  p.theta = theta;
+  p.umin = GAP_FLOOR * p.hc;
+  return p;
+}
+
+}    // namespace
+
+// references.md §4.1: exponential approach, then the logistic law to u* = h_c - F/k_eps
+class ConstantForce : public ::testing::TestWithParam<double> {};
+
+TEST_P(ConstantForce, ExponentialThenLogistic)
+{
+  const NormalParams p = reference_params(GetParam());
+  const double F = 1.0, h0 = 0.1, dt = 2.0e-4;
+  const double tc = p.nu / F * std::log(h0 / p.hc);
+  EXPECT_NEAR(tc, 18.43497, 1e-5);
+  const double ustar = p.hc - F / p.keps;
+
+  NormalState s{h0, -F * h0};    // q = nu du/dt = -F u in the lubrication phase
+  double t = 0.0;
+  double maxerr_exp = 0.0, maxerr_log = 0.0;
+  const int nsteps = static_cast<int>(std::lround((tc + 40.0) / dt));
+  for (int k = 0; k < nsteps; k++) {
+    step_constant_force(p, F, dt, s);
+    t += dt;
+    ASSERT_GT(s.u, 0.0);
+    if (t < tc - 0.05) {
+      const double ex = h0 * std::exp(-F * t / p.nu);
+      maxerr_exp = std::max(maxerr_exp, std::fabs(s.u - ex) / ex);
+    } else if (t > tc + 0.05) {
+      const double lg = ustar / (1.0 + (ustar / p.hc - 1.0) * std::exp(-(p.keps * ustar / p.nu) * (t - tc)));
+      maxerr_log = std::max(maxerr_log, std::fabs(s.u - lg) / lg);
+    }
+    if (std::fabs(t - (tc + 1.0)) < 0.5 * dt) EXPECT_NEAR(s.u, 1.678976e-3, 0.005 * 1.678976e-3);
+  }
+  EXPECT_LT(maxerr_exp, 0.005);
+  EXPECT_LT(maxerr_log, 0.005);
+  EXPECT_NEAR(s.u, ustar, 0.005 * ustar);    // 8 relaxation times past contact: at u*
+}
+
+INSTANTIATE_TEST_SUITE_P(Theta, ConstantForce, ::testing::Values(0.5, 0.55, 1.0));
+
+// references.md §4.5: the theta-step is the positive root of the quadratic; check the residual of
+// the theta-discretised ODE directly
+TEST(ThetaStep, SatisfiesDiscreteEquation)
+{
+  std::mt19937 gen(12345);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  for (int k = 0; k < 2000; k++) {
+    NormalParams p;
+    p.nu = std::pow(10.0, -2.0 + 4.0 * U(gen));
+    p.kn = std::pow(10.0, 3.0 + 6.0 * U(gen));
+    p.keps = 0.0;    // no contact: one set of coefficients
+    p.hc = 1e-3;
+    p.umin = 0.0;
+    const double thetas[3] = {0.5, 0.55, 1.0};
+    p.theta = thetas[k % 3];
+    const double uprev = std::pow(10.0, -4.0 + 3.0 * U(gen));
+    const double un = uprev * (0.5 + U(gen));
+    const double qprev = p.kn * uprev * (un * (0.8 + 0.4 * U(gen)) - uprev) * 0.1;
+    const double dt = std::pow(10.0, -8.0 + 4.0 * U(gen));
+    NormalState s{uprev, qprev};
+    const auto st = normal_step(p, un, dt, s);
+    ASSERT_GT(s.u, 0.0);
+    if (st.nsub == 1) {
+      // nu (u - u_p)/dt = theta k u (u_n - u) + (1 - theta) q_p
+      const double lhs = p.nu * (s.u - uprev) / dt;
+      const double rhs = p.theta * p.kn * s.u * (un - s.u) + (1.0 - p.theta) * qprev;
+      const double scale = std::fabs(p.nu * s.u / dt) + std::fabs(p.nu * uprev / dt) + std::fabs(rhs) + std::fabs(qprev);
+      EXPECT_LE(std::fabs(lhs - rhs), 1e-10 * scale);
+      EXPECT_NEAR(s.q, p.kn * s.u * (un - s.u), 1e-12 * (std::fabs(s.q) + p.kn * s.u * std::fabs(un)));
+    }
+  }
+}
+
+// u stays positive and finite for any step, stiffness and load, including deep overlaps
+TEST(NormalStep, GapStaysPositive)
+{
+  std::mt19937 gen(777);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  for (int run = 0; run < 200; run++) {
+    NormalParams p;
+    p.nu = squeeze_coeff(1.0, 1.0);
+    p.kn = std::pow(10.0, 3.0 + 6.0 * U(gen));
+    p.keps = p.kn;
+    p.hc = 2e-3;
+    p.theta = (run % 2) ? 0.5 : 0.55;
+    p.umin = GAP_FLOOR * p.hc;
+    const double dt = std::pow(10.0, -8.0 + 11.0 * U(gen));
+    NormalState s = normal_first(p, 0.05, -1.0);
+    for (int k = 0; k < 200; k++) {
+      const double un = 0.05 * std::cos(0.1 * k) - 0.02 * U(gen);    // down to deep overlaps
+      normal_step(p, un, dt, s);
+      ASSERT_GT(s.u, 0.0) << "kn=" << p.kn << " dt=" << dt;
+      ASSERT_TRUE(std::isfinite(s.q));
+    }
+  }
+}
+
+// a load far beyond the asperity capacity: the gap collapses but stays positive and finite
+TEST(NormalStep, GapCollapse)
+{
+  NormalParams p = reference_params(0.55);
+  const double F = 100.0 * p.keps * p.hc;
+  NormalState s{p.hc, 0.0};
+  int floored = 0;
+  double u100 = 0.0;
+  for (int k = 0; k < 20000; k++) {
+    const NormalState prev = s;
+    step_constant_force(p, F, 1e-2, s);
+    if (k == 40) u100 = s.u;    // t = 0.41, before the floor is reached
+    floored += (s.u == p.umin);
+    ASSERT_GE(s.u, p.umin);
+    ASSERT_LE(s.u, prev.u * (1.0 + 1e-12));    // monotonic collapse, no rebound
+  }
+  // the lubrication phase of the collapse is exponential at rate (F - k_eps h_c)/nu
+  const double rate = (F - p.keps * p.hc) / p.nu;
+  EXPECT_NEAR(std::log(u100 / p.hc), -rate * 0.41, 0.05 * rate * 0.41);
+  EXPECT_EQ(s.u, p.umin);
+  EXPECT_GT(floored, 0);
+  EXPECT_TRUE(std::isfinite(std::log(1.0 / s.u)));
+}
+
+// sub-stepping and the backward-Euler fallback happen and give a valid state
+TEST(NormalStep, SubstepAndFallback)
+{
+  NormalParams p = reference_params(0.5);
+  p.keps = 0.0;
+  int maxsub = 0, fallbacks = 0;
+  // fast approach (large negative q) with a large step: no positive root for theta < 1
+  for (double dt : {1e-3, 1e-2, 1e-1, 1.0, 10.0}) {
+    NormalState s{1e-2, -1e4};
+    const auto st = normal_step(p, 1e-3, dt, s);
+    maxsub = std::max(maxsub, st.nsub);
+    fallbacks += st.fallback;
+    EXPECT_GT(s.u, 0.0);
+  }
+  EXPECT_GT(maxsub, 1);
+  EXPECT_GT(fallbacks, 0);
+}
+
+// the normal split: lubrication + contact = k_n (u - u_n) to round-off
+TEST(NormalStep, SplitSumsToTotal)
+{
+  NormalParams p = reference_params(0.55);
+  NormalState s = normal_first(p, 0.01, -0.1);
+  for (int k = 0; k < 500; k++) {
+    const double un = 0.01 * std::cos(0.02 * k) - 0.002;
+    normal_step(p, un, 1e-3, s);
+    const double total = p.kn * (s.u - un);
+    const double sum = normal_lub_force(s) + normal_contact_force(p, s);
+    EXPECT_NEAR(sum, total, 1e-9 * (std::fabs(total) + p.kn * p.hc));
+  }
+}
+
+// a closed loop of the undeformed gap: the element dissipates (work done on it >= 0)
+TEST(NormalStep, DissipatesOverCycle)
+{
+  NormalParams p = reference_params(0.55);
+  p.keps = 0.0;
+  NormalState s = normal_first(p, 0.05, 0.0);
+  double un_prev = 0.05, work = 0.0, fprev = 0.0;
+  const int n = 20000;
+  for (int k = 1; k <= n; k++) {
+    const double un = 0.03 + 0.02 * std::cos(2.0 * PI * k / n * 3.0);
+    normal_step(p, un, 1e-3, s);
+    const double frep = p.kn * (s.u - un);
+    work += -0.5 * (frep + fprev) * (un - un_prev);
+    fprev = frep;
+    un_prev = un;
+  }
+  EXPECT_GT(work, 0.0);
+}
+
+// references.md §2.3: nu_t / (eta a) at u/a = 0.1 ... 1e-4
+TEST(Coefficients, TangentialTable)
+{
+  const double ua[4] = {1e-1, 1e-2, 1e-3, 1e-4};
+  const double ref[4] = {6.901, 13.603, 20.751, 27.973};
+  for (int k = 0; k < 4; k++) EXPECT_NEAR(tangential_coeff(1.0, 1.0, ua[k]), ref[k], 1.5e-3);
+  // small-gap limit pi [ln(a/u) + ln 2 - 1]
+  EXPECT_NEAR(tangential_coeff(1.0, 1.0, 1e-8), PI * (std::log(1e8) + std::log(2.0) - 1.0), 1e-5);
+  EXPECT_EQ(rolling_coeff(1.0, 1.0, 1.0), 0.0);
+  EXPECT_EQ(twisting_coeff(1.0, 1.0, 2.0), 0.0);
+  EXPECT_NEAR(rolling_coeff(2.0, 1.0, 1e-3), 2.0 * PI * (1.5 + 0.126e-3) * std::log(1e3), 1e-12);
+}
+
+// imposed sliding out of contact: the Maxwell element reaches F_t = -nu_t v
+TEST(Tangential, SteadySliding)
+{
+  const double nut = tangential_coeff(1.0, 1.0, 1e-2), kt = 1e3, dt = 1e-4;
+  const Vec3 v{0.3, -0.1, 0.0};
+  Vec3 f{0.0, 0.0, 0.0};
+  for (int k = 0; k < 200000; k++) f = tangential_step(f, dt * v, kt, nut, dt, false, 0.0).f;
+  EXPECT_NEAR(f.x, -nut * v.x, 1e-9 * nut);
+  EXPECT_NEAR(f.y, -nut * v.y, 1e-9 * nut);
+}
+
+// sliding contact: the friction part sits exactly on the Coulomb cap, stick below it
+TEST(Tangential, CoulombCap)
+{
+  const double kt = 1e4, dt = 1e-4, cap = 0.37, nut = 5.0;
+  const Vec3 v{1.0, 0.5, 0.0};
+  Vec3 f{0.0, 0.0, 0.0};
+  int nslip = 0;
+  for (int k = 0; k < 5000; k++) {
+    const auto r = tangential_step(f, dt * v, kt, nut, dt, true, cap);
+    if (r.slip) {
+      nslip++;
+      EXPECT_NEAR(norm(r.fc), cap, 1e-15 * cap);
+      // the lubrication (dashpot) part opposes the sliding
+      EXPECT_LT(dot(r.f - r.fc, v), 0.0);
+    } else {
+      EXPECT_LE(norm(r.f), cap * (1.0 + 1e-15));
+      EXPECT_EQ(r.fc.x, r.f.x);
+    }
+    f = r.f;
+  }
+  EXPECT_GT(nslip, 4000);
+}
+
+TEST(Geometry, RotateIntoPlane)
+{
+  const Vec3 n{0.0, 0.6, 0.8};
+  const Vec3 v{1.0, 2.0, -3.0};
+  const Vec3 r = rotate_into_plane(v, n);
+  EXPECT_NEAR(dot(r, n), 0.0, 1e-15);
+  EXPECT_NEAR(norm(r), norm(v), 1e-14);
+  const Vec3 z = rotate_into_plane(Vec3{0.0, 0.0, 0.0}, n);
+  EXPECT_EQ(norm(z), 0.0);
+}
