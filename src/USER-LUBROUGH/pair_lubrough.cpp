@@ -87,7 +87,8 @@ PairLubrough::PairLubrough(LAMMPS *lmp) :
     Pair(lmp), kn_in(nullptr), kt_in(nullptr), mu_in(nullptr), eps_in(nullptr), kn_mode(nullptr),
     kt_mode(nullptr), kn_side(nullptr), kt_val(nullptr), mu_val(nullptr), eps_side(nullptr),
     cutsq_pair(nullptr), kn_e(nullptr), kt_ratio(nullptr), onerad(nullptr), maxrad(nullptr),
-    fix_history(nullptr), fix_dummy(nullptr)
+    fix_history(nullptr), fix_dummy(nullptr), peratom_split(0), vsplit(nullptr), vsplit_step(-1),
+    nmax_split(0)
 {
   single_enable = 1;
   no_virial_fdotr_compute = 1;
@@ -97,6 +98,7 @@ PairLubrough::PairLubrough(LAMMPS *lmp) :
   beyond_contact = 1;
   nondefault_history_transfer = 1;
   single_extra = 6;
+  comm_reverse = NSTRESS;
   svector = new double[single_extra];
 
   nextra = NSTRESS + NCOUNT;
@@ -112,6 +114,7 @@ PairLubrough::PairLubrough(LAMMPS *lmp) :
   effects = LUBN | CONTACT | FRICTION | LUBT | ROLL | TWIST;
   exact_radius = 0;
   h_u = h_q = h_ft = h_mr = h_tw = -1;
+  history_layout = -1;
   umin_ratio = 0.0;
   ncollapse_run = nfloor_run = 0;
   dt_warned = 0;
@@ -131,6 +134,7 @@ PairLubrough::~PairLubrough()
   delete[] svector;
   delete[] pvector;
   pvector = nullptr;
+  memory->destroy(vsplit);
 
   if (modify->nfix) {
     if (!fix_history)
@@ -214,7 +218,22 @@ void PairLubrough::compute(int eflag, int vflag)
     }
   }
 
+  if (peratom_split) {
+    if (atom->nmax > nmax_split) {
+      memory->destroy(vsplit);
+      nmax_split = atom->nmax;
+      memory->create(vsplit, nmax_split, NSTRESS, "pair:vsplit");
+    }
+    const int n = force->newton_pair ? atom->nlocal + atom->nghost : atom->nlocal;
+    if (n > 0) std::memset(&vsplit[0][0], 0, sizeof(double) * n * NSTRESS);
+  }
+
   (this->*kernel_table[effects])(update->setupflag == 0);
+
+  if (peratom_split) {
+    if (force->newton_pair) comm->reverse_comm(this);
+    vsplit_step = update->ntimestep;
+  }
 
   double *p = pvector;
   for (int k = 0; k < NPART; k++)
@@ -421,6 +440,7 @@ template <int EFF> void PairLubrough::eval(int history_update)
 
   double w[NPART][9];
   std::memset(w, 0, sizeof(w));
+  double **vs = peratom_split ? vsplit : nullptr;
   double cnt[NCOUNT] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   double umin = umin_ratio;
 
@@ -521,6 +541,16 @@ template <int EFF> void PairLubrough::eval(int history_update)
         const double fp[3] = {fpart.x, fpart.y, fpart.z};
         for (int a = 0; a < 3; a++)
           for (int b = 0; b < 3; b++) w[part][3 * a + b] += wgt * l[a] * fp[b];
+        if (vs) {
+          double *vi = &vs[i][9 * part];
+          for (int a = 0; a < 3; a++)
+            for (int b = 0; b < 3; b++) vi[3 * a + b] += 0.5 * l[a] * fp[b];
+          if (jown) {
+            double *vj = &vs[j][9 * part];
+            for (int a = 0; a < 3; a++)
+              for (int b = 0; b < 3; b++) vj[3 * a + b] += 0.5 * l[a] * fp[b];
+          }
+        }
       };
       if (EFF & CONTACT) add(CONTACT_NORMAL, o.fn_con * n);
       if (lubn) add(LUB_NORMAL, o.fn_lub * n);
@@ -676,7 +706,8 @@ void PairLubrough::settings(int narg, char **arg)
   if (effects & ROLL) { h_mr = next; next += 3; }
   if (effects & TWIST) h_tw = next++;
   const int newsize = next > 0 ? next : 1;
-  if (fix_history && newsize != size_history) {
+  const int layout = effects & (LUBN | FRICTION | LUBT | ROLL | TWIST);
+  if (fix_history && layout != history_layout) {
     // new effects, new history layout: replace the history fix in place (its position in the fix
     // list must stay before fix deform); the per-pair states start afresh
     if (comm->me == 0)
@@ -684,10 +715,11 @@ void PairLubrough::settings(int narg, char **arg)
                      "layout; the stored pair states are reset");
     // add_fix() with an existing ID and style replaces that fix in its slot
     fix_history = dynamic_cast<FixNeighHistory *>(
-        modify->add_fix(history_id + " all NEIGH_HISTORY " + std::to_string(newsize), 1));
+        modify->add_fix(history_id + " all NEIGH_HISTORY/LUBROUGH " + std::to_string(newsize), 1));
     fix_history->pair = this;
   }
   size_history = newsize;
+  history_layout = layout;
 }
 
 /* ----------------------------------------------------------------------
@@ -775,7 +807,7 @@ void PairLubrough::init_style()
 
   if (fix_history == nullptr) {
     fix_history = dynamic_cast<FixNeighHistory *>(modify->replace_fix(
-        history_id + "_DUMMY", history_id + " all NEIGH_HISTORY " + std::to_string(size_history), 1));
+        history_id + "_DUMMY", history_id + " all NEIGH_HISTORY/LUBROUGH " + std::to_string(size_history), 1));
     fix_history->pair = this;
     fix_dummy = nullptr;
   } else {
@@ -1017,6 +1049,7 @@ void PairLubrough::read_restart_settings(FILE *fp)
   if (effects & ROLL) { h_mr = next; next += 3; }
   if (effects & TWIST) h_tw = next++;
   size_history = next > 0 ? next : 1;
+  history_layout = effects & (LUBN | FRICTION | LUBT | ROLL | TWIST);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -1042,6 +1075,9 @@ void PairLubrough::write_data_all(FILE *fp)
         utils::print(fp, "{} {} kn {:.17g} {} {:.17g} mu {:.17g} eps {:.17g}\n", i, j,
                      kn_side[i][j], kt_ratio[i][j] ? "ktratio" : "kt", kt_val[i][j], mu_val[i][j],
                      eps_side[i][j]);
+      else
+        error->all(FLERR, "Pair lubrough: write_data pair ij cannot express the mixed coefficients "
+                   "of types {} {} (Young's modulus and roughness act per atom); use 'pair ii'", i, j);
     }
   }
 }
@@ -1140,9 +1176,29 @@ void *PairLubrough::extract(const char *str, int &dim)
 
 /* ---------------------------------------------------------------------- */
 
+int PairLubrough::pack_reverse_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  for (int i = first; i < first + n; i++)
+    for (int k = 0; k < NSTRESS; k++) buf[m++] = vsplit[i][k];
+  return m;
+}
+
+void PairLubrough::unpack_reverse_comm(int n, int *list, double *buf)
+{
+  int m = 0;
+  for (int i = 0; i < n; i++) {
+    const int j = list[i];
+    for (int k = 0; k < NSTRESS; k++) vsplit[j][k] += buf[m++];
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
 double PairLubrough::memory_usage()
 {
   double bytes = Pair::memory_usage();
+  bytes += (double) nmax_split * NSTRESS * sizeof(double);
   return bytes;
 }
 

@@ -48,8 +48,18 @@ class PairLubrough : public Pair {
   void *extract(const char *, int &) override;
   double memory_usage() override;
 
-  // per-step split of the pair virial sum(l (x) f), full 3x3 row-major, per part
+  // per-step split of the pair virial sum(l (x) f), full 3x3 row-major, per part; rank-local,
+  // weighted so that the sum over ranks is the global value (newton on or off)
   double wsplit[NPART][9];
+
+  // per-atom split on request: a consumer sets peratom_split = 1 (in its init()); from the next
+  // force computation on, vsplit[i][9*part + 3*a + b] holds half of l_a f_b of every pair of owned
+  // atom i (ghost parts reverse-communicated); vsplit_step is the step it was last filled
+  int peratom_split;
+  double **vsplit;
+  bigint vsplit_step;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
 
   template <int EFF> void eval(int history_update);
   using KernelFn = void (PairLubrough::*)(int);
@@ -66,6 +76,7 @@ class PairLubrough : public Pair {
 
   // history layout (offsets into a pair's values, -1 if absent)
   int h_u, h_q, h_ft, h_mr, h_tw;
+  int history_layout;    // the effect bits that decide the history layout
 
   // per type pair input (as given by pair_coeff; 0 if mixed)
   double **kn_in, **kt_in, **mu_in, **eps_in;
@@ -83,6 +94,7 @@ class PairLubrough : public Pair {
   double umin_ratio;    // smallest u/h_c seen during the run (rank-local)
   bigint ncollapse_run, nfloor_run;
   int dt_warned, dt_check;
+  int nmax_split;
 
   void allocate();
   int history_size() const;

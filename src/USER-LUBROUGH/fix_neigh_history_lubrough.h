@@ -1,0 +1,45 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   LAMMPS - Large-scale Atomic/Molecular Massively Parallel Simulator
+   https://www.lammps.org/, Sandia National Laboratories
+   LAMMPS development team: developers@lammps.org
+
+   This software is distributed under the GNU General Public License.
+   See the README file in the top-level LAMMPS directory.
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(NEIGH_HISTORY/LUBROUGH,FixNeighHistoryLubrough);
+// clang-format on
+#else
+
+#ifndef LMP_FIX_NEIGH_HISTORY_LUBROUGH_H
+#define LMP_FIX_NEIGH_HISTORY_LUBROUGH_H
+
+#include "fix_neigh_history.h"
+
+namespace LAMMPS_NS {
+
+// The per-pair history store of pair lubrough. It is FixNeighHistory except for one thing:
+// FixNeighHistory::write_restart() copies the per-neighbor data into the per-atom partner lists
+// (pre_exchange()) unconditionally. Between runs those lists are already current (post_run() did
+// it), while the command write_restart has just re-exchanged and re-bordered the atoms, so the
+// neighbor list it reads is stale and the histories are given to the wrong partners. Here that
+// copy is made only while the neighbor data are current (restart files written during a run).
+
+class FixNeighHistoryLubrough : public FixNeighHistory {
+ public:
+  FixNeighHistoryLubrough(class LAMMPS *, int, char **);
+
+  void post_neighbor() override;
+  void post_run() override;
+  void write_restart(FILE *) override;
+
+ protected:
+  int lists_current;    // 1 while the per-neighbor data match the current atoms
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif
