@@ -24,8 +24,9 @@ def new_lammps():
 
 def per_atom(lmp, name, ncol=3):
     """An owned per-atom array sorted by atom ID (single-rank use)."""
-    ids = np.array(lmp.numpy.extract_atom("id"), dtype=int)
-    arr = np.array(lmp.numpy.extract_atom(name), dtype=float)
+    n = lmp.extract_global("nlocal")
+    ids = np.array(lmp.numpy.extract_atom("id"), dtype=int)[:n]
+    arr = np.array(lmp.numpy.extract_atom(name), dtype=float)[:n]
     order = np.argsort(ids)
     return arr[order]
 
