@@ -17,6 +17,9 @@ else
   src=$(bash tools/fetch-lammps.sh | tail -n 1)
 fi
 jobs="${LUBROUGH_JOBS:-$(nproc)}"
+# ccache: paths inside the checkout are hashed relative to it, so any clone (CI's included) reuses
+# the cache of an earlier build in ~/.cache/ccache
+export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$PWD}"
 cmake -S . -B build -DLAMMPS_SOURCE_DIR="$src" > build-configure.log 2>&1 || { cat build-configure.log >&2; echo "build: CMake configure failed (log above)" >&2; exit 1; }
 grep -E "^-- LubRough" build-configure.log || true
 cmake --build build -j "$jobs" > build.log 2>&1 || { tail -n 60 build.log >&2; echo "build: compilation failed (tail of build.log above)" >&2; exit 1; }
