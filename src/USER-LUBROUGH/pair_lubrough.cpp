@@ -21,7 +21,6 @@
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
-#include "fix_deform.h"
 #include "fix_dummy.h"
 #include "fix_neigh_history.h"
 #include "force.h"
@@ -93,7 +92,6 @@ PairLubrough::PairLubrough(LAMMPS *lmp) :
   single_enable = 1;
   no_virial_fdotr_compute = 1;
   centroidstressflag = CENTROID_NOTAVAIL;
-  finitecutflag = 1;
   size_history = 1;
   beyond_contact = 1;
   nondefault_history_transfer = 1;
@@ -200,6 +198,11 @@ void PairLubrough::compute(int eflag, int vflag)
   std::memset(wsplit, 0, sizeof(wsplit));
   for (int m = NSTRESS; m < nextra; m++) pvector[m] = 0.0;
 
+  if (dt_check && domain->deform_flag && !domain->deform_vremap && comm->me == 0 &&
+      (domain->h_rate[3] != 0.0 || domain->h_rate[4] != 0.0 || domain->h_rate[5] != 0.0))
+    error->warning(FLERR, "Fix deform shears the box without 'remap v': particles crossing the "
+                   "sheared boundary get no Lees-Edwards velocity jump; pair lubrough expects "
+                   "'remap v'");
   if (dt_check) {
     // once per init: the explicit integrator's stable step, from the stiffest spring and the
     // lightest sphere (the implicit lubrication elements never limit it)
@@ -577,8 +580,8 @@ template <int EFF> void PairLubrough::eval(int history_update)
   for (int m = 0; m < NCOUNT; m++) pvector[NSTRESS + m] += cnt[m];
   umin_ratio = umin;
   if (history_update) {
-    ncollapse_run += (bigint) cnt[4];
-    nfloor_run += (bigint) cnt[5];
+    ncollapse_run += cnt[4];
+    nfloor_run += cnt[5];
   }
 }
 
@@ -736,18 +739,20 @@ void PairLubrough::coeff(int narg, char **arg)
   utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
 
   double kn = -1.0, kt = 0.5, mu = 0.5, eps = 1.0e-3;
-  int knm = -1, ktm = 1;
+  int knm = -1, ktm = 1, ktgiven = 0;
   int iarg = 2;
   while (iarg < narg) {
     const std::string kw = arg[iarg];
     if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_coeff lubrough " + kw, error);
     const double val = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
     if (kw == "kn" || kw == "E") {
-      if (knm >= 0) error->all(FLERR, "Pair_coeff lubrough: give one of kn or E, not both");
+      if (knm >= 0) error->all(FLERR, "Pair_coeff lubrough: give the normal stiffness once (kn or E)");
       if (val <= 0.0) error->all(FLERR, "Pair_coeff lubrough {} must be > 0, got {}", kw, val);
       kn = val;
       knm = (kw == "E") ? 1 : 0;
     } else if (kw == "kt" || kw == "ktratio") {
+      if (ktgiven) error->all(FLERR, "Pair_coeff lubrough: give the tangential stiffness once (kt or ktratio)");
+      ktgiven = 1;
       if (val <= 0.0) error->all(FLERR, "Pair_coeff lubrough {} must be > 0, got {}", kw, val);
       kt = val;
       ktm = (kw == "ktratio") ? 1 : 0;
@@ -794,13 +799,6 @@ void PairLubrough::init_style()
                "(history exchange is not supported there): use 'newton off' or comm_style brick");
   if (atom->tag_enable == 0) error->all(FLERR, "Pair style lubrough requires atom IDs");
 
-  for (const auto &ifix : modify->get_fix_by_style("^deform")) {
-    auto deform = dynamic_cast<FixDeform *>(ifix);
-    if (deform && deform->remapflag != Domain::V_REMAP && comm->me == 0)
-      error->warning(FLERR, "Fix {} deforms the box without 'remap v': particles crossing the "
-                     "sheared boundary get no Lees-Edwards velocity jump; pair lubrough expects "
-                     "'remap v'", ifix->id);
-  }
 
   neighbor->add_request(this, NeighConst::REQ_HISTORY);
   dt_check = 1;
@@ -932,15 +930,16 @@ double PairLubrough::stable_timestep(double &kmax, double &mmin)
 
 void PairLubrough::finish()
 {
-  bigint nall, nfloor;
-  MPI_Allreduce(&ncollapse_run, &nall, 1, MPI_LMP_BIGINT, MPI_SUM, world);
-  MPI_Allreduce(&nfloor_run, &nfloor, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  double nall, nfloor;
+  MPI_Allreduce(&ncollapse_run, &nall, 1, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(&nfloor_run, &nfloor, 1, MPI_DOUBLE, MPI_SUM, world);
   double umin = (umin_ratio > 0.0) ? umin_ratio : BIG, uall;
   MPI_Allreduce(&umin, &uall, 1, MPI_DOUBLE, MPI_MIN, world);
   if (comm->me == 0 && (effects & LUBN) && uall < BIG) {
     utils::logmesg(lmp, "Pair lubrough: smallest gap u/h_c = {:.6g} this run; {} pair-steps with a "
-                   "collapsed gap (u < {} h_c), {} held at the gap floor {} h_c\n", uall, nall,
-                   COLLAPSE_RATIO, nfloor, LubRough::GAP_FLOOR);
+                   "collapsed gap (u < {} h_c), {} held at the gap floor {} h_c\n", uall,
+                   (bigint) std::lround(nall), COLLAPSE_RATIO, (bigint) std::lround(nfloor),
+                   LubRough::GAP_FLOOR);
   }
   ncollapse_run = nfloor_run = 0;
   umin_ratio = 0.0;
@@ -1099,12 +1098,11 @@ static std::array<LawFn, sizeof...(I)> make_laws(std::integer_sequence<int, I...
    contact, tangential force (3), true gap
 ------------------------------------------------------------------------- */
 
-double PairLubrough::single(int i, int j, int itype, int jtype, double, double, double factor_lj,
+double PairLubrough::single(int i, int j, int itype, int jtype, double, double, double,
                             double &fforce)
 {
   fforce = 0.0;
   for (int m = 0; m < single_extra; m++) svector[m] = 0.0;
-  if (factor_lj == 0.0) return 0.0;
   if (!fix_history || !fix_history->firstvalue || !list)
     error->one(FLERR, "Pair lubrough single() needs the pair history: run at least 'run 0' first");
 

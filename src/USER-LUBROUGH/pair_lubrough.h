@@ -92,7 +92,7 @@ class PairLubrough : public Pair {
 
   // diagnostics of the last compute() (rank-local; summed over ranks by compute pair)
   double umin_ratio;    // smallest u/h_c seen during the run (rank-local)
-  bigint ncollapse_run, nfloor_run;
+  double ncollapse_run, nfloor_run;    // pair-steps, summed with the virial weights
   int dt_warned, dt_check;
   int nmax_split;
 
