@@ -89,6 +89,11 @@ PairLubrough::PairLubrough(LAMMPS *lmp) :
     cutsq_pair(nullptr), kn_e(nullptr), kt_ratio(nullptr), onerad(nullptr), maxrad(nullptr),
     fix_history(nullptr), fix_dummy(nullptr)
 {
+  peratom_split = 0;
+  vsplit = nullptr;
+  vsplit_step = -1;
+  nmax_split = 0;
+  comm_reverse = NPART * 9;
   single_enable = 1;
   no_virial_fdotr_compute = 1;
   centroidstressflag = CENTROID_NOTAVAIL;
@@ -131,6 +136,7 @@ PairLubrough::~PairLubrough()
   delete[] svector;
   delete[] pvector;
   pvector = nullptr;
+  memory->destroy(vsplit);
 
   if (modify->nfix) {
     if (!fix_history)
@@ -214,7 +220,22 @@ void PairLubrough::compute(int eflag, int vflag)
     }
   }
 
+  if (peratom_split) {
+    if (atom->nmax > nmax_split) {
+      nmax_split = atom->nmax;
+      memory->destroy(vsplit);
+      memory->create(vsplit, nmax_split, NPART * 9, "pair:vsplit");
+    }
+    const int nall = atom->nlocal + atom->nghost;
+    if (nall > 0) std::memset(&vsplit[0][0], 0, sizeof(double) * nall * NPART * 9);
+  }
+
   (this->*kernel_table[effects])(update->setupflag == 0);
+
+  if (peratom_split) {
+    if (force->newton_pair) comm->reverse_comm(this);
+    vsplit_step = update->ntimestep;
+  }
 
   double *p = pvector;
   for (int k = 0; k < NPART; k++)
@@ -521,6 +542,16 @@ template <int EFF> void PairLubrough::eval(int history_update)
         const double fp[3] = {fpart.x, fpart.y, fpart.z};
         for (int a = 0; a < 3; a++)
           for (int b = 0; b < 3; b++) w[part][3 * a + b] += wgt * l[a] * fp[b];
+        if (peratom_split) {
+          double *vi = &vsplit[i][9 * part];
+          double *vj = &vsplit[j][9 * part];
+          for (int a = 0; a < 3; a++)
+            for (int b = 0; b < 3; b++) {
+              const double h = 0.5 * l[a] * fp[b];
+              vi[3 * a + b] += h;
+              if (jown) vj[3 * a + b] += h;
+            }
+        }
       };
       if (EFF & CONTACT) add(CONTACT_NORMAL, o.fn_con * n);
       if (lubn) add(LUB_NORMAL, o.fn_lub * n);
@@ -1143,6 +1174,29 @@ void *PairLubrough::extract(const char *str, int &dim)
 double PairLubrough::memory_usage()
 {
   double bytes = Pair::memory_usage();
+  bytes += (double) nmax_split * NPART * 9 * sizeof(double);
   return bytes;
+}
+
+/* ----------------------------------------------------------------------
+   reverse communication of the ghost parts of the per-atom split
+------------------------------------------------------------------------- */
+
+int PairLubrough::pack_reverse_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  const int last = first + n;
+  for (int i = first; i < last; i++)
+    for (int k = 0; k < NPART * 9; k++) buf[m++] = vsplit[i][k];
+  return m;
+}
+
+void PairLubrough::unpack_reverse_comm(int n, int *list, double *buf)
+{
+  int m = 0;
+  for (int i = 0; i < n; i++) {
+    const int j = list[i];
+    for (int k = 0; k < NPART * 9; k++) vsplit[j][k] += buf[m++];
+  }
 }
 

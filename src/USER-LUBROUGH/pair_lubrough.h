@@ -47,9 +47,18 @@ class PairLubrough : public Pair {
   void finish() override;
   void *extract(const char *, int &) override;
   double memory_usage() override;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
 
   // per-step split of the pair virial sum(l (x) f), full 3x3 row-major, per part
   double wsplit[NPART][9];
+
+  // per-atom split on request: a consumer sets peratom_split = 1 in its init(); vsplit[i] holds
+  // NPART x 9 values (half of every pair's l (x) f_i per atom, ghost parts reverse-communicated),
+  // valid for owned atoms after compute(); vsplit_step = timestep it was last filled
+  int peratom_split;
+  double **vsplit;
+  bigint vsplit_step;
 
   template <int EFF> void eval(int history_update);
   using KernelFn = void (PairLubrough::*)(int);
@@ -87,6 +96,7 @@ class PairLubrough : public Pair {
   void allocate();
   int history_size() const;
   double stable_timestep(double &kmax, double &mmin);
+  int nmax_split;
 
 };
 
