@@ -36,8 +36,13 @@ def run_lmp(cmds):
 
 
 def lammps_error(cmds):
-    """Run commands one by one; return the message of the error they raise."""
-    lmp = new_lmp()
+    """Run commands one by one; return the full message of the error they raise.
+
+    The Python module truncates messages to 100 characters; the full text is read from
+    the log file, where LAMMPS writes it before raising."""
+    logfile = tempfile.NamedTemporaryFile(prefix="lubrough-err-", suffix=".log", delete=False)
+    logfile.close()
+    lmp = lammps(cmdargs=["-log", logfile.name, "-screen", "none", "-nocite"])
     lines = cmds.splitlines() if isinstance(cmds, str) else list(cmds)
     try:
         for line in lines:
@@ -45,8 +50,12 @@ def lammps_error(cmds):
     except Exception as exc:  # LAMMPS raises a plain Exception with its message
         msg = str(exc)
         lmp.close()
-        return msg
+        text = Path(logfile.name).read_text(errors="replace")
+        os.unlink(logfile.name)
+        full = [ln for ln in text.splitlines() if "ERROR" in ln]
+        return "\n".join(full) + "\n" + msg
     lmp.close()
+    os.unlink(logfile.name)
     pytest.fail("expected a LAMMPS error, but the commands ran:\n" + "\n".join(lines))
 
 
