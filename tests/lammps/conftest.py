@@ -93,7 +93,7 @@ def rel(a, b):
     return float(np.max(np.abs(a - b)) / scale)
 
 
-def run_input(text, nprocs=1, timeout=120, files=None):
+def run_input(text, nprocs=1, timeout=120, files=None, args=()):
     lmp_exe = os.environ.get("LUBROUGH_LMP")
     if not lmp_exe or not Path(lmp_exe).is_file():
         pytest.fail(f"LUBROUGH_LMP={lmp_exe!r} does not name the lmp executable", pytrace=False)
@@ -102,6 +102,7 @@ def run_input(text, nprocs=1, timeout=120, files=None):
     for name, content in (files or {}).items():
         (tmp / name).write_text(content)
     cmd = [lmp_exe, "-in", "in.test", "-log", "log.lammps", "-screen", "none", "-nocite"]
+    cmd += list(args)
     if nprocs > 1:
         mpiexec = os.environ.get("LUBROUGH_MPIEXEC", "mpirun")
         cmd = [mpiexec, "-np", str(nprocs)] + cmd
