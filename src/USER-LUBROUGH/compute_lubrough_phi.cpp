@@ -45,7 +45,8 @@ ComputeLubroughPhi::ComputeLubroughPhi(LAMMPS *lmp, int narg, char **arg) :
   else
     error->all(FLERR, "Compute lubrough/phi dimension must be x, y or z, got '{}'", d);
   nbins = utils::inumeric(FLERR, arg[4], false, lmp);
-  if (nbins <= 0) error->all(FLERR, "Compute lubrough/phi number of bins must be > 0, got {}", nbins);
+  if (nbins <= 0)
+    error->all(FLERR, "Compute lubrough/phi number of bins must be > 0, got {}", nbins);
 
   lostyle = histyle = 0;
   loval = hival = 0.0;
@@ -118,8 +119,10 @@ void ComputeLubroughPhi::bin_range(double &lo, double &hi)
   hi = histyle ? hival : boxhi;
   if (lo >= hi) error->all(FLERR, "Compute lubrough/phi: bin range [{}, {}] is empty", lo, hi);
   if (domain->periodicity[dim] && (lo < boxlo || hi > boxhi))
-    error->all(FLERR, "Compute lubrough/phi: bound [{}, {}] exceeds the periodic box [{}, {}] "
-               "along the binned dimension", lo, hi, boxlo, boxhi);
+    error->all(FLERR,
+               "Compute lubrough/phi: bound [{}, {}] exceeds the periodic box [{}, {}] "
+               "along the binned dimension",
+               lo, hi, boxlo, boxhi);
 }
 
 /* ----------------------------------------------------------------------
@@ -131,13 +134,17 @@ void ComputeLubroughPhi::check_planes()
 {
   if (!domain->triclinic) return;
   if (dim == 0 && (domain->xy != 0.0 || domain->xz != 0.0))
-    error->all(FLERR, "Compute lubrough/phi cannot bin along x in a triclinic box with xy or xz "
+    error->all(FLERR,
+               "Compute lubrough/phi cannot bin along x in a triclinic box with xy or xz "
                "tilt (xy = {}, xz = {}): planes of constant reduced x are oblique to x; bin along "
-               "y or z, or use an orthogonal box", domain->xy, domain->xz);
+               "y or z, or use an orthogonal box",
+               domain->xy, domain->xz);
   if (dim == 1 && domain->yz != 0.0)
-    error->all(FLERR, "Compute lubrough/phi cannot bin along y in a triclinic box with yz tilt "
+    error->all(FLERR,
+               "Compute lubrough/phi cannot bin along y in a triclinic box with yz tilt "
                "(yz = {}): planes of constant reduced y are oblique to y; bin along z, or use a "
-               "box without yz tilt", domain->yz);
+               "box without yz tilt",
+               domain->yz);
 }
 
 /* ----------------------------------------------------------------------

@@ -16,10 +16,10 @@
 #include "compute_lubrough_stress.h"
 
 #include "atom.h"
-#include "lubrough_affine.h"
 #include "domain.h"
 #include "error.h"
 #include "force.h"
+#include "lubrough_affine.h"
 #include "memory.h"
 #include "pair_lubrough.h"
 #include "update.h"
@@ -35,7 +35,8 @@ static constexpr int NW = NPART + 1;    // 4 pair parts + kinetic, 9 components 
 /* ---------------------------------------------------------------------- */
 
 ComputeLubroughStress::ComputeLubroughStress(LAMMPS *lmp, int narg, char **arg) :
-    Compute(lmp, narg, arg), pair(nullptr), field(new LubroughAffine), local(nullptr), global(nullptr), out(nullptr)
+    Compute(lmp, narg, arg), pair(nullptr), field(new LubroughAffine), local(nullptr),
+    global(nullptr), out(nullptr)
 {
   binflag = 0;
   dim = 1;
@@ -133,7 +134,8 @@ void ComputeLubroughStress::compute_array()
   invoked_array = update->ntimestep;
 
   if (peratom && pair->vsplit_step != update->ntimestep)
-    error->all(FLERR, "Compute lubrough/stress {}: the per-atom split of pair lubrough is from "
+    error->all(FLERR,
+               "Compute lubrough/stress {}: the per-atom split of pair lubrough is from "
                "step {}, not the current step {}; evaluate it on steps where forces were computed",
                id, pair->vsplit_step, update->ntimestep);
 

@@ -63,15 +63,18 @@ FixLubroughBuoyancy::FixLubroughBuoyancy(LAMMPS *lmp, int narg, char **arg) :
       } else {
         magnitude = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
         if (magnitude < 0.0)
-          error->all(FLERR, "Fix lubrough/buoyancy g magnitude must be >= 0 (the direction gives "
-                     "the sign), got {}", magnitude);
+          error->all(FLERR,
+                     "Fix lubrough/buoyancy g magnitude must be >= 0 (the direction gives "
+                     "the sign), got {}",
+                     magnitude);
       }
       double d[3];
       for (int k = 0; k < 3; k++) d[k] = utils::numeric(FLERR, arg[iarg + 2 + k], false, lmp);
       if (domain->dimension == 2 && d[2] != 0.0)
         error->all(FLERR, "Fix lubrough/buoyancy g direction must have gz = 0 in a 2d simulation");
       const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-      if (len == 0.0) error->all(FLERR, "Fix lubrough/buoyancy g direction vector must not be zero");
+      if (len == 0.0)
+        error->all(FLERR, "Fix lubrough/buoyancy g direction vector must not be zero");
       for (int k = 0; k < 3; k++) dir[k] = d[k] / len;
       gset = 1;
       iarg += 5;
@@ -88,7 +91,8 @@ FixLubroughBuoyancy::FixLubroughBuoyancy(LAMMPS *lmp, int narg, char **arg) :
   if (rhof < 0.0) error->all(FLERR, "Fix lubrough/buoyancy requires the rhof keyword");
 
   if (!atom->radius_flag || !atom->rmass_flag)
-    error->all(FLERR, "Fix lubrough/buoyancy requires atom attributes radius and rmass "
+    error->all(FLERR,
+               "Fix lubrough/buoyancy requires atom attributes radius and rmass "
                "(atom_style sphere)");
 
   eng = eng_all = 0.0;

@@ -16,10 +16,10 @@
 #include "fix_lubrough_drag.h"
 
 #include "atom.h"
-#include "lubrough_affine.h"
 #include "domain.h"
 #include "error.h"
 #include "force.h"
+#include "lubrough_affine.h"
 #include "math_const.h"
 #include "pair.h"
 #include "update.h"

@@ -31,10 +31,10 @@ class FixLubroughDrag : public Fix {
   double compute_vector(int) override;
 
  protected:
-  double eta_abs;      // eta given absolutely (< 0 if by fraction)
-  double fraction;     // fraction of the pair's eta (< 0 if absolute)
-  double eta_d;        // drag viscosity in use
-  int rotation;        // 1: rotational drag too
+  double eta_abs;     // eta given absolutely (< 0 if by fraction)
+  double fraction;    // fraction of the pair's eta (< 0 if absolute)
+  double eta_d;       // drag viscosity in use
+  int rotation;       // 1: rotational drag too
   class LubroughAffine *field;
   double stats[4], stats_all[4];
   int reduced;

@@ -17,11 +17,11 @@
 #include "fix_lubrough_floor.h"
 
 #include "atom.h"
-#include "lubrough_affine.h"
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
 #include "group.h"
+#include "lubrough_affine.h"
 #include "memory.h"
 #include "modify.h"
 #include "update.h"
@@ -157,9 +157,10 @@ void FixLubroughFloor::init()
       if ((mask[i] & groupbit) && (mask[i] & ifix->groupbit)) nlap++;
     MPI_Allreduce(&nlap, &nall, 1, MPI_LMP_BIGINT, MPI_SUM, world);
     if (nall > 0)
-      error->all(FLERR, "Fix lubrough/floor {}: {} atoms of its group {} are also time-integrated "
-                 "by fix {} ({}); exclude the floor from the integrator's group", id, nall,
-                 group->names[igroup], ifix->id, ifix->style);
+      error->all(FLERR,
+                 "Fix lubrough/floor {}: {} atoms of its group {} are also time-integrated "
+                 "by fix {} ({}); exclude the floor from the integrator's group",
+                 id, nall, group->names[igroup], ifix->id, ifix->style);
   }
 }
 

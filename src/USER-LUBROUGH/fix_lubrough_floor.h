@@ -50,9 +50,9 @@ class FixLubroughFloor : public Fix {
   int omega_affine;
   class LubroughAffine *field;
 
-  double **xref;    // unwrapped reference position at time tref
-  double **uref;    // affine velocity at xref (constant along the affine trajectory)
-  double tref;      // time of the reference
+  double **xref;     // unwrapped reference position at time tref
+  double **uref;     // affine velocity at xref (constant along the affine trajectory)
+  double tref;       // time of the reference
   double sig[10];    // the field the reference was made with (LubroughAffine::NSIG)
   int have_ref;
 
