@@ -231,6 +231,8 @@ void PairLubrough::compute(int eflag, int vflag)
     if (n > 0) std::memset(&vsplit[0][0], 0, sizeof(double) * n * NSTRESS);
   }
 
+  if (neighbor->ago == 0) check_box_width();
+
   (this->*kernel_table[effects])(update->setupflag == 0);
 
   if (peratom_split) {
@@ -883,6 +885,29 @@ double PairLubrough::init_one(int i, int j)
   const double factor = anylub ? 1.0 + 0.5 * cut_lub : 1.0 + epsmax;
   cutsq_pair[i][j] = cutsq_pair[j][i] = factor * factor;
   return factor * (maxrad[i] + maxrad[j]);
+}
+
+/* ----------------------------------------------------------------------
+   the history is keyed by atom IDs: two periodic images of one sphere must
+   never both be neighbors of a sphere, i.e. every periodic width of the
+   (possibly tilted) box must be at least twice the neighbor cutoff
+------------------------------------------------------------------------- */
+
+void PairLubrough::check_box_width()
+{
+  const double *hi = domain->h_inv;
+  // distance between lattice planes lambda_d = const: 1 / |row d of h_inv|
+  const double width[3] = {1.0 / std::sqrt(hi[0] * hi[0] + hi[5] * hi[5] + hi[4] * hi[4]),
+                           1.0 / std::sqrt(hi[1] * hi[1] + hi[3] * hi[3]), 1.0 / hi[2]};
+  const int periodic[3] = {domain->xperiodic, domain->yperiodic, domain->zperiodic};
+  const double cutneigh = neighbor->cutneighmax;
+  for (int d = 0; d < 3; d++) {
+    if (periodic[d] && width[d] < 2.0 * cutneigh)
+      error->all(FLERR, "Pair lubrough: the periodic box width {:.6g} along {} is less than twice "
+                 "the neighbor cutoff {:.6g} (interaction range + skin), so two images of one "
+                 "sphere could interact with the same sphere; enlarge the box or reduce the "
+                 "pair_style cutoff or the neighbor skin", width[d], "xyz"[d], cutneigh);
+  }
 }
 
 /* ----------------------------------------------------------------------

@@ -99,6 +99,7 @@ class PairLubrough : public Pair {
   void allocate();
   int history_size() const;
   double stable_timestep(double &kmax, double &mmin);
+  void check_box_width();
 
 };
 

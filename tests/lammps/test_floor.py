@@ -27,7 +27,9 @@ def bed_scene():
         for k in range(4):
             s.append(f"create_atoms 1 single {0.98 + i - 0.02 * k} 1.5 {0.97 + k + 0.01 * i}")
     s += ["set type * diameter 1.0 density 2.0", "group floor type 2", "group mobile type 1",
-          "pair_style lubrough 1.0", "pair_coeff * * kn 1e5",
+          # lubrication range a (cutoff 1): the 4-sphere-wide box must exceed twice the
+          # neighbor cutoff, (1 + 1/2) d + skin = 1.8
+          "pair_style lubrough 1.0 cutoff 1.0", "pair_coeff * * kn 1e5",
           "fix fl floor lubrough/floor mode rest",
           "fix 1 mobile nve/sphere",
           f"fix b mobile lubrough/buoyancy g {G} 0 -1 0 rhof {RHO_F}",
@@ -37,12 +39,12 @@ def bed_scene():
 
 
 def test_rest_and_settled_bed():
-    # one run of 10^4 steps (splitting it into several runs currently upsets pair lubrough
-    # in this scene: a known issue of the pair, not of the floor)
+    # 10^4 steps in two runs (the floor and the pair histories carry over)
     lmp = run_lmp(bed_scene())
     assert lmp.get_natoms() == 32
     x0 = atoms_by_id(lmp, "x")[:16].copy()
-    lmp.command("run 10000 post no")
+    lmp.command("run 5000 post no")
+    lmp.command("run 5000 post no")
     x = atoms_by_id(lmp, "x")
     # the floor did not move (bitwise: x = x_ref - h.image with image 0)
     assert np.max(np.abs(x[:16] - x0)) == 0.0

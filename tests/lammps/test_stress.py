@@ -84,7 +84,7 @@ def test_hand_computed_contact_triangle():
 
 def sheared_scene(extra=""):
     s = ["units lj", "atom_style sphere", "atom_modify map array", "boundary p p p",
-         "comm_modify vel yes", "lattice sc 0.98", "region box prism 0 4 0 4 0 4 0 0 0",
+         "comm_modify vel yes", "lattice sc 0.98", "region box prism 0 5 0 5 0 5 0 0 0",
          "create_box 1 box", "create_atoms 1 box", "set group all diameter 1.0 density 1.0",
          "displace_atoms all random 0.01 0.01 0.01 4321 units box",
          "pair_style lubrough 1.0", "pair_coeff * * kn 2000 mu 0.3",
