@@ -1,0 +1,86 @@
+"""Regression of the examples: each runs for a few hundred steps (a short strain) and its thermo
+output is compared with a stored reference (references/<example>.txt).
+
+Tolerance: 1e-6 relative per thermo value (absolute floor 1e-9 of the column's scale). Over these
+few hundred steps the trajectories of the same input agree to ~1e-12 across rank counts and
+newton settings (tests/lammps/test_pair_mpi.py), so 1e-6 leaves room for other compilers and
+summation orders, while any change of the physics moves these values by 1e-4 or more.
+Regenerate the references (only after the physics tests pass) with
+    tools/regen-example-references
+"""
+
+import os
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+REFS = Path(__file__).resolve().parent / "references"
+
+# example -> variables of its short run
+CASES = {
+    "in.shear": {"N": 200, "strain": 0.02},
+    "in.resusp.gradient": {"N": 200, "strain": 0.01},
+    "in.resusp.vorticity": {"N": 200, "strain": 0.01},
+    "in.resusp.vorticity-inertia": {"N": 200, "strain": 0.01, "A": 0.1, "Rep": 2e-2},
+}
+
+
+def run_example(name, workdir):
+    lmp = str(Path(os.environ.get("LUBROUGH_LMP", REPO / "build" / "lmp")).resolve())
+    assert os.path.isfile(lmp), f"{lmp} not found: build first"
+    infile = REPO / "examples" / name.split("-")[0]
+    cmd = [lmp, "-in", str(infile), "-log", "log.lammps", "-screen", "none", "-nocite"]
+    for k, v in CASES[name].items():
+        cmd += ["-var", k, str(v)]
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    res = subprocess.run(cmd, cwd=workdir, env=env, capture_output=True, text=True, timeout=600)
+    log = (Path(workdir) / "log.lammps").read_text()
+    assert res.returncode == 0, log[-3000:] + res.stderr[-2000:]
+    return log
+
+
+def thermo_tables(log):
+    """All thermo blocks of a log (header line starting with 'Step') as arrays."""
+    tables, cur = [], None
+    for line in log.splitlines():
+        parts = line.split()
+        if parts[:1] == ["Step"]:
+            cur = []
+            tables.append(cur)
+        elif cur is not None:
+            try:
+                cur.append([float(p) for p in parts])
+            except ValueError:
+                cur = None
+    return [np.array(t) for t in tables if t]
+
+
+def reference_text(log):
+    out = []
+    for t in thermo_tables(log):
+        out.append("\n".join(" ".join(f"{v:.15g}" for v in row) for row in t))
+    return "\n\n".join(out) + "\n"
+
+
+def read_reference(path):
+    blocks = path.read_text().strip().split("\n\n")
+    return [np.array([[float(v) for v in l.split()] for l in b.splitlines()]) for b in blocks]
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_example_matches_reference(name, tmp_path):
+    log = run_example(name, tmp_path)
+    got = thermo_tables(log)
+    ref_path = REFS / f"{name}.txt"
+    assert ref_path.exists(), f"missing reference {ref_path}: run tools/regen-example-references"
+    ref = read_reference(ref_path)
+    assert len(got) == len(ref)
+    for g, r in zip(got, ref):
+        assert g.shape == r.shape
+        assert np.all(np.isfinite(g))
+        scale = np.maximum(np.max(np.abs(r), axis=0), 1e-300)
+        dev = np.abs(g - r) / np.maximum(np.abs(r), 1e-9 * scale)
+        assert dev.max() < 1e-6, f"{name}: max relative deviation {dev.max():.3e}"
