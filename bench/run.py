@@ -1,8 +1,14 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """LubRough benchmarks: what each effect and each accuracy setting costs (not pass/fail tests).
 
     bench/run.py effects [--quick] [--repeats R]     cost of each effect of pair lubrough
     bench/run.py baselines [--quick]                 against LAMMPS' pair granular (history) etc.
+    bench/run.py accuracy [--quick] [--phi 0.50 0.55] accuracy versus cost of dt, k_n, theta,
+                                                     cutoff, N, averaging window (examples/in.shear)
+    bench/run.py scaling [--quick]                   cost per particle-step versus N; 1 vs 2 ranks
+    bench/run.py hardcase [--quick]                  cost and gap-solver sub-stepping near phi_m
+    bench/run.py all [--quick]                       all of them
+    bench/report.py                                  writes doc/performance.md from bench/results
 
 Every point runs build/lmp on one core (OMP_NUM_THREADS=1) on the same dense sheared packing, R
 times; the LAMMPS loop time and the Pair share of the timing breakdown are recorded, and min and
@@ -21,10 +27,14 @@ import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
+
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent
 LMP = Path(os.environ.get("LUBROUGH_LMP", REPO / "build" / "lmp"))
 CACHE = HERE / "cache"
+sys.path.insert(0, str(REPO / "tools"))
+from lubrough.sbm import block_average  # noqa: E402
 RESULTS = HERE / "results"
 
 EFFECTS = [
@@ -146,9 +156,174 @@ def bench_baselines(args):
                "loop_median", "pair_min_s_per_particle_step", "pair_median"], rows)
 
 
+# ---------------------------------------------------------------------------------------------
+# accuracy versus cost: examples/in.shear with one setting changed at a time
+
+BASE = {"N": 500, "strain": 2.0, "kappa": 1e6, "dtfrac": 0.8, "theta": 0.55, "cutlub": 2.0,
+        "mu": 0.5, "Rep": 3e-3}
+AXES = {
+    "dtfrac": [0.25, 0.5, 0.8, 1.0],
+    "kappa": [1e5, 1e6, 1e7],
+    "theta": [0.5, 0.55, 1.0],
+    "cutlub": [1.0, 2.0],
+    "N": [250, 500, 1000],
+}
+# the converged end of each axis (smallest dt, stiffest, largest N ...)
+REFERENCE_END = {"dtfrac": 0.25, "kappa": 1e7, "theta": 1.0, "cutlub": 2.0, "N": 1000}
+
+
+def shear_point(params, workdir):
+    """Run examples/in.shear; return the stress series (strain, eta_r, eta_22 per sample), the
+    shear-phase loop time, steps, atoms and the collapse report."""
+    args = ["-in", str(REPO / "examples" / "in.shear"), "-var", "series", "yes",
+            "-var", "seriesfile", "series.txt"]
+    for k, v in params.items():
+        args += ["-var", k, str(v)]
+    log = run_lmp(args, workdir)
+    loops = re.findall(r"Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps with (\d+) atoms", log)
+    loop, steps, atoms = loops[-1]
+    data = []
+    for line in (Path(workdir) / "series.txt").read_text().splitlines():
+        if line.startswith("#"):
+            continue
+        v = [float(x) for x in line.split()]
+        # columns: step strain sxyC sxyL sxxC sxxL syyC syyL szzC szzL collapsed floored
+        data.append([v[1], 1.0 + v[2] + v[3], -(v[6] + v[7]), v[10], v[11]])
+    m = re.findall(r"collapsed gap \(u < [0-9.e-]+ h_c\), (\d+) held", log)
+    return np.array(data), float(loop), int(steps), int(atoms), log
+
+
+def window_stats(series, strain, frac=0.5, nblocks=5):
+    """Means and block-average errors of eta_r and eta_22 over the last frac of the strain."""
+    sel = series[series[:, 0] >= (1.0 - frac) * strain]
+    out = []
+    for col in (1, 2):
+        out += list(block_average(sel[:, col], nblocks))
+    return out + [float(np.mean(sel[:, 3]))]
+
+
+def bench_accuracy(args):
+    base = dict(BASE)
+    phis = args.phi
+    axes = AXES
+    if args.quick:
+        base.update({"N": 250, "strain": 0.02})
+        axes = {"dtfrac": [0.5, 0.8], "theta": [0.55, 1.0]}
+        phis = phis[:1]
+    rows = []
+    for phi in phis:
+        for axis, values in axes.items():
+            for val in values:
+                params = dict(base, phi=phi)
+                params[axis] = val
+                with tempfile.TemporaryDirectory() as d:
+                    t0 = time.time()
+                    series, loop, steps, atoms, log = shear_point(params, d)
+                    wall = time.time() - t0
+                etar, detar, eta22, deta22, ncoll = window_stats(series, params["strain"])
+                strain_time = loop / params["strain"]
+                rows.append([phi, axis, val, params["N"], params["strain"], etar, detar, eta22, deta22,
+                             ncoll, loop, strain_time, loop / (steps * atoms), wall])
+                print(f"phi {phi} {axis}={val}: eta_r {etar:.3g} +- {detar:.2g}, eta_22 {eta22:.3g} "
+                      f"+- {deta22:.2g}, {strain_time:.1f} s per strain")
+                # the averaging window: from the base run, windows of 1/4, 1/2, 3/4 of the strain
+                if axis == "dtfrac" and val == base["dtfrac"]:
+                    for frac in (0.25, 0.5, 0.75):
+                        e1, de1, e2, de2, nc = window_stats(series, params["strain"], frac)
+                        rows.append([phi, "window", frac, params["N"], params["strain"], e1, de1, e2, de2,
+                                     nc, loop * frac, strain_time, loop / (steps * atoms), wall])
+    write_csv("accuracy" + ("_quick" if args.quick else ""),
+              ["phi", "axis", "value", "N", "strain", "eta_r", "eta_r_err", "eta_22", "eta_22_err",
+               "collapsed_pairs_mean", "loop_s", "s_per_unit_strain", "s_per_particle_step", "wall_s"], rows)
+
+
+# ---------------------------------------------------------------------------------------------
+# scaling with N and with ranks
+
+def bench_scaling(args):
+    sizes = [250, 500] if args.quick else [500, 1000, 2000, 5000, 10000]
+    steps, warm = (100, 50) if args.quick else (300, 100)
+    rows = []
+    for n in sizes:
+        data = packing(n, 0.50)
+        t = time_point(data, "lubrough 1.0", COEFF, steps, warm, 1e-5, args.repeats)
+        loops = [a for a, _ in t]
+        rows.append(["1 rank", n, min(loops), statistics.median(loops)])
+        print(f"N {n}: {min(loops) * 1e9:.1f} ns per particle-step")
+    nbig = sizes[-1]
+    data = packing(nbig, 0.50)
+    for nproc in (1, 2):
+        times, shares = [], []
+        for _ in range(args.repeats):
+            with tempfile.TemporaryDirectory() as d:
+                log = run_mpi(nproc, ["-in", str(HERE / "in.bench"), "-var", "data", str(data),
+                                      "-var", "pairstyle", "lubrough 1.0", "-var", "paircoeff", COEFF,
+                                      "-var", "steps", str(steps), "-var", "warm", str(warm),
+                                      "-var", "dt", "1e-5"], d)
+            loop, pair, nsteps, natoms = parse_timing(log)
+            times.append(loop)
+            shares.append(timing_shares(log))
+        best = int(np.argmin(times))
+        sh = shares[best]
+        rows.append([f"{nproc} ranks", nbig, min(times) / (steps * nbig), statistics.median(times) / (steps * nbig),
+                     sh.get("Pair", 0), sh.get("Neigh", 0), sh.get("Comm", 0)])
+        print(f"N {nbig} on {nproc} ranks: loop {min(times):.3f} s; shares {sh}")
+    write_csv("scaling" + ("_quick" if args.quick else ""),
+              ["case", "N", "loop_min_s_per_particle_step", "loop_median", "pair_percent", "neigh_percent",
+               "comm_percent"], rows)
+
+
+def run_mpi(nproc, args, cwd):
+    if nproc == 1:
+        return run_lmp(args, cwd)
+    env = dict(os.environ, OMP_NUM_THREADS="1", OMPI_ALLOW_RUN_AS_ROOT="1",
+               OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMPI_MCA_rmaps_base_oversubscribe="1")
+    cmd = ["mpirun", "-np", str(nproc), str(LMP), "-log", "log.lammps", "-screen", "none", "-nocite"] + args
+    res = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True)
+    log = (Path(cwd) / "log.lammps").read_text()
+    if res.returncode != 0:
+        sys.exit(f"mpirun failed:\n{res.stderr[-2000:]}{log[-2000:]}")
+    return log
+
+
+def timing_shares(log):
+    """Percent of the loop time per section of the last LAMMPS timing breakdown."""
+    out = {}
+    block = log[log.rfind("MPI task timing breakdown"):]
+    for name in ("Pair", "Neigh", "Comm", "Modify", "Output", "Other"):
+        m = re.search(rf"^{name}\s+\|.*\|\s*([0-9.]+)\s*$", block, re.M)
+        if m:
+            out[name] = float(m.group(1))
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
+# hard cases: near phi_m
+
+def bench_hardcase(args):
+    phim = 0.58
+    fracs = [0.9, 0.95] if args.quick else [0.9, 0.95, 0.99, 0.995]
+    n, strain = (250, 0.01) if args.quick else (500, 0.3)
+    rows = []
+    for f in fracs:
+        params = dict(BASE, N=n, strain=strain, phi=round(f * phim, 4))
+        with tempfile.TemporaryDirectory() as d:
+            series, loop, steps, atoms, log = shear_point(params, d)
+        sub = re.findall(r"^\s*\d+\s+\S+\s+\S+\s+\S+\s+\S+\s+\S+\s+(\S+)\s*$", log, re.M)
+        m = re.search(r"smallest gap u/h_c = (\S+) this run; (\d+) pair-steps with a collapsed gap.*?, (\d+) held", log)
+        umin, ncoll, nfloor = (float(m.group(1)), int(m.group(2)), int(m.group(3))) if m else (np.nan, 0, 0)
+        rows.append([f, params["phi"], n, loop / (steps * atoms), loop / strain, ncoll / steps, nfloor / steps, umin])
+        print(f"phi/phi_m {f}: {loop / (steps * atoms) * 1e9:.0f} ns/particle-step, "
+              f"collapsed {ncoll / steps:.1f} pairs/step, floor {nfloor / steps:.2f} pairs/step")
+    write_csv("hardcase" + ("_quick" if args.quick else ""),
+              ["phi_over_phim", "phi", "N", "s_per_particle_step", "s_per_unit_strain",
+               "collapsed_pairs_per_step", "floor_pairs_per_step", "smallest_u_over_hc"], rows)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("what", choices=["effects", "baselines", "all"])
+    ap.add_argument("what", choices=["effects", "baselines", "accuracy", "scaling", "hardcase", "all"])
+    ap.add_argument("--phi", type=float, nargs="+", default=[0.50, 0.55])
     ap.add_argument("--quick", action="store_true", help="small and short (a smoke test, seconds)")
     ap.add_argument("--repeats", type=int, default=None)
     args = ap.parse_args()
@@ -160,6 +335,12 @@ def main():
         bench_effects(args)
     if args.what in ("baselines", "all"):
         bench_baselines(args)
+    if args.what in ("scaling", "all"):
+        bench_scaling(args)
+    if args.what in ("hardcase", "all"):
+        bench_hardcase(args)
+    if args.what in ("accuracy", "all"):
+        bench_accuracy(args)
 
 
 if __name__ == "__main__":

@@ -13,7 +13,11 @@
 
 #include "fix_neigh_history_lubrough.h"
 
+#include "atom.h"
 #include "comm.h"
+#include "domain.h"
+#include "modify.h"
+#include "update.h"
 
 using namespace LAMMPS_NS;
 
@@ -22,6 +26,29 @@ using namespace LAMMPS_NS;
 FixNeighHistoryLubrough::FixNeighHistoryLubrough(LAMMPS *lmp, int narg, char **arg) :
     FixNeighHistory(lmp, narg, arg), lists_current(0)
 {
+}
+
+/* ----------------------------------------------------------------------
+   on a box-flip step: wrap atoms with the Lees-Edwards velocity jump before
+   fix deform remaps them without it
+------------------------------------------------------------------------- */
+
+void FixNeighHistoryLubrough::pre_exchange()
+{
+  FixNeighHistory::pre_exchange();
+  if (domain->triclinic && domain->deform_vremap && flip_pending()) {
+    domain->x2lamda(atom->nlocal);
+    domain->pbc();
+    domain->lamda2x(atom->nlocal);
+  }
+}
+
+bool FixNeighHistoryLubrough::flip_pending() const
+{
+  // fix deform forces a reneighbor on the step it flips the box
+  for (const auto &ifix : modify->get_fix_by_style("^deform"))
+    if (ifix->force_reneighbor && ifix->next_reneighbor == update->ntimestep) return true;
+  return false;
 }
 
 /* ---------------------------------------------------------------------- */

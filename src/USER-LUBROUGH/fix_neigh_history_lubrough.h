@@ -31,12 +31,14 @@ class FixNeighHistoryLubrough : public FixNeighHistory {
  public:
   FixNeighHistoryLubrough(class LAMMPS *, int, char **);
 
+  void pre_exchange() override;
   void post_neighbor() override;
   void post_run() override;
   void write_restart(FILE *) override;
 
  protected:
   int lists_current;    // 1 while the per-neighbor data match the current atoms
+  bool flip_pending() const;
 };
 
 }    // namespace LAMMPS_NS

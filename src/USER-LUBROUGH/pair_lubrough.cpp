@@ -163,21 +163,6 @@ PairLubrough::~PairLubrough()
 }
 
 /* ----------------------------------------------------------------------
-   history: u, q (normal lubrication), F_t (friction or tangential lubrication),
-   M_roll (rolling), T_twist (twisting); only what the active effects need
-------------------------------------------------------------------------- */
-
-int PairLubrough::history_size() const
-{
-  int n = 0;
-  if (effects & LUBN) n += 2;
-  if (effects & (FRICTION | LUBT)) n += 3;
-  if (effects & ROLL) n += 3;
-  if (effects & TWIST) n += 1;
-  return n;
-}
-
-/* ----------------------------------------------------------------------
    the compiled kernels, one per set of active effects
 ------------------------------------------------------------------------- */
 
@@ -213,7 +198,7 @@ void PairLubrough::compute(int eflag, int vflag)
       utils::logmesg(lmp, "Pair lubrough: estimated stable time step {:.6g} (stiffest spring {:.6g}, "
                      "lightest sphere mass {:.6g}); time step in use {:.6g}\n", dtstable, kmax, mmin,
                      update->dt);
-      if (update->dt > dtstable && !dt_warned) {
+      if (update->dt > dtstable * (1.0 + 1.0e-6) && !dt_warned) {
         error->warning(FLERR, "Pair lubrough: the time step {} exceeds the estimated stable step {}",
                        update->dt, dtstable);
         dt_warned = 1;
@@ -625,106 +610,121 @@ void PairLubrough::settings(int narg, char **arg)
 {
   if (narg < 1) utils::missing_cmd_args(FLERR, "pair_style lubrough", error);
 
-  // a repeated pair_style command starts again from the defaults
-  cut_lub = 2.0;
-  theta = 0.55;
-  keps_ratio = 1.0;
-  kroll = 1.0;
-  effects = LUBN | CONTACT | FRICTION | LUBT | ROLL | TWIST;
-  exact_radius = 0;
+  // parse and check everything first: a rejected command leaves the pair style as it was.
+  // A repeated pair_style command starts again from the defaults.
+  double n_cut = 2.0, n_theta = 0.55, n_keps = 1.0, n_kroll = 1.0;
+  int n_effects = LUBN | CONTACT | FRICTION | LUBT | ROLL | TWIST, n_exact = 0;
 
-  eta = utils::numeric(FLERR, arg[0], false, lmp);
-  if (eta <= 0.0) error->all(FLERR, "Pair style lubrough viscosity eta must be > 0, got {}", eta);
+  const double n_eta = utils::numeric(FLERR, arg[0], false, lmp);
+  if (n_eta <= 0.0) error->all(FLERR, "Pair style lubrough viscosity eta must be > 0, got {}", n_eta);
 
   int iarg = 1;
-  auto onoff = [&](int bit) {
-    if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_style lubrough " + std::string(arg[iarg]), error);
-    if (utils::logical(FLERR, arg[iarg + 1], false, lmp))
-      effects |= bit;
-    else
-      effects &= ~bit;
-    iarg += 2;
-  };
-
   while (iarg < narg) {
     const std::string kw = arg[iarg];
+    if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_style lubrough " + kw, error);
+    const std::string val = arg[iarg + 1];
+    int bit = 0;
     if (kw == "normal")
-      onoff(LUBN);
+      bit = LUBN;
     else if (kw == "contact")
-      onoff(CONTACT);
+      bit = CONTACT;
     else if (kw == "friction")
-      onoff(FRICTION);
+      bit = FRICTION;
     else if (kw == "tangential")
-      onoff(LUBT);
+      bit = LUBT;
     else if (kw == "rolling")
-      onoff(ROLL);
+      bit = ROLL;
     else if (kw == "twisting")
-      onoff(TWIST);
-    else if (kw == "cutoff" || kw == "theta" || kw == "keps" || kw == "kroll" || kw == "radius") {
-      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_style lubrough " + kw, error);
-      if (kw == "radius") {
-        const std::string val = arg[iarg + 1];
-        if (val == "mean")
-          exact_radius = 0;
-        else if (val == "exact")
-          exact_radius = 1;
-        else
-          error->all(FLERR, "Pair style lubrough radius must be 'mean' or 'exact', got '{}'", val);
+      bit = TWIST;
+    if (bit) {
+      if (utils::logical(FLERR, val, false, lmp))
+        n_effects |= bit;
+      else
+        n_effects &= ~bit;
+    } else if (kw == "radius") {
+      if (val == "mean")
+        n_exact = 0;
+      else if (val == "exact")
+        n_exact = 1;
+      else
+        error->all(FLERR, "Pair style lubrough radius must be 'mean' or 'exact', got '{}'", val);
+    } else if (kw == "cutoff" || kw == "theta" || kw == "keps" || kw == "kroll") {
+      const double x = utils::numeric(FLERR, val, false, lmp);
+      if (kw == "cutoff") {
+        if (x <= 0.0) error->all(FLERR, "Pair style lubrough cutoff must be > 0 (in units of the mean radius), got {}", x);
+        n_cut = x;
+      } else if (kw == "theta") {
+        if (x <= 0.0 || x > 1.0) error->all(FLERR, "Pair style lubrough theta must be in (0,1], got {}", x);
+        n_theta = x;
+      } else if (kw == "keps") {
+        if (x <= 0.0) error->all(FLERR, "Pair style lubrough keps (asperity stiffness / k_n) must be > 0, got {}", x);
+        n_keps = x;
       } else {
-        const double val = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-        if (kw == "cutoff") {
-          if (val <= 0.0) error->all(FLERR, "Pair style lubrough cutoff must be > 0 (in units of the mean radius), got {}", val);
-          cut_lub = val;
-        } else if (kw == "theta") {
-          if (val <= 0.0 || val > 1.0) error->all(FLERR, "Pair style lubrough theta must be in (0,1], got {}", val);
-          theta = val;
-        } else if (kw == "keps") {
-          if (val <= 0.0) error->all(FLERR, "Pair style lubrough keps (asperity stiffness / k_n) must be > 0, got {}", val);
-          keps_ratio = val;
-        } else {
-          if (val <= 0.0) error->all(FLERR, "Pair style lubrough kroll must be > 0, got {}", val);
-          kroll = val;
-        }
+        if (x <= 0.0) error->all(FLERR, "Pair style lubrough kroll must be > 0, got {}", x);
+        n_kroll = x;
       }
-      iarg += 2;
     } else
       error->all(FLERR, "Unknown pair_style lubrough keyword '{}'", kw);
+    iarg += 2;
   }
 
-  if ((effects & (LUBT | ROLL | TWIST)) && !(effects & LUBN))
+  if ((n_effects & (LUBT | ROLL | TWIST)) && !(n_effects & LUBN))
     error->all(FLERR, "Pair style lubrough: tangential, rolling and twisting lubrication use the gap "
                "of the normal lubrication element; switch them off or keep 'normal yes'");
-  if ((effects & FRICTION) && !(effects & CONTACT))
+  if ((n_effects & FRICTION) && !(n_effects & CONTACT))
     error->all(FLERR, "Pair style lubrough: friction acts only in asperity contact; use 'friction no' "
                "with 'contact no'");
-  if (effects == 0)
+  if (n_effects == 0)
     error->all(FLERR, "Pair style lubrough: all effects are switched off; nothing to compute");
 
-  // history layout for the active effects
+  // accepted
+  eta = n_eta;
+  cut_lub = n_cut;
+  theta = n_theta;
+  keps_ratio = n_keps;
+  kroll = n_kroll;
+  effects = n_effects;
+  exact_radius = n_exact;
+
+  const int old_layout = history_layout;
+  set_history_layout();
+  if (fix_history && history_layout != old_layout) {
+    // new effects, new history layout: replace the history fix in place (its position in the fix
+    // list must stay before fix deform); the per-pair states start afresh.
+    // add_fix() with an existing ID and style replaces that fix in its slot
+    if (comm->me == 0)
+      error->warning(FLERR, "Pair style lubrough: the active effects changed the per-pair history "
+                     "layout; the stored pair states are reset");
+    fix_history = dynamic_cast<FixNeighHistory *>(modify->add_fix(
+        history_id + " all NEIGH_HISTORY/LUBROUGH " + std::to_string(size_history), 1));
+    fix_history->pair = this;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   history layout for the active effects: u, q (normal lubrication), F_t
+   (friction or tangential lubrication), M_roll (rolling), T_twist (twisting)
+------------------------------------------------------------------------- */
+
+void PairLubrough::set_history_layout()
+{
   int next = 0;
   h_u = h_q = h_ft = h_mr = h_tw = -1;
   if (effects & LUBN) {
     h_u = next++;
     h_q = next++;
   }
-  if (effects & (FRICTION | LUBT)) { h_ft = next; next += 3; }
-  if (effects & ROLL) { h_mr = next; next += 3; }
-  if (effects & TWIST) h_tw = next++;
-  const int newsize = next > 0 ? next : 1;
-  const int layout = effects & (LUBN | FRICTION | LUBT | ROLL | TWIST);
-  if (fix_history && layout != history_layout) {
-    // new effects, new history layout: replace the history fix in place (its position in the fix
-    // list must stay before fix deform); the per-pair states start afresh
-    if (comm->me == 0)
-      error->warning(FLERR, "Pair style lubrough: the active effects changed the per-pair history "
-                     "layout; the stored pair states are reset");
-    // add_fix() with an existing ID and style replaces that fix in its slot
-    fix_history = dynamic_cast<FixNeighHistory *>(
-        modify->add_fix(history_id + " all NEIGH_HISTORY/LUBROUGH " + std::to_string(newsize), 1));
-    fix_history->pair = this;
+  if (effects & (FRICTION | LUBT)) {
+    h_ft = next;
+    next += 3;
   }
-  size_history = newsize;
-  history_layout = layout;
+  if (effects & ROLL) {
+    h_mr = next;
+    next += 3;
+  }
+  if (effects & TWIST) h_tw = next++;
+  size_history = next > 0 ? next : 1;
+  history_layout = effects & (LUBN | FRICTION | LUBT | ROLL | TWIST);
 }
 
 /* ----------------------------------------------------------------------
@@ -804,6 +804,7 @@ void PairLubrough::init_style()
 
   neighbor->add_request(this, NeighConst::REQ_HISTORY);
   dt_check = 1;
+  dt_warned = 0;    // the time step may have changed: warn once per run
 
   if (fix_history == nullptr) {
     fix_history = dynamic_cast<FixNeighHistory *>(modify->replace_fix(
@@ -882,6 +883,10 @@ double PairLubrough::init_one(int i, int j)
   // interaction range in units of the radius sum: (1 + c_lub/2) with lubrication, (1 + eps) without
   const bool anylub = effects & (LUBN | LUBT | ROLL | TWIST);
   const double epsmax = MAX(eps_side[i][j], eps_side[j][i]);
+  // the asperities (h_c = eps_i r_i + eps_j r_j) must sit inside the lubrication range c_lub a
+  if (anylub && epsmax >= 0.5 * cut_lub)
+    error->all(FLERR, "Pair lubrough roughness eps {} of types {} {} reaches beyond the lubrication "
+               "range: eps must be < cutoff/2 = {}", epsmax, i, j, 0.5 * cut_lub);
   const double factor = anylub ? 1.0 + 0.5 * cut_lub : 1.0 + epsmax;
   cutsq_pair[i][j] = cutsq_pair[j][i] = factor * factor;
   return factor * (maxrad[i] + maxrad[j]);
@@ -1062,18 +1067,7 @@ void PairLubrough::read_restart_settings(FILE *fp)
   MPI_Bcast(&effects, 1, MPI_INT, 0, world);
   MPI_Bcast(&exact_radius, 1, MPI_INT, 0, world);
 
-  // same history layout as settings()
-  int next = 0;
-  h_u = h_q = h_ft = h_mr = h_tw = -1;
-  if (effects & LUBN) {
-    h_u = next++;
-    h_q = next++;
-  }
-  if (effects & (FRICTION | LUBT)) { h_ft = next; next += 3; }
-  if (effects & ROLL) { h_mr = next; next += 3; }
-  if (effects & TWIST) h_tw = next++;
-  size_history = next > 0 ? next : 1;
-  history_layout = effects & (LUBN | FRICTION | LUBT | ROLL | TWIST);
+  set_history_layout();
 }
 
 /* ---------------------------------------------------------------------- */

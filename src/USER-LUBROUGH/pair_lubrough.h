@@ -97,7 +97,7 @@ class PairLubrough : public Pair {
   int nmax_split;
 
   void allocate();
-  int history_size() const;
+  void set_history_layout();
   double stable_timestep(double &kmax, double &mmin);
   void check_box_width();
 

@@ -153,6 +153,8 @@ def unwrapped(lmp):
 * ``lammps_factory``: creates Python-module instances (``from lammps import lammps``, from
   ``build/python`` on ``PYTHONPATH``) with ``-log none -screen none -nocite`` and closes them
   at teardown.
+* ``lmp_tools`` (session): the same runner for module-scoped fixtures (``run_script(script,
+  workdir, ...)``) and the checks ``thermo_finite``, ``assert_all_finite``, ``read_dump_frames``.
 """
 
 import os
