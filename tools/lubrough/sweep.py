@@ -1,0 +1,1050 @@
+"""Parameter sweeps of LAMMPS inputs (one LAMMPS run per point), with resume and progress bar.
+
+A *point* is a mapping of LAMMPS variable names to values, passed to LAMMPS as ``-var NAME VALUE``
+(the examples declare their parameters as ``index`` variables, which ``-var`` overrides). Each point
+runs in its own LAMMPS instance and work directory; its results are appended to the output file as
+soon as it finishes, so an interrupted sweep loses at most the points in flight.
+
+Running a point
+---------------
+The example input is never edited. For every point the driver writes into the point's work directory
+a small wrapper input, ``in.sweep``::
+
+    include /abs/path/examples/in.shear
+    print "# lubrough.sweep results" file ${results} screen no
+    print "dt $(dt:%.17g)" append ${results} screen no
+    print "etar $(v_etar:%.17g)" append ${results} screen no
+    ...
+    print "sweep_done 1" append ${results} screen no
+
+``results`` is passed as ``-var results <workdir>/results.txt``. Everything the example defines
+(``f_avg``, ``v_eta22``, ...) is visible after the ``include``. Output expressions must be valid
+*between runs*: fix values (``f_ID[i]``) and equal-style variables built on them are; a compute
+(``c_ID``) generally is not (LAMMPS: "Compute used in variable between runs is not current").
+
+Two runners:
+
+* ``python`` (default when ``nprocs == 1``): ``lammps.lammps(cmdargs=['-log', ..., '-screen', 'none',
+  '-var', NAME, VALUE, ...])`` from the LAMMPS Python module, ``lmp.file(wrapper)``, then every
+  output is read back with ``lmp.extract_fix`` (``f_ID[i]``, ``f_ID``), ``lmp.extract_variable``
+  (``v_name``) or, for any other expression, ``extract_variable`` of a temporary equal-style
+  variable; then ``lmp.close()``.
+* ``subprocess`` (default when ``nprocs > 1``, ``--np`` on the command line, or ``jobs > 1``):
+  ``mpirun -np K build/lmp -in in.sweep -var ...`` (plain ``build/lmp`` when K = 1); the values
+  are parsed from the results file the wrapper prints with ``%.17g``. Fix values come back
+  exactly; an equal-style variable referenced in ``$(...)`` passes through LAMMPS's ``%.15g``
+  text, so the two runners agree to ~1e-15 relative.
+
+The working directory of a run is its point directory (relative file names written by the example,
+e.g. dumps, land there). An example that *reads* auxiliary files by relative name needs them in that
+directory: pass them as ``files`` (``--file`` on the command line), they are symlinked in.
+
+Averaging modes
+---------------
+``window``
+    the example's own average, e.g. in.shear's ``fix avg`` over the last half of the strain.
+``series``
+    additionally, the time series of the ``series`` quantities is recorded during the *last* ``run``
+    command of the example (its production run): the driver writes a copy of the example,
+    ``in.example``, into the work directory with one line inserted just before that ``run``::
+
+        fix _sweep_ts all ave/time EVERY 1 EVERY v_sxyC ... file series.txt format " %.17g"
+
+    (EVERY is ``series_every``, a LAMMPS expression; for in.shear ``${every}``, i.e. one sample per
+    0.01 strain, the sampling of its own ``fix avg``), and the wrapper includes that copy instead of
+    the original. The series is post-processed by :func:`series_statistics`:
+
+    1. derived series are formed sample by sample (``derive``; for in.shear eta_r, eta_11, eta_22,
+       eta_33 from the stress parts), so that their errors include the correlations of the parts;
+    2. the initial transient is discarded with the MSER-5 rule (:func:`mser_truncation`): the series
+       is cut into batches of 5 samples and the truncation d minimising the squared standard error of
+       the remaining mean, var(batches[d:]) / (k - d), over d <= k/2 is taken. The truncation
+       applied to all quantities of a point is the largest over the ``steady`` quantities (default:
+       all of them), never more than half of the samples;
+    3. the mean of each quantity over the retained samples and its standard error by block averaging
+       (:func:`lubrough.sbm.block_average`, 10 blocks, fewer if there are fewer than 20 samples).
+
+    The row then holds the series means under the plain names, ``NAME_err`` for their errors, the
+    window values as ``window_NAME``, and ``n_samples``, ``n_discarded``, ``steady_step`` (first
+    retained time step).
+
+Output file and resume
+----------------------
+CSV (``.csv``) or JSON lines (``.jsonl``/``.json``), one row per finished point. Columns: ``key``
+(canonical "name=value;..." of the point's parameters, sorted by name, numbers as Python floats so
+that "0.50", 0.5 and "5e-1" agree), ``input``, the parameters, the outputs, then ``wall_s``,
+``workdir``. With ``resume`` (the default of :func:`run_points`; ``--resume`` on the command line),
+points whose key is already in the file are skipped. A point that fails is not written to the
+results (so a re-run retries it); its error is appended to ``<out>.errors.jsonl``. A CSV keeps the
+columns of its first row: appending a row with other columns (e.g. window and series modes mixed)
+raises :class:`SweepError`; use another file or JSON lines.
+
+Command line: ``tools/lubrough-sweep`` (see :func:`main`)::
+
+    tools/lubrough-sweep shear --phi 0.4 0.45 --mu 0.5 --N 500 --strain 2 --out results.csv \
+        [--np 2] [--resume] [--mode series]
+    tools/lubrough-sweep generic --input examples/in.X --grid Sh=0.1,0.2 --set N=1000 \
+        --output eta22=v_eta22 --output f_avg[1] --out sh.csv
+"""
+
+import argparse
+import concurrent.futures
+import csv
+import hashlib
+import itertools
+import json
+import math
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+import traceback
+from pathlib import Path
+
+import numpy as np
+
+from . import sbm
+
+REPO = Path(__file__).resolve().parents[2]
+SHEAR_INPUT = REPO / "examples" / "in.shear"
+DEFAULT_LMP = REPO / "build" / "lmp"
+LMP_ENV = "LUBROUGH_LMP"
+MPIEXEC_ENV = "LUBROUGH_MPIEXEC"
+
+#: outputs of examples/in.shear read after its run (window averages of its ``fix avg``; stresses in
+#: units of eta*gdot, tension-positive: eta_ii = -(C + L)).
+SHEAR_OUTPUTS = {
+    "etar": "v_etar", "eta11": "v_eta11", "eta22": "v_eta22", "eta33": "v_eta33",
+    "sxyC": "f_avg[1]", "sxyL": "f_avg[2]", "sxxC": "f_avg[3]", "sxxL": "f_avg[4]",
+    "syyC": "f_avg[5]", "syyL": "f_avg[6]", "szzC": "f_avg[7]", "szzL": "f_avg[8]",
+    "sxyK": "f_avg[9]",
+}
+#: per-sample quantities of examples/in.shear recorded in the series mode
+SHEAR_SERIES = {name: "v_" + name for name in
+                ("sxyC", "sxyL", "sxxC", "sxxL", "syyC", "syyL", "szzC", "szzL", "sxyK")}
+#: sampling interval (LAMMPS expression, steps) of the series: in.shear's own (0.01 strain)
+SHEAR_SERIES_EVERY = "${every}"
+
+#: meta columns every row gets (after the parameters and outputs)
+META_COLUMNS = ("wall_s", "workdir")
+
+
+class SweepError(RuntimeError):
+    """A sweep cannot proceed (bad arguments, incompatible output file)."""
+
+
+class PointError(RuntimeError):
+    """One point failed (LAMMPS error, missing results); carries the log tail."""
+
+    def __init__(self, message, log_tail=""):
+        super().__init__(message)
+        self.log_tail = log_tail
+
+
+# ================================================================================================
+# Derived quantities of in.shear
+# ================================================================================================
+
+def shear_derive(v):
+    """Derived quantities of in.shear from its stress parts (arrays or floats, same shapes).
+
+    eta_r = 1 + sxyC + sxyL + sxyK (1 = the fluid), eta_ii = -(siiC + siiL): the formulas of the
+    example's ``v_etar``, ``v_eta11``, ... Returns a dict.
+    """
+    return {
+        "etar": 1.0 + v["sxyC"] + v["sxyL"] + v["sxyK"],
+        "eta11": -(v["sxxC"] + v["sxxL"]),
+        "eta22": -(v["syyC"] + v["syyL"]),
+        "eta33": -(v["szzC"] + v["szzL"]),
+    }
+
+
+# ================================================================================================
+# Keys, points, grids
+# ================================================================================================
+
+def _norm_value(v):
+    """Canonical text of a parameter value: a float repr for numbers, the stripped text otherwise."""
+    if isinstance(v, bool):
+        return str(v)
+    try:
+        f = float(v)
+    except (TypeError, ValueError):
+        return str(v).strip()
+    if math.isnan(f) or math.isinf(f):
+        return str(v).strip()
+    return repr(f)
+
+
+def point_key(point):
+    """Canonical key of a point: 'name=value;...' sorted by name, numbers normalised to float repr."""
+    return ";".join("%s=%s" % (k, _norm_value(point[k])) for k in sorted(point))
+
+
+def _lammps_value(v):
+    """Text passed to LAMMPS for a value (floats with full precision, other values as given)."""
+    if isinstance(v, float):
+        return repr(v)
+    return str(v)
+
+
+def grid_points(grid, fixed=None):
+    """Cartesian product of a grid {name: [values]} (in the order given), plus fixed values.
+
+    Returns a list of dicts; the fixed values are added to every point.
+    """
+    names = list(grid)
+    points = []
+    for combo in itertools.product(*(list(grid[n]) for n in names)):
+        p = dict(fixed or {})
+        p.update(zip(names, combo))
+        points.append(p)
+    return points
+
+
+def _slug(point, maxlen=120):
+    """A file-system friendly name for a point's work directory."""
+    text = "_".join("%s%s" % (k, _lammps_value(point[k])) for k in point) or "point"
+    text = re.sub(r"[^A-Za-z0-9.+\-=_]", "-", text)
+    if len(text) > maxlen:
+        h = hashlib.sha1(point_key(point).encode()).hexdigest()[:10]
+        text = text[:maxlen - 11] + "_" + h
+    return text
+
+
+# ================================================================================================
+# Results file
+# ================================================================================================
+
+def _is_jsonl(path):
+    return str(path).endswith((".jsonl", ".json"))
+
+
+def _to_number(text):
+    if text is None:
+        return None
+    if not isinstance(text, str):
+        return text
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+def read_results(path, numeric=True):
+    """Rows of a sweep results file (CSV or JSON lines) as a list of dicts.
+
+    With ``numeric``, CSV fields that parse as numbers become floats. Incomplete rows (a CSV row with
+    missing fields, an unparsable JSON line: e.g. a write interrupted by a crash) are left out.
+    Returns [] for a missing file.
+    """
+    path = Path(path)
+    if not path.exists():
+        return []
+    rows = []
+    if _is_jsonl(path):
+        with open(path) as fh:
+            for line in fh:
+                line = line.strip()
+                if not line:
+                    continue
+                try:
+                    rows.append(json.loads(line))
+                except json.JSONDecodeError:
+                    continue
+        return rows
+    with open(path, newline="") as fh:
+        reader = csv.DictReader(fh)
+        for row in reader:
+            if None in row or any(v is None for v in row.values()):
+                continue
+            rows.append({k: (_to_number(v) if numeric else v) for k, v in row.items()})
+    return rows
+
+
+def _csv_header(path):
+    with open(path, newline="") as fh:
+        return next(csv.reader(fh), None)
+
+
+class ResultsWriter:
+    """Appends result rows to a CSV or JSON-lines file, one flushed line per row."""
+
+    def __init__(self, path):
+        self.path = Path(path)
+        self.jsonl = _is_jsonl(self.path)
+        self.header = None
+        if not self.jsonl and self.path.exists() and self.path.stat().st_size > 0:
+            self.header = _csv_header(self.path)
+
+    def _ensure_newline(self):
+        if self.path.exists() and self.path.stat().st_size > 0:
+            with open(self.path, "rb") as fh:
+                fh.seek(-1, os.SEEK_END)
+                last = fh.read(1)
+            if last != b"\n":
+                with open(self.path, "a") as fh:
+                    fh.write("\n")
+
+    def append(self, row):
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._ensure_newline()
+        if self.jsonl:
+            with open(self.path, "a") as fh:
+                fh.write(json.dumps(row, default=_json_default) + "\n")
+                fh.flush()
+            return
+        if self.header is None:
+            self.header = list(row)
+            with open(self.path, "w", newline="") as fh:
+                csv.writer(fh).writerow(self.header)
+        extra = [k for k in row if k not in self.header]
+        if extra:
+            raise SweepError("%s: the row has columns %s that the file's header lacks (mixing "
+                             "window and series modes, or other outputs?); write to another file "
+                             "or use JSON lines (.jsonl)" % (self.path, extra))
+        with open(self.path, "a", newline="") as fh:
+            csv.writer(fh).writerow([_csv_text(row.get(k, "")) for k in self.header])
+            fh.flush()
+
+
+def _csv_text(v):
+    if isinstance(v, float):
+        return repr(v)
+    if isinstance(v, (np.floating, np.integer)):
+        return repr(v.item())
+    return v
+
+
+def _json_default(v):
+    if isinstance(v, (np.floating, np.integer)):
+        return v.item()
+    if isinstance(v, Path):
+        return str(v)
+    raise TypeError("not JSON serialisable: %r" % (v,))
+
+
+# ================================================================================================
+# Time-series statistics
+# ================================================================================================
+
+def mser_truncation(x, batch=5):
+    """MSER-m truncation point (in samples) of a time series (White 1997; MSER-5 by default).
+
+    The series is cut into k = len(x) // batch consecutive batches (the last len(x) mod batch
+    samples are not used for the choice); for d = 0 ... k//2 the statistic var(Z[d:]) / (k - d),
+    the squared standard error of the mean of the retained batch means Z, is computed and the
+    smallest d is taken (ties: the earliest). Returns d * batch. Series shorter than 4 batches give
+    0. The rule discards a transient that biases the mean more than it reduces its noise and never
+    more than half of the data.
+    """
+    x = np.asarray(x, dtype=float).ravel()
+    k = x.size // batch
+    if k < 4:
+        return 0
+    z = x[:k * batch].reshape(k, batch).mean(axis=1)
+    best_d, best = 0, np.inf
+    for d in range(0, k // 2 + 1):
+        zz = z[d:]
+        stat = zz.var() / zz.size
+        if stat < best * (1.0 - 1e-12):
+            best, best_d = stat, d
+    return best_d * batch
+
+
+def _block_stats(x, nblocks):
+    x = np.asarray(x, dtype=float)
+    nb = min(int(nblocks), x.size)
+    if x.size == 0:
+        return float("nan"), float("nan")
+    if nb < 2:
+        return float(x.mean()), float("nan")
+    return sbm.block_average(x, nb)
+
+
+def series_statistics(table, derive=None, steady=None, nblocks=10, batch=5):
+    """Steady-state means and standard errors of a time series table.
+
+    ``table``: dict name -> 1-D array (equal lengths), plus optionally 'step'. ``derive``: callable
+    returning a dict of derived series from the table (computed sample by sample). ``steady``: the
+    names whose MSER truncation decides the common truncation (default: all quantities). Returns a
+    dict with NAME, NAME_err for every quantity, n_samples, n_discarded and steady_step (the first
+    retained step, if 'step' is given). See the module docstring for the rule.
+    """
+    series = {k: np.asarray(v, dtype=float) for k, v in table.items() if k != "step"}
+    if derive is not None:
+        for k, v in derive(series).items():
+            series[k] = np.asarray(v, dtype=float)
+    lengths = {v.size for v in series.values()}
+    if len(lengths) != 1:
+        raise ValueError("series of unequal lengths: %s" % sorted(lengths))
+    n = lengths.pop()
+    names = list(series) if steady is None else list(steady)
+    cut = max([mser_truncation(series[k], batch) for k in names] or [0])
+    cut = min(cut, n // 2)
+    out = {}
+    for k, v in series.items():
+        mean, err = _block_stats(v[cut:], nblocks)
+        out[k] = mean
+        out[k + "_err"] = err
+    out["n_samples"] = n
+    out["n_discarded"] = cut
+    if "step" in table and n > 0:
+        out["steady_step"] = int(np.asarray(table["step"])[cut])
+    return out
+
+
+def read_ave_time(path, names):
+    """Read a ``fix ave/time ... file`` output (scalar mode): step column + one column per name."""
+    data = np.loadtxt(path, comments="#", ndmin=2)
+    if data.shape[0] == 0:
+        raise PointError("%s: no samples recorded" % path)
+    if data.shape[1] != len(names) + 1:
+        raise PointError("%s: %d columns, expected step + %d" % (path, data.shape[1], len(names)))
+    table = {"step": data[:, 0].astype(np.int64)}
+    for i, name in enumerate(names):
+        table[name] = data[:, i + 1]
+    return table
+
+
+# ================================================================================================
+# Input generation
+# ================================================================================================
+
+def _logical_lines(lines):
+    """Start indices of the logical lines of a LAMMPS input ('&' at the end continues a line)."""
+    starts, i = [], 0
+    while i < len(lines):
+        starts.append(i)
+        while i < len(lines) and lines[i].rstrip().endswith("&"):
+            i += 1
+        i += 1
+    return starts
+
+
+def inject_before_last_run(text, inserted):
+    """Return the input ``text`` with the lines ``inserted`` placed before its last ``run`` command.
+
+    Raises SweepError if the input has no ``run`` command at the top level.
+    """
+    lines = text.splitlines(keepends=True)
+    last = None
+    for s in _logical_lines(lines):
+        words = lines[s].split()
+        if words and words[0] == "run":
+            last = s
+    if last is None:
+        raise SweepError("the input has no 'run' command to record a time series from")
+    block = "".join(line if line.endswith("\n") else line + "\n" for line in inserted)
+    return "".join(lines[:last]) + block + "".join(lines[last:])
+
+
+_OUT_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+
+
+def _check_outputs(outputs):
+    for name in outputs:
+        if not _OUT_NAME.match(name):
+            raise SweepError("output name %r must be a plain identifier" % name)
+
+
+def write_inputs(job, workdir, results_file, series_file):
+    """Write the wrapper input (and, in series mode, the instrumented copy); return the wrapper."""
+    workdir = Path(workdir)
+    src = Path(job["input"]).resolve()
+    target = src
+    if job["series"]:
+        names = list(job["series"])
+        fix = ('fix _sweep_ts all ave/time {e} 1 {e} {vals} file {f} format " %.17g"'
+               .format(e=job["series_every"], vals=" ".join(job["series"][n] for n in names),
+                       f=series_file))
+        text = inject_before_last_run(
+            src.read_text(), ["# ---- inserted by lubrough.sweep: time series of the production run",
+                              fix])
+        target = workdir / "in.example"
+        target.write_text(text)
+    lines = ["# generated by lubrough.sweep for %s" % src,
+             "include %s" % target,
+             'print "# lubrough.sweep results" file ${results} screen no',
+             'print "dt $(dt:%.17g)" append ${results} screen no',
+             'print "step $(step)" append ${results} screen no']
+    for name, expr in job["outputs"].items():
+        lines.append('print "%s $(%s:%%.17g)" append ${results} screen no' % (name, expr))
+    lines.append('print "sweep_done 1" append ${results} screen no')
+    wrapper = workdir / "in.sweep"
+    wrapper.write_text("\n".join(lines) + "\n")
+    return wrapper
+
+
+def parse_results_file(path):
+    """Values printed by the wrapper: dict name -> float ('sweep_done' must be present)."""
+    path = Path(path)
+    if not path.exists():
+        raise PointError("no results file %s (the input stopped before its end?)" % path)
+    values = {}
+    for line in path.read_text().splitlines():
+        if not line.strip() or line.startswith("#"):
+            continue
+        parts = line.split()
+        if len(parts) != 2:
+            raise PointError("%s: unreadable line %r" % (path, line))
+        try:
+            values[parts[0]] = float(parts[1])
+        except ValueError:
+            raise PointError("%s: %r is not a number" % (path, line))
+    if "sweep_done" not in values:
+        raise PointError("%s is incomplete" % path)
+    del values["sweep_done"]
+    return values
+
+
+def _log_tail(path, n=30):
+    try:
+        lines = Path(path).read_text(errors="replace").splitlines()
+    except OSError:
+        return ""
+    return "\n".join(lines[-n:])
+
+
+def _last_error(*texts):
+    for text in texts:
+        for line in reversed(text.splitlines()):
+            if "ERROR" in line:
+                return line.strip()
+    return ""
+
+
+# ================================================================================================
+# Runners
+# ================================================================================================
+
+def _import_lammps():
+    try:
+        from lammps import lammps
+    except ImportError:
+        p = str(REPO / "build" / "python")
+        if p not in sys.path:
+            sys.path.insert(0, p)
+        try:
+            from lammps import lammps
+        except ImportError as exc:
+            raise SweepError("the LAMMPS Python module is not importable (put build/python on "
+                             "PYTHONPATH): %s" % exc)
+    return lammps
+
+
+_FIX_REF = re.compile(r"^f_([A-Za-z0-9_]+)(?:\[(\d+)\])?$")
+_VAR_REF = re.compile(r"^v_([A-Za-z0-9_]+)$")
+
+
+def extract_output(lmp, name, expr):
+    """Value of an output expression in a live LAMMPS instance (see the module docstring)."""
+    m = _FIX_REF.match(expr)
+    if m:
+        fid, idx = m.group(1), m.group(2)
+        if idx is None:
+            return float(lmp.extract_fix(fid, 0, 0))                  # global scalar
+        return float(lmp.extract_fix(fid, 0, 1, int(idx) - 1))        # global vector, 0-based
+    m = _VAR_REF.match(expr)
+    varname = m.group(1) if m else None
+    if varname is None:
+        varname = "_sweep_" + name
+        lmp.command("variable %s equal %s" % (varname, expr))
+    value = lmp.extract_variable(varname, None, 0)                    # LMP_VAR_EQUAL
+    if value is None:
+        raise PointError("output %s = %s: no such equal-style variable" % (name, expr))
+    return float(value)
+
+
+class _Chdir:
+    def __init__(self, path):
+        self.path, self.old = path, None
+
+    def __enter__(self):
+        self.old = os.getcwd()
+        os.chdir(self.path)
+
+    def __exit__(self, *exc):
+        os.chdir(self.old)
+
+
+def _stage_files(job, workdir):
+    for f in job.get("files") or ():
+        src = Path(f).resolve()
+        dst = Path(workdir) / src.name
+        if not dst.exists():
+            try:
+                dst.symlink_to(src)
+            except OSError:
+                shutil.copy2(src, dst)
+
+
+def _varargs(point, results_file):
+    args = []
+    for k, v in point.items():
+        args += ["-var", str(k), _lammps_value(v)]
+    return args + ["-var", "results", str(results_file)]
+
+
+def run_python(job, point, workdir):
+    """Run one point with the LAMMPS Python module; returns raw values (see run_point)."""
+    lammps = _import_lammps()
+    workdir = Path(workdir)
+    results_file = workdir / "results.txt"
+    series_file = workdir / "series.txt"
+    for f in (results_file, series_file):
+        if f.exists():
+            f.unlink()
+    wrapper = write_inputs(job, workdir, results_file, series_file)
+    log = workdir / "log.lammps"
+    args = ["-log", str(log), "-screen", "none", "-cite", str(workdir / "log.cite")]
+    args += _varargs(point, results_file)
+    with _Chdir(workdir):
+        lmp = lammps(cmdargs=args)
+        try:
+            try:
+                lmp.file(str(wrapper))
+                values = {"dt": float(lmp.extract_global("dt")),
+                          "step": float(lmp.extract_global("ntimestep"))}
+                for name, expr in job["outputs"].items():
+                    values[name] = extract_output(lmp, name, expr)
+            except PointError:
+                raise
+            except Exception as exc:
+                raise PointError("LAMMPS: %s" % (str(exc).strip() or type(exc).__name__),
+                                 _log_tail(log))
+        finally:
+            lmp.close()
+    return values
+
+
+def lmp_binary(path=None):
+    """The LAMMPS executable: ``path``, else $LUBROUGH_LMP, else <repo>/build/lmp."""
+    p = Path(path or os.environ.get(LMP_ENV) or DEFAULT_LMP).absolute()
+    if not p.is_file() or not os.access(p, os.X_OK):
+        raise SweepError("LAMMPS executable %s not found or not executable" % p)
+    return p
+
+
+def subprocess_command(job, point, workdir, nprocs=1, lmp=None, mpiexec=None, mpiexec_args=()):
+    """Command line of a subprocess run (list of strings)."""
+    workdir = Path(workdir)
+    cmd = [str(lmp_binary(lmp)), "-in", str(workdir / "in.sweep"), "-log", str(workdir / "log.lammps"),
+           "-screen", "none", "-cite", str(workdir / "log.cite")]
+    cmd += _varargs(point, workdir / "results.txt")
+    if int(nprocs) > 1:
+        mpi = mpiexec or os.environ.get(MPIEXEC_ENV) or "mpirun"
+        cmd = [mpi] + list(mpiexec_args) + ["-np", str(int(nprocs))] + cmd
+    return cmd
+
+
+def run_subprocess(job, point, workdir, nprocs=1, lmp=None, mpiexec=None, mpiexec_args=(),
+                   timeout=None):
+    """Run one point as a subprocess of build/lmp (under mpiexec -np K if K > 1)."""
+    workdir = Path(workdir)
+    results_file = workdir / "results.txt"
+    series_file = workdir / "series.txt"
+    for f in (results_file, series_file):
+        if f.exists():
+            f.unlink()
+    write_inputs(job, workdir, results_file, series_file)
+    cmd = subprocess_command(job, point, workdir, nprocs, lmp, mpiexec, mpiexec_args)
+    env = dict(os.environ)
+    env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
+    env.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+    env.setdefault("OMPI_MCA_rmaps_base_oversubscribe", "1")
+    try:
+        proc = subprocess.run(cmd, cwd=str(workdir), capture_output=True, text=True, timeout=timeout,
+                              env=env)
+    except subprocess.TimeoutExpired:
+        raise PointError("timed out after %s s: %s" % (timeout, " ".join(cmd)),
+                         _log_tail(workdir / "log.lammps"))
+    (workdir / "stdout.txt").write_text(proc.stdout + ("\n--- stderr ---\n" + proc.stderr
+                                                       if proc.stderr else ""))
+    tail = _log_tail(workdir / "log.lammps")
+    if proc.returncode != 0:
+        err = _last_error(tail, proc.stdout, proc.stderr) or proc.stderr.strip()[-500:]
+        raise PointError("exit status %d: %s" % (proc.returncode, err), tail)
+    return parse_results_file(results_file)
+
+
+# ================================================================================================
+# One point, a sweep
+# ================================================================================================
+
+def make_job(input, outputs, series=None, series_every=None, derive=None, steady=None, nblocks=10,
+             files=()):
+    """The description of what to run for every point (a plain dict)."""
+    input = Path(input)
+    if not input.is_file():
+        raise SweepError("input %s not found" % input)
+    outputs = dict(outputs or {})
+    if not outputs and not series:
+        raise SweepError("nothing to collect: give outputs (name -> LAMMPS expression) or series")
+    _check_outputs(outputs)
+    if series:
+        series = dict(series)
+        _check_outputs(series)
+        if not series_every:
+            raise SweepError("series mode needs series_every (a LAMMPS expression, in steps)")
+    return {"input": input.resolve(), "outputs": outputs, "series": series or None,
+            "series_every": series_every, "derive": derive, "steady": steady,
+            "nblocks": nblocks, "files": list(files or ())}
+
+
+def run_point(job, point, workdir, runner="python", nprocs=1, lmp=None, mpiexec=None,
+              mpiexec_args=(), timeout=None):
+    """Run one point in ``workdir``; returns its result row (outputs, series statistics, meta)."""
+    workdir = Path(workdir).absolute()
+    workdir.mkdir(parents=True, exist_ok=True)
+    _stage_files(job, workdir)
+    t0 = time.time()
+    if runner == "python":
+        if int(nprocs) > 1:
+            raise SweepError("the python runner runs one process; use runner='subprocess' for "
+                             "nprocs > 1")
+        values = run_python(job, point, workdir)
+    elif runner == "subprocess":
+        values = run_subprocess(job, point, workdir, nprocs, lmp, mpiexec, mpiexec_args, timeout)
+    else:
+        raise SweepError("unknown runner %r" % (runner,))
+    row = {}
+    if job["series"]:
+        table = read_ave_time(workdir / "series.txt", list(job["series"]))
+        stats = series_statistics(table, job["derive"], job["steady"], job["nblocks"])
+        for name in job["outputs"]:
+            row["window_" + name] = values[name]
+        row.update(stats)
+    else:
+        for name in job["outputs"]:
+            row[name] = values[name]
+    row["dt"] = values.get("dt")
+    row["wall_s"] = round(time.time() - t0, 3)
+    row["workdir"] = str(workdir)
+    return row
+
+
+class SweepResult:
+    """Outcome of :func:`run_points`: rows (all, file order), ran / skipped keys, failed {key: msg}."""
+
+    def __init__(self, out, rows, ran, skipped, failed):
+        self.out, self.rows, self.ran, self.skipped, self.failed = out, rows, ran, skipped, failed
+
+    @property
+    def ok(self):
+        return not self.failed
+
+    def __repr__(self):
+        return ("SweepResult(out=%s, ran=%d, skipped=%d, failed=%d)"
+                % (self.out, len(self.ran), len(self.skipped), len(self.failed)))
+
+
+def _default_workdir(out):
+    out = Path(out)
+    return out.with_name(out.stem + ".d")
+
+
+def run_points(input, points, out, outputs=None, series=None, series_every=None, derive=None,
+               steady=None, nblocks=10, files=(), workdir=None, resume=True, nprocs=1, jobs=1,
+               runner=None, lmp=None, mpiexec=None, mpiexec_args=(), timeout=None, progress=True):
+    """Run a list of points of a LAMMPS input and append one result row per point to ``out``.
+
+    Parameters
+    ----------
+    input : the LAMMPS input (never modified; see the module docstring for the wrapper).
+    points : iterable of dicts {variable: value}; each becomes ``-var variable value``.
+    out : results file, CSV or .jsonl, appended to as points finish.
+    outputs : dict {column: LAMMPS expression} read after the run (e.g. 'f_avg[3]', 'v_eta22').
+    series, series_every, derive, steady, nblocks : the series mode (module docstring); ``series``
+        is a dict {column: expression} recorded every ``series_every`` steps during the last run.
+    files : auxiliary files the input reads by relative name, symlinked into each work directory.
+    workdir : parent of the per-point directories (default ``<out stem>.d`` next to ``out``).
+    resume : skip the points whose key is in ``out`` already (False: run them again, appending).
+    nprocs : MPI ranks per point (> 1 implies the subprocess runner); jobs : points run concurrently
+        (subprocess runner only).
+    runner : 'python', 'subprocess', or a callable ``runner(point, workdir) -> dict`` (used by the
+        tests; it replaces the LAMMPS run and its return value is the row's result part).
+    lmp, mpiexec, mpiexec_args, timeout : the subprocess runner's executable, launcher, extra
+        launcher arguments and per-point time limit (s).
+    progress : show a tqdm progress bar on stderr.
+
+    Returns a :class:`SweepResult`. Failed points are reported there and in ``<out>.errors.jsonl``
+    and are not written to ``out``.
+    """
+    out = Path(out)
+    points = [dict(p) for p in points]
+    keys = [point_key(p) for p in points]
+    if len(set(keys)) != len(keys):
+        dup = sorted({k for k in keys if keys.count(k) > 1})
+        raise SweepError("duplicate points: %s" % dup)
+    if callable(runner):
+        job = None
+        input_name = str(input)
+    else:
+        job = make_job(input, outputs, series, series_every, derive, steady, nblocks, files)
+        input_name = str(job["input"])
+        if runner is None:
+            runner = "subprocess" if int(nprocs) > 1 or int(jobs) > 1 else "python"
+        if runner == "python" and int(jobs) > 1:
+            raise SweepError("jobs > 1 needs the subprocess runner")
+    workdir = Path(workdir) if workdir is not None else _default_workdir(out)
+
+    existing = read_results(out, numeric=False)
+    done = {r.get("key") for r in existing} if resume else set()
+    for r in existing:
+        if resume and r.get("key") in keys and r.get("input") not in (None, "", input_name):
+            print("lubrough.sweep: warning: %s: point %s was run with input %s, not %s; skipped"
+                  % (out, r.get("key"), r.get("input"), input_name), file=sys.stderr)
+    todo = [(p, k) for p, k in zip(points, keys) if k not in done]
+    skipped = [k for k in keys if k in done]
+    writer = ResultsWriter(out)
+    errors_path = out.with_name(out.name + ".errors.jsonl")
+    ran, failed = [], {}
+
+    def execute(p):
+        wd = workdir / _slug(p)
+        if callable(runner):
+            wd.mkdir(parents=True, exist_ok=True)
+            res = dict(runner(dict(p), wd))
+            res.setdefault("workdir", str(wd))
+            return res
+        return run_point(job, p, wd, runner, nprocs, lmp, mpiexec, mpiexec_args, timeout)
+
+    def record(p, k, res=None, exc=None):
+        if exc is None:
+            row = {"key": k, "input": input_name}
+            row.update({name: _lammps_value(v) if not isinstance(v, (int, float)) else v
+                        for name, v in p.items()})
+            for name, v in res.items():
+                if name in ("key", "input") or name in p:
+                    raise SweepError("result column %r clashes with a parameter or key column"
+                                     % name)
+                row[name] = v
+            writer.append(row)
+            ran.append(k)
+            return
+        msg = str(exc)
+        failed[k] = msg
+        entry = {"key": k, "input": input_name, "time": time.strftime("%Y-%m-%dT%H:%M:%S"),
+                 "error": msg, "log_tail": getattr(exc, "log_tail", "")}
+        if not isinstance(exc, PointError):
+            entry["traceback"] = "".join(traceback.format_exception(type(exc), exc,
+                                                                     exc.__traceback__))
+        errors_path.parent.mkdir(parents=True, exist_ok=True)
+        with open(errors_path, "a") as fh:
+            fh.write(json.dumps(entry) + "\n")
+
+    bar = None
+    if progress:
+        from tqdm import tqdm
+        bar = tqdm(total=len(points), initial=len(skipped), unit="pt", desc=out.name,
+                   file=sys.stderr, dynamic_ncols=True)
+    try:
+        if int(jobs) <= 1 or not todo:
+            for p, k in todo:
+                if bar is not None:
+                    bar.set_postfix_str(k, refresh=True)
+                try:
+                    res = execute(p)
+                except SweepError:
+                    raise
+                except Exception as exc:    # noqa: BLE001 - one bad point must not stop a sweep
+                    record(p, k, exc=exc)
+                    if bar is not None:
+                        bar.write("lubrough.sweep: point %s failed: %s" % (k, exc))
+                else:
+                    record(p, k, res)
+                if bar is not None:
+                    bar.update(1)
+        else:
+            with concurrent.futures.ThreadPoolExecutor(max_workers=int(jobs)) as pool:
+                futures = {pool.submit(execute, p): (p, k) for p, k in todo}
+                for fut in concurrent.futures.as_completed(futures):
+                    p, k = futures[fut]
+                    exc = fut.exception()
+                    if isinstance(exc, SweepError):
+                        raise exc
+                    if exc is None:
+                        record(p, k, fut.result())
+                    else:
+                        record(p, k, exc=exc)
+                        if bar is not None:
+                            bar.write("lubrough.sweep: point %s failed: %s" % (k, exc))
+                    if bar is not None:
+                        bar.update(1)
+    finally:
+        if bar is not None:
+            bar.close()
+    return SweepResult(out, read_results(out), ran, skipped, failed)
+
+
+def phi_sweep(phis, mus, N, strain, out="shear.csv", Rep=None, kappa=None, seed=None, extra=None,
+              mode="window", input=None, **kwargs):
+    """Sweep examples/in.shear over volume fractions ``phis`` and friction coefficients ``mus``.
+
+    Every point passes phi, mu, N, strain (and Rep, kappa, seed and the ``extra`` dict when given;
+    otherwise the example's defaults hold). ``mode``: 'window' (in.shear's own average over the last
+    half of the strain) or 'series' (time series of the stress parts over the whole production run,
+    MSER-5 transient removal, block-averaged errors; module docstring). Other keyword arguments go
+    to :func:`run_points` (nprocs, jobs, resume, workdir, progress, runner, ...). Returns its
+    :class:`SweepResult`.
+    """
+    fixed = {"N": N, "strain": strain}
+    for name, v in (("Rep", Rep), ("kappa", kappa), ("seed", seed)):
+        if v is not None:
+            fixed[name] = v
+    fixed.update(extra or {})
+    points = grid_points({"phi": list(phis), "mu": list(mus)}, fixed)
+    if mode == "window":
+        series = {}
+    elif mode == "series":
+        series = {"series": SHEAR_SERIES, "series_every": SHEAR_SERIES_EVERY,
+                  "derive": shear_derive}
+    else:
+        raise SweepError("mode must be 'window' or 'series', got %r" % (mode,))
+    return run_points(input or SHEAR_INPUT, points, out, outputs=SHEAR_OUTPUTS, **series, **kwargs)
+
+
+# ================================================================================================
+# Command line
+# ================================================================================================
+
+def _parse_assign(text, what):
+    if "=" not in text:
+        raise SweepError("%s %r: expected NAME=VALUE" % (what, text))
+    name, value = text.split("=", 1)
+    name = name.strip()
+    if not name:
+        raise SweepError("%s %r: empty name" % (what, text))
+    return name, value.strip()
+
+
+def _parse_outputs(items, what):
+    """--output NAME=EXPR or --output EXPR (name derived: v_eta22 -> eta22, f_avg[3] -> f_avg_3)."""
+    outputs = {}
+    for item in items or ():
+        if re.match(r"^[A-Za-z_][A-Za-z0-9_]*=", item):
+            name, expr = _parse_assign(item, what)
+        else:
+            expr = item.strip()
+            m = _VAR_REF.match(expr)
+            name = m.group(1) if m else re.sub(r"\W+", "_", expr).strip("_")
+        if name in outputs:
+            raise SweepError("%s: column %r given twice" % (what, name))
+        outputs[name] = expr
+    return outputs
+
+
+def _common_args(p):
+    p.add_argument("--out", required=True, help="results file (.csv or .jsonl), appended to")
+    p.add_argument("--resume", action="store_true",
+                   help="skip the points already in --out (required when --out exists)")
+    p.add_argument("--overwrite", action="store_true", help="delete --out first")
+    p.add_argument("--np", type=int, default=1,
+                   help="MPI ranks per point; > 1 runs each point as 'mpirun -np K build/lmp'")
+    p.add_argument("--jobs", type=int, default=1,
+                   help="points run at the same time (subprocess runner; mind the cores)")
+    p.add_argument("--runner", choices=("python", "subprocess"),
+                   help="default: python for --np 1 --jobs 1, else subprocess")
+    p.add_argument("--workdir", help="parent of the point directories (default: <out stem>.d)")
+    p.add_argument("--lmp", help="LAMMPS executable (default $LUBROUGH_LMP or build/lmp)")
+    p.add_argument("--mpiexec", help="MPI launcher (default $LUBROUGH_MPIEXEC or mpirun)")
+    p.add_argument("--timeout", type=float, help="time limit per point, s (subprocess runner)")
+    p.add_argument("--file", action="append", default=[],
+                   help="auxiliary file the input reads, linked into every point directory")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def build_parser():
+    parser = argparse.ArgumentParser(
+        prog="lubrough-sweep",
+        description="Parameter sweeps of LAMMPS inputs, one LAMMPS run per point, resumable.")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    s = sub.add_parser("shear", help="examples/in.shear over phi x mu",
+                       description="Sweep examples/in.shear over phi x mu (eta_r, eta_ii and "
+                                   "their contact/lubrication parts).")
+    s.add_argument("--phi", type=float, nargs="+", required=True)
+    s.add_argument("--mu", type=float, nargs="+", required=True)
+    s.add_argument("--N", type=int, required=True, help="number of spheres")
+    s.add_argument("--strain", type=float, required=True, help="sheared strain")
+    s.add_argument("--Rep", type=float, help="particle Reynolds number (default: the example's)")
+    s.add_argument("--kappa", type=float, help="stiffness kn/(eta gdot a) (default: the example's)")
+    s.add_argument("--seed", type=int, help="random seed (default: the example's)")
+    s.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                   help="another variable of the example, fixed")
+    s.add_argument("--mode", choices=("window", "series"), default="window",
+                   help="window: the example's average; series: time series + MSER-5 + blocks")
+    s.add_argument("--input", help="the shear input (default examples/in.shear)")
+    _common_args(s)
+
+    g = sub.add_parser("generic", help="any input over a grid of variables",
+                       description="Sweep any LAMMPS input whose parameters are index variables.")
+    g.add_argument("--input", required=True)
+    g.add_argument("--grid", action="append", default=[], metavar="NAME=V1,V2,...",
+                   help="a swept variable (repeat for a Cartesian product)")
+    g.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                   help="a fixed variable")
+    g.add_argument("--output", action="append", default=[], metavar="[NAME=]EXPR",
+                   help="a value read after the run, e.g. eta22=v_eta22 or f_avg[3]")
+    g.add_argument("--series", action="append", default=[], metavar="[NAME=]EXPR",
+                   help="a quantity recorded during the last run (series mode)")
+    g.add_argument("--every", help="series sampling interval in steps (LAMMPS expression)")
+    g.add_argument("--nblocks", type=int, default=10, help="blocks of the series errors")
+    _common_args(g)
+    return parser
+
+
+def _runner_kwargs(args):
+    return dict(nprocs=args.np, jobs=args.jobs, runner=args.runner, workdir=args.workdir,
+                lmp=args.lmp, mpiexec=args.mpiexec, timeout=args.timeout, files=args.file,
+                progress=not args.no_progress)
+
+
+def main(argv=None):
+    """Entry point of ``tools/lubrough-sweep``; returns the exit status (1 if a point failed)."""
+    args = build_parser().parse_args(argv)
+    out = Path(args.out)
+    try:
+        if out.exists() and out.stat().st_size > 0:
+            if args.overwrite:
+                out.unlink()
+            elif not args.resume:
+                raise SweepError("%s exists: add --resume to continue it or --overwrite to start "
+                                 "again" % out)
+        kw = _runner_kwargs(args)
+        if args.command == "shear":
+            extra = dict(_parse_assign(t, "--set") for t in args.set)
+            res = phi_sweep(args.phi, args.mu, args.N, args.strain, out=out, Rep=args.Rep,
+                            kappa=args.kappa, seed=args.seed, extra=extra, mode=args.mode,
+                            input=args.input, **kw)
+        else:
+            grid = {}
+            for t in args.grid:
+                name, values = _parse_assign(t, "--grid")
+                grid[name] = [v.strip() for v in values.split(",") if v.strip()]
+                if not grid[name]:
+                    raise SweepError("--grid %s has no values" % t)
+            fixed = dict(_parse_assign(t, "--set") for t in args.set)
+            both = set(grid) & set(fixed)
+            if both:
+                raise SweepError("variables both swept and fixed: %s" % sorted(both))
+            outputs = _parse_outputs(args.output, "--output")
+            series = _parse_outputs(args.series, "--series")
+            res = run_points(args.input, grid_points(grid, fixed), out, outputs=outputs,
+                             series=series or None, series_every=args.every,
+                             nblocks=args.nblocks, **kw)
+    except SweepError as exc:
+        print("lubrough-sweep: error: %s" % exc, file=sys.stderr)
+        return 2
+    print("lubrough-sweep: %s: %d run, %d skipped, %d failed"
+          % (out, len(res.ran), len(res.skipped), len(res.failed)), file=sys.stderr)
+    for k, msg in res.failed.items():
+        print("  failed %s: %s" % (k, msg), file=sys.stderr)
+    return 1 if res.failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
