@@ -547,11 +547,12 @@ def extract_output(lmp, name, expr):
         if idx is None:
             return float(lmp.extract_fix(fid, 0, 0))                  # global scalar
         return float(lmp.extract_fix(fid, 0, 1, int(idx) - 1))        # global vector, 0-based
-    m = _VAR_REF.match(expr)
-    varname = m.group(1) if m else None
-    if varname is None:
-        varname = "_sweep_" + name
-        lmp.command("variable %s equal %s" % (varname, expr))
+    # always through a fresh equal-style variable: extract_variable() on an index- or
+    # string-style variable hands back LAMMPS' own storage, which the Python module then frees
+    # (a double free when LAMMPS is closed)
+    varname = "_sweep_" + name
+    lmp.command("variable %s delete" % varname)
+    lmp.command("variable %s equal %s" % (varname, expr))
     value = lmp.extract_variable(varname, None, 0)                    # LMP_VAR_EQUAL
     if value is None:
         raise PointError("output %s = %s: no such equal-style variable" % (name, expr))
