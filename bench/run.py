@@ -32,10 +32,10 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent
 LMP = Path(os.environ.get("LUBROUGH_LMP", REPO / "build" / "lmp"))
-CACHE = HERE / "cache"
+CACHE = Path(os.environ.get("LUBROUGH_BENCH_CACHE", HERE / "cache"))
 sys.path.insert(0, str(REPO / "tools"))
 from lubrough.sbm import block_average  # noqa: E402
-RESULTS = HERE / "results"
+RESULTS = Path(os.environ.get("LUBROUGH_BENCH_RESULTS", HERE / "results"))
 
 EFFECTS = [
     ("full model", "lubrough 1.0"),
@@ -159,17 +159,17 @@ def bench_baselines(args):
 # ---------------------------------------------------------------------------------------------
 # accuracy versus cost: examples/in.shear with one setting changed at a time
 
-BASE = {"N": 500, "strain": 2.0, "kappa": 1e6, "dtfrac": 0.8, "theta": 0.55, "cutlub": 2.0,
+BASE = {"N": 300, "strain": 1.5, "kappa": 1e7, "dtfrac": 0.8, "theta": 0.55, "cutlub": 2.0,
         "mu": 0.5, "Rep": 3e-3}
 AXES = {
-    "dtfrac": [0.25, 0.5, 0.8, 1.0],
-    "kappa": [1e5, 1e6, 1e7],
+    "dtfrac": [0.4, 0.8, 1.0],
+    "kappa": [1e6, 1e7, 3e7],
     "theta": [0.5, 0.55, 1.0],
     "cutlub": [1.0, 2.0],
-    "N": [250, 500, 1000],
+    "N": [300, 600],
 }
 # the converged end of each axis (smallest dt, stiffest, largest N ...)
-REFERENCE_END = {"dtfrac": 0.25, "kappa": 1e7, "theta": 1.0, "cutlub": 2.0, "N": 1000}
+REFERENCE_END = {"dtfrac": 0.4, "kappa": 3e7, "theta": 1.0, "cutlub": 2.0, "N": 600}
 
 
 def shear_point(params, workdir):
@@ -188,7 +188,9 @@ def shear_point(params, workdir):
             continue
         v = [float(x) for x in line.split()]
         # columns: step strain sxyC sxyL sxxC sxxL syyC syyL szzC szzL collapsed floored
-        data.append([v[1], 1.0 + v[2] + v[3], -(v[6] + v[7]), v[10], v[11]])
+        #          extra-substeps fallbacks (per step, summed over pairs)
+        extra = v[12:14] if len(v) >= 14 else [float("nan")] * 2
+        data.append([v[1], 1.0 + v[2] + v[3], -(v[6] + v[7]), v[10], v[11]] + list(extra))
     m = re.findall(r"collapsed gap \(u < [0-9.e-]+ h_c\), (\d+) held", log)
     return np.array(data), float(loop), int(steps), int(atoms), log
 
@@ -198,7 +200,10 @@ def window_stats(series, strain, frac=0.5, nblocks=5):
     sel = series[series[:, 0] >= (1.0 - frac) * strain]
     out = []
     for col in (1, 2):
-        out += list(block_average(sel[:, col], nblocks))
+        if len(sel) >= 2 * nblocks:
+            out += list(block_average(sel[:, col], nblocks))
+        else:   # too short for error bars (quick mode)
+            out += [float(np.mean(sel[:, col])), float("nan")]
     return out + [float(np.mean(sel[:, 3]))]
 
 
@@ -211,15 +216,18 @@ def bench_accuracy(args):
         axes = {"dtfrac": [0.5, 0.8], "theta": [0.55, 1.0]}
         phis = phis[:1]
     rows = []
+    done = {}
     for phi in phis:
         for axis, values in axes.items():
             for val in values:
                 params = dict(base, phi=phi)
                 params[axis] = val
-                with tempfile.TemporaryDirectory() as d:
-                    t0 = time.time()
-                    series, loop, steps, atoms, log = shear_point(params, d)
-                    wall = time.time() - t0
+                key = tuple(sorted(params.items()))
+                if key not in done:   # the base point is shared by every axis: run it once
+                    with tempfile.TemporaryDirectory() as d:
+                        t0 = time.time()
+                        done[key] = shear_point(params, d) + (time.time() - t0,)
+                series, loop, steps, atoms, log, wall = done[key]
                 etar, detar, eta22, deta22, ncoll = window_stats(series, params["strain"])
                 strain_time = loop / params["strain"]
                 rows.append([phi, axis, val, params["N"], params["strain"], etar, detar, eta22, deta22,
@@ -303,7 +311,7 @@ def timing_shares(log):
 def bench_hardcase(args):
     phim = 0.58
     fracs = [0.9, 0.95] if args.quick else [0.9, 0.95, 0.99, 0.995]
-    n, strain = (250, 0.01) if args.quick else (500, 0.3)
+    n, strain = (250, 0.02) if args.quick else (500, 0.3)
     rows = []
     for f in fracs:
         params = dict(BASE, N=n, strain=strain, phi=round(f * phim, 4))
@@ -312,12 +320,16 @@ def bench_hardcase(args):
         sub = re.findall(r"^\s*\d+\s+\S+\s+\S+\s+\S+\s+\S+\s+\S+\s+(\S+)\s*$", log, re.M)
         m = re.search(r"smallest gap u/h_c = (\S+) this run; (\d+) pair-steps with a collapsed gap.*?, (\d+) held", log)
         umin, ncoll, nfloor = (float(m.group(1)), int(m.group(2)), int(m.group(3))) if m else (np.nan, 0, 0)
-        rows.append([f, params["phi"], n, loop / (steps * atoms), loop / strain, ncoll / steps, nfloor / steps, umin])
+        substeps = float(np.nanmean(series[:, 5])) if len(series) else float("nan")
+        fallbacks = float(np.nanmean(series[:, 6])) if len(series) else float("nan")
+        rows.append([f, params["phi"], n, loop / (steps * atoms), loop / strain, ncoll / steps, nfloor / steps,
+                     umin, substeps, fallbacks])
         print(f"phi/phi_m {f}: {loop / (steps * atoms) * 1e9:.0f} ns/particle-step, "
               f"collapsed {ncoll / steps:.1f} pairs/step, floor {nfloor / steps:.2f} pairs/step")
     write_csv("hardcase" + ("_quick" if args.quick else ""),
               ["phi_over_phim", "phi", "N", "s_per_particle_step", "s_per_unit_strain",
-               "collapsed_pairs_per_step", "floor_pairs_per_step", "smallest_u_over_hc"], rows)
+               "collapsed_pairs_per_step", "floor_pairs_per_step", "smallest_u_over_hc",
+               "extra_substeps_per_step", "fallbacks_per_step"], rows)
 
 
 def main():

@@ -39,7 +39,8 @@ set(_pyenv
 # one ctest per pytest file; pytest's exit code 5 ("no tests collected") fails the test on purpose
 file(GLOB _pyfiles CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py
                                      ${CMAKE_CURRENT_SOURCE_DIR}/lammps/test_*.py
-                                     ${CMAKE_CURRENT_SOURCE_DIR}/examples/test_*.py)
+                                     ${CMAKE_CURRENT_SOURCE_DIR}/examples/test_*.py
+                                     ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_*.py)
 foreach(_f ${_pyfiles})
   get_filename_component(_name ${_f} NAME_WE)
   get_filename_component(_dir ${_f} DIRECTORY)

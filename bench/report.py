@@ -1,0 +1,186 @@
+#!/usr/bin/python3
+"""Write doc/performance.md (and its plots in doc/performance/) from bench/results/*.csv.
+
+    bench/report.py [--quick]     (--quick reads the *_quick.csv smoke-test results)
+"""
+
+import argparse
+import csv
+import math
+import os
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+REPO = HERE.parent
+RESULTS = Path(os.environ.get("LUBROUGH_BENCH_RESULTS", HERE / "results"))
+
+
+def read(name):
+    path = RESULTS / f"{name}.csv"
+    if not path.exists():
+        return None, []
+    with open(path) as fh:
+        lines = fh.read().splitlines()
+    first = lines[0].strip('"') if lines else ""
+    machine = first.lstrip("# ").strip() if first.startswith("#") else ""
+    rows = list(csv.DictReader(lines[1:] if machine else lines))
+    return machine, rows
+
+
+def f(x, digits=3):
+    try:
+        v = float(x)
+    except (TypeError, ValueError):
+        return str(x)
+    if not math.isfinite(v):
+        return "n/a"
+    return f"{v:.{digits}g}"
+
+
+def section_effects(suffix, out):
+    machine, rows = read("effects" + suffix)
+    if not rows:
+        return ["(no effects results)"]
+    full = float(rows[0]["pair_min_s_per_particle_step"])
+    lines = ["## Cost of each effect", "", f"Machine and date: {machine}.", "",
+             f"Same dense sheared packing (N = {rows[0]['N']}, phi = 0.50, {rows[0]['steps']} steps, "
+             f"{rows[0]['repeats']} repeats), one core; Pair time of the LAMMPS timing breakdown per "
+             "particle-step, minimum (median) over the repeats, and its ratio to the full model.", "",
+             "| effects | pair_style | ns per particle-step, min (median) | ratio to full |", "|---|---|---|---|"]
+    for r in rows:
+        p = float(r["pair_min_s_per_particle_step"])
+        lines.append(f"| {r['effects']} | `{r['pair_style']}` | {p * 1e9:.1f} ({float(r['pair_median']) * 1e9:.1f}) | {p / full:.2f} |")
+    return lines + [""]
+
+
+def section_baselines(suffix):
+    machine, rows = read("baselines" + suffix)
+    if not rows:
+        return ["(no baseline results)"]
+    gran = [r for r in rows if r["case"].startswith("granular")]
+    ref = float(gran[0]["pair_min_s_per_particle_step"]) if gran else float("nan")
+    lines = ["## Against the LAMMPS baselines", "", f"Machine and date: {machine}.", "",
+             "Same packing and neighbor settings (k_n = 1e6, k_t = 5e5, mu = 0.5); `pair granular` with a "
+             "linear history contact is the floor cost of a history pair style. `pair lubricate` is not "
+             "included: it needs monodisperse spheres (lubricate/poly: a different flow set-up) and "
+             "replaces rather than overlays the contact law.", "",
+             "| case | pair_style | pair ns per particle-step (min) | ratio to pair granular |", "|---|---|---|---|"]
+    for r in rows:
+        p = float(r["pair_min_s_per_particle_step"])
+        lines.append(f"| {r['case']} | `{r['pair_style']}` | {p * 1e9:.1f} | {p / ref:.2f} |")
+    return lines + [""]
+
+
+def section_scaling(suffix):
+    machine, rows = read("scaling" + suffix)
+    if not rows:
+        return ["(no scaling results)"]
+    lines = ["## Scaling", "", f"Machine and date: {machine}.", "",
+             "Loop time per particle-step (all of the run, min over the repeats) versus N on one rank, and "
+             "1 versus 2 ranks at the largest N with the timing shares.", "",
+             "| case | N | ns per particle-step (min) | median | Pair % | Neigh % | Comm % |", "|---|---|---|---|---|---|---|"]
+    one = {}
+    for r in rows:
+        p = float(r["loop_min_s_per_particle_step"])
+        lines.append(f"| {r['case']} | {r['N']} | {p * 1e9:.1f} | {float(r['loop_median']) * 1e9:.1f} | "
+                     f"{r.get('pair_percent') or ''} | {r.get('neigh_percent') or ''} | {r.get('comm_percent') or ''} |")
+        if r["case"].endswith("ranks"):
+            one[r["case"]] = p
+    if "1 ranks" in one and "2 ranks" in one:
+        eff = one["1 ranks"] / (2.0 * one["2 ranks"])
+        lines += ["", f"Parallel efficiency on 2 ranks: {eff * 100:.0f} % (time per particle-step on 1 rank / "
+                  "(2 x that on 2 ranks))."]
+    return lines + [""]
+
+
+def section_hardcase(suffix):
+    machine, rows = read("hardcase" + suffix)
+    if not rows:
+        return ["(no hard-case results)"]
+    lines = ["## Near jamming", "", f"Machine and date: {machine}.", "",
+             "examples/in.shear (mu = 0.5, phi_m ~ 0.58, k_n = 1e7) close to phi_m: cost, collapsed gaps "
+             "(u < 0.01 h_c) and gaps at the floor per step, and the gap solver's extra sub-steps and "
+             "backward-Euler fallbacks per step (summed over pairs).", "",
+             "| phi/phi_m | phi | ns per particle-step | s per unit strain | collapsed pairs/step | floor pairs/step | extra sub-steps/step | fallbacks/step |",
+             "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['phi_over_phim']} | {r['phi']} | {float(r['s_per_particle_step']) * 1e9:.0f} | "
+                     f"{f(r['s_per_unit_strain'])} | {f(r['collapsed_pairs_per_step'])} | {f(r['floor_pairs_per_step'])} | "
+                     f"{f(r.get('extra_substeps_per_step'))} | {f(r.get('fallbacks_per_step'))} |")
+    return lines + [""]
+
+
+def section_accuracy(suffix, figdir):
+    machine, rows = read("accuracy" + suffix)
+    if not rows:
+        return ["(no accuracy results)"]
+    lines = ["## Accuracy versus cost", "", f"Machine and date: {machine}.", "",
+             "examples/in.shear at mu = 0.5, one setting changed at a time from the base (N = 300, strain "
+             "1.5, k_n = 1e7 eta gdot a, dt = 0.8 x the printed stable step, theta = 0.55, cutoff 2); "
+             "eta_r and eta_22 averaged over the last half of the strain, with block-averaged standard "
+             "errors. The deviation is from the converged end of each axis (smallest dt, stiffest k_n, "
+             "theta = 1, cutoff 2, largest N). Cost: LAMMPS loop time of the shear run per unit strain "
+             "and per particle-step (one run per setting; the other core was busy with other runs, so "
+             "timings carry a few % of noise).", ""]
+    ref_end = {"dtfrac": 0.4, "kappa": 3e7, "theta": 1.0, "cutlub": 2.0, "N": 600, "window": 0.5}
+    lines += ["| phi | setting | value | eta_r | eta_22 | dev eta_r | dev eta_22 | s per unit strain | ns per particle-step | collapsed pairs (mean) |",
+              "|---|---|---|---|---|---|---|---|---|---|"]
+    pts = []
+    for r in rows:
+        axis, val = r["axis"], float(r["value"])
+        ref = [q for q in rows if q["axis"] == axis and q["phi"] == r["phi"] and float(q["value"]) == ref_end.get(axis)]
+        dev_r = dev_22 = float("nan")
+        if ref:
+            dev_r = float(r["eta_r"]) / float(ref[0]["eta_r"]) - 1.0
+            dev_22 = float(r["eta_22"]) / float(ref[0]["eta_22"]) - 1.0
+        lines.append(f"| {r['phi']} | {axis} | {r['value']} | {f(r['eta_r'])} ± {f(r['eta_r_err'], 2)} | "
+                     f"{f(r['eta_22'])} ± {f(r['eta_22_err'], 2)} | {dev_r * 100:+.1f} % | {dev_22 * 100:+.1f} % | "
+                     f"{f(r['s_per_unit_strain'])} | {float(r['s_per_particle_step']) * 1e9:.0f} | {f(r['collapsed_pairs_mean'])} |")
+        if axis != "window" and math.isfinite(dev_r):
+            pts.append((float(r["s_per_unit_strain"]), abs(dev_r), f"{axis}={r['value']}"))
+    if pts:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        figdir.mkdir(parents=True, exist_ok=True)
+        fig, ax = plt.subplots(figsize=(6, 4.5))
+        for cost, err, label in pts:
+            ax.plot(cost, max(err, 1e-4), "o")
+            ax.annotate(label, (cost, max(err, 1e-4)), fontsize=7)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("wall time per unit strain (s)")
+        ax.set_ylabel("|relative deviation of eta_r| from the converged setting")
+        ax.set_title("accuracy versus cost (in.shear, phi = 0.50)")
+        fig.tight_layout()
+        fig.savefig(figdir / f"pareto{suffix}.png", dpi=120)
+        plt.close(fig)
+        lines += ["", f"![Pareto plot](performance/pareto{suffix}.png)"]
+    return lines + [""]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--out", default=str(REPO / "doc" / "performance.md"))
+    args = ap.parse_args()
+    suffix = "_quick" if args.quick else ""
+    out = Path(args.out)
+    figdir = out.parent / "performance"
+    lines = ["# Performance: what accuracy costs in time", "",
+             "Generated by `bench/report.py` from the CSV files that `bench/run.py` writes in "
+             "`bench/results/`; every number below comes from those runs. Build: Release (-O3), "
+             "GCC 12, Open MPI 4.1, LAMMPS 4 Feb 2025 with USER-LUBROUGH, one OpenMP thread.", ""]
+    lines += section_accuracy(suffix, figdir)
+    lines += section_effects(suffix, out)
+    lines += section_baselines(suffix)
+    lines += section_scaling(suffix)
+    lines += section_hardcase(suffix)
+    out.write_text("\n".join(lines) + "\n")
+    print(f"wrote {out}")
+
+
+if __name__ == "__main__":
+    main()
