@@ -402,6 +402,22 @@ inline bool pair_law(const PairIn &in, double eta, double cut_lub, double theta,
 
 }    // namespace
 
+/* ----------------------------------------------------------------------
+   the coefficients of a pair from its types and radii (E per atom, eps per surface)
+------------------------------------------------------------------------- */
+
+template <class In> inline void PairLubrough::fill_coeffs(In &in, int itype, int jtype) const
+{
+  if (kn_e[itype][jtype]) {
+    const double ei = kn_side[itype][jtype] * in.ri, ej = kn_side[jtype][itype] * in.rj;
+    in.kn = 2.0 * ei * ej / (ei + ej);
+  } else
+    in.kn = kn_side[itype][jtype];
+  in.kt = kt_ratio[itype][jtype] ? kt_val[itype][jtype] * in.kn : kt_val[itype][jtype];
+  in.mu = mu_val[itype][jtype];
+  in.hc = eps_side[itype][jtype] * in.ri + eps_side[jtype][itype] * in.rj;
+}
+
 /* ---------------------------------------------------------------------- */
 
 template <int EFF> void PairLubrough::eval(int history_update)
@@ -466,14 +482,7 @@ template <int EFF> void PairLubrough::eval(int history_update)
         in.wi = vec(omega[i]);
         in.wj = vec(omega[j]);
       }
-      if (kn_e[itype][jtype]) {
-        const double ei = kn_side[itype][jtype] * in.ri, ej = kn_side[jtype][itype] * in.rj;
-        in.kn = 2.0 * ei * ej / (ei + ej);
-      } else
-        in.kn = kn_side[itype][jtype];
-      in.kt = kt_ratio[itype][jtype] ? kt_val[itype][jtype] * in.kn : kt_val[itype][jtype];
-      in.mu = mu_val[itype][jtype];
-      in.hc = eps_side[itype][jtype] * in.ri + eps_side[jtype][itype] * in.rj;
+      fill_coeffs(in, itype, jtype);
 
       PairOut o;
       int t = touch[jj];
@@ -1152,14 +1161,7 @@ double PairLubrough::single(int i, int j, int itype, int jtype, double, double, 
   in.wj = vec(omega[j]);
   in.ri = radius[i];
   in.rj = radius[j];
-  if (kn_e[itype][jtype]) {
-    const double ei = kn_side[itype][jtype] * in.ri, ej = kn_side[jtype][itype] * in.rj;
-    in.kn = 2.0 * ei * ej / (ei + ej);
-  } else
-    in.kn = kn_side[itype][jtype];
-  in.kt = kt_ratio[itype][jtype] ? kt_val[itype][jtype] * in.kn : kt_val[itype][jtype];
-  in.mu = mu_val[itype][jtype];
-  in.hc = eps_side[itype][jtype] * in.ri + eps_side[jtype][itype] * in.rj;
+  fill_coeffs(in, itype, jtype);
 
   static const auto table = make_laws(std::make_integer_sequence<int, 1 << NEFFECTS>{});
 

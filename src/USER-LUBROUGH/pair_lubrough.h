@@ -98,6 +98,7 @@ class PairLubrough : public Pair {
 
   void allocate();
   void set_history_layout();
+  template <class In> void fill_coeffs(In &, int, int) const;
   double stable_timestep(double &kmax, double &mmin);
   void check_box_width();
 
