@@ -20,6 +20,7 @@ import csv
 import os
 import platform
 import re
+import shutil
 import statistics
 import subprocess
 import sys
@@ -175,8 +176,9 @@ REFERENCE_END = {"dtfrac": 0.4, "kappa": 3e7, "theta": 1.0, "cutlub": 2.0, "N": 
 def shear_point(params, workdir):
     """Run examples/in.shear; return the stress series (strain, eta_r, eta_22 per sample), the
     shear-phase loop time, steps, atoms and the collapse report."""
-    args = ["-in", str(REPO / "examples" / "in.shear"), "-var", "series", "yes",
-            "-var", "seriesfile", "series.txt"]
+    # a private copy: LAMMPS reads its input while it runs, so the example may be edited meanwhile
+    shutil.copy(REPO / "examples" / "in.shear", Path(workdir) / "in.shear")
+    args = ["-in", "in.shear", "-var", "series", "yes", "-var", "seriesfile", "series.txt"]
     for k, v in params.items():
         args += ["-var", k, str(v)]
     log = run_lmp(args, workdir)
