@@ -1,0 +1,21 @@
+"""Smoke test of the validation command (tools/lubrough-validate --quick): it runs tiny versions of
+every scene and writes the report with its tables and plots. The physics of the tiny runs is not
+meaningful; what is checked is that the pipeline (sweeps, profile analysis, plots, report) works."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def test_quick_validation_writes_report(tmp_path):
+    res = subprocess.run([sys.executable, str(REPO / "tools" / "lubrough-validate"), "--quick",
+                          "--out", str(tmp_path)], capture_output=True, text=True, timeout=900)
+    assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]
+    text = (tmp_path / "validation.md").read_text()
+    assert "## Homogeneous simple shear" in text and "## Viscous resuspension" in text
+    rows = [l for l in text.splitlines() if l.startswith("| yes |") or l.startswith("| no |")]
+    assert len(rows) == 4
+    for png in ("viscosities_rolling_yes.png", "ratios_rolling_no.png", "profiles.png"):
+        assert (tmp_path / "validation" / png).stat().st_size > 1000
