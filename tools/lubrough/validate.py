@@ -93,8 +93,8 @@ def write_report(outdir, shear, resusp, elapsed, quick):
               f"examples/in.shear: N = {N} spheres (5 % polydisperse), eps = 1e-3, mu = 0.5, "
               f"k_n = 1e7 eta gdot a (rigid-rough), Re_p = 3e-3, strain {strain}; means after the MSER "
               "transient cut with block-averaged standard errors (lubrough.sweep series mode).", ""]
-    lines += ["| rolling | phi | eta_r | eta_22 | eta_22 paper | eta_33 | eta_33 paper | lambda_3 | lambda_3 paper |",
-              "|---|---|---|---|---|---|---|---|---|"]
+    lines += ["| rolling | phi | eta_r | eta_22 | eta_22 paper | ratio | eta_33 | eta_33 paper | ratio | lambda_3 | lambda_3 paper |",
+              "|---|---|---|---|---|---|---|---|---|---|---|"]
     for rolling, t in tables.items():
         phi = _col(t, "phi")
         for k in range(len(phi)):
@@ -106,9 +106,17 @@ def write_report(outdir, shear, resusp, elapsed, quick):
             p22 = float(corr.chevremont_eta22(phi[k], phim=PHIM))
             p33 = float(corr.chevremont_eta33(phi[k], phim=PHIM))
             pl3 = float(corr.chevremont_lambda3(phi[k]))
-            lines.append(f"| {rolling} | {phi[k]:.2f} | {v('etar')} | {v('eta22')} | {p22:.3g} | {v('eta33')} | "
-                         f"{p33:.3g} | {e33 / e22:.3g} | {pl3:.3g} |")
-    lines.append("")
+            lines.append(f"| {rolling} | {phi[k]:.2f} | {v('etar')} | {v('eta22')} | {p22:.3g} | {e22 / p22:.2f} | "
+                         f"{v('eta33')} | {p33:.3g} | {e33 / p33:.2f} | {e33 / e22:.3g} | {pl3:.3g} |")
+    lines += ["", "Where the results differ from the paper, and why (read with the table): the paper "
+              "used N = 10 000 spheres and long steady-state windows, this campaign N = "
+              f"{N} and {strain} strain units (half of them averaged), so the error bars are the "
+              "block-averaged standard errors of a short window and finite-size effects are not "
+              "removed; near phi_m both grow. The rolling-lubrication convention matters most: the "
+              "near-contact rolling resistance of the reference implementation, (3/2) pi eta a^3 "
+              "ln(a/u), is 2.5 times the Jeffrey-Onishi value (model.md section 4), and the table "
+              "shows how far the viscosities move with it on and off. The ratio lambda_3 = "
+              "eta_33/eta_22 does not depend on the magnitude and is the cleanest comparison.", ""]
     for rolling, t in tables.items():
         src = figs / f"shear_rolling_{rolling}.csv"
         plots.plot_viscosities(src, figs / f"viscosities_rolling_{rolling}.png", phim=PHIM)
