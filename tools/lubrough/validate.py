@@ -128,8 +128,11 @@ def write_report(outdir, shear, resusp, elapsed, quick):
         lines += ["## Viscous resuspension", "",
                   f"examples/in.resusp.gradient and in.resusp.vorticity: N = {N}, Sh = 0.5, "
                   f"k_n = 1e6 eta gdot a, strain {strain}; phi(y) of compute lubrough/phi averaged over "
-                  "the second half; eta_ii = (1/Sh) int_y^inf phi dy' (top 6 a removed).", "",
-                  "| direction | h0 | top of the suspension | h/h0 | A | eta_ii range | eta_ii paper at the same phi |",
+                  "the second half; eta_ii = (1/Sh) int_y^inf phi dy' (top 6 a removed). The "
+                  f"{strain} strain units of this campaign are not shown to reach the steady state "
+                  "(that needs a time series of the profile and longer runs): these rows show the "
+                  "analysis chain on real profiles, not converged normal viscosities.", "",
+                  "| direction | h0 | top of the suspension | h/h0 | A | eta_ii range (phi range) | against the paper's eta_ii(phi) |",
                   "|---|---|---|---|---|---|---|"]
         for name, (row, y, phi, csv, comp) in res.items():
             h0 = float(row["h0"])
@@ -138,9 +141,14 @@ def write_report(outdir, shear, resusp, elapsed, quick):
             try:
                 ph, eta = sbm.eta_from_profile(y - 2.0, phi, 0.5)
                 law = corr.chevremont_eta22 if comp == 2 else corr.chevremont_eta33
-                k = int(np.argmax(ph)) if len(ph) else 0
                 rng = f"{eta.min():.3g} … {eta.max():.3g} (phi {ph.min():.2f} … {ph.max():.2f})" if len(ph) else "n/a"
-                paper = f"{float(law(ph[k], phim=PHIM)):.3g} at phi {ph[k]:.2f}" if len(ph) else "n/a"
+                # the paper's law over the same points: median ratio and the phi it predicts at the bottom
+                ok = (ph > 0.05) & (ph < PHIM)
+                ratio = np.median(eta[ok] / law(ph[ok], phim=PHIM)) if np.any(ok) else float("nan")
+                grid = np.linspace(0.05, PHIM - 1e-3, 2000)
+                phib = grid[np.argmin(np.abs(law(grid, phim=PHIM) - eta.max()))]
+                paper = (f"median ratio {ratio:.2f}; the law gives phi = {phib:.2f} at the bottom "
+                         f"(eta_ii = {eta.max():.3g}), the profile {ph.max():.2f}") if len(ph) else "n/a"
             except Exception as exc:  # a profile too short for the analysis (quick mode)
                 rng, paper = f"n/a ({exc})", "n/a"
             lines.append(f"| {name} | {h0:.2f} | {ytop - 2.0:.2f} | {(ytop - 2.0) / h0:.3f} | {A:.3g} | {rng} | {paper} |")
