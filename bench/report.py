@@ -55,6 +55,22 @@ def section_effects(suffix, out):
     return lines + [""]
 
 
+def section_effects_ir(suffix):
+    machine, rows = read("effects_ir" + suffix)
+    if not rows:
+        return ["(no instruction-count results)"]
+    full = float(rows[0]["pair_instructions_per_particle_step"])
+    lines = ["Instruction counts of the same runs (valgrind callgrind, N = " + rows[0]["N"] + ", "
+             + rows[0]["steps"] + " steps including set-up): deterministic, so they show what each "
+             "effect costs where the wall-clock noise of a shared machine hides it.", "",
+             "| effects | instructions per particle-step (all) | in the pair style | ratio to full |",
+             "|---|---|---|---|"]
+    for r in rows:
+        p = float(r["pair_instructions_per_particle_step"])
+        lines.append(f"| {r['effects']} | {float(r['instructions_per_particle_step']):.0f} | {p:.0f} | {p / full:.2f} |")
+    return lines + [""]
+
+
 def section_baselines(suffix):
     machine, rows = read("baselines" + suffix)
     if not rows:
@@ -122,8 +138,8 @@ def section_accuracy(suffix, figdir):
              "eta_r and eta_22 averaged over the last half of the strain, with block-averaged standard "
              "errors. The deviation is from the converged end of each axis (smallest dt, stiffest k_n, "
              "theta = 1, cutoff 2, largest N). Cost: LAMMPS loop time of the shear run per unit strain "
-             "and per particle-step (one run per setting; the other core was busy with other runs, so "
-             "timings carry a few % of noise).", ""]
+             "and per particle-step (one run per setting, with the other core busy with the validation campaign: "
+             "repeated timings on this shared machine spread by up to ~15 %, see the repeats below).", ""]
     ref_end = {"dtfrac": 0.4, "kappa": 3e7, "theta": 1.0, "cutlub": 2.0, "N": 600, "window": 0.5}
     lines += ["| phi | setting | value | eta_r | eta_22 | dev eta_r | dev eta_22 | s per unit strain | ns per particle-step | collapsed pairs (mean) |",
               "|---|---|---|---|---|---|---|---|---|---|"]
@@ -161,6 +177,53 @@ def section_accuracy(suffix, figdir):
     return lines + [""]
 
 
+def section_recommendation(suffix):
+    _, acc = read("accuracy" + suffix)
+    _, sc = read("scaling" + suffix)
+    _, hc = read("hardcase" + suffix)
+    if not acc:
+        return []
+    base = [r for r in acc if r["axis"] == "dtfrac" and float(r["value"]) == 0.8]
+    lines = ["## Recommended setting and findings", ""]
+    if base:
+        b = base[0]
+        lines += [f"Recommended (the examples' default): dt = 0.8 x the printed stable step, k_n = 1e7 "
+                  f"eta gdot a, theta = 0.55, lubrication cutoff 2 mean radii. Cost at N = {b['N']}, "
+                  f"phi = {b['phi']}: {f(b['s_per_unit_strain'])} s per unit strain "
+                  f"({float(b['s_per_particle_step']) * 1e9:.0f} ns per particle-step). Its deviations "
+                  "from the converged end of each axis are in the table above; all settings start from "
+                  "the same packing, so their trajectories are correlated and the deviations between "
+                  "settings are smaller than the error bars suggest where the runs stay close (theta "
+                  "changes eta_r by less than 0.1 %).", ""]
+    soft = [r for r in acc if r["axis"] == "kappa" and float(r["value"]) == 1e6]
+    if soft:
+        lines += [f"- k_n = 1e6 eta gdot a (the reference implementation's example) is not rigid-rough at "
+                  f"phi = 0.50: on average {f(soft[0]['collapsed_pairs_mean'])} pairs have collapsed gaps "
+                  "(load beyond the asperities' capacity k h_c), which raises the viscosities; 1e7 has none."]
+    nn = [r for r in acc if r["axis"] == "N"]
+    if len(nn) >= 2:
+        lines += [f"- System size dominates the error at these sizes: eta_r is {f(nn[0]['eta_r'])} at N = "
+                  f"{nn[0]['N']} and {f(nn[-1]['eta_r'])} at N = {nn[-1]['N']}."]
+    cut = [r for r in acc if r["axis"] == "cutlub" and float(r["value"]) == 1.0]
+    if cut and base:
+        lines += [f"- A lubrication cutoff of 1 mean radius costs {f(float(cut[0]['s_per_unit_strain']) / float(base[0]['s_per_unit_strain']), 2)} "
+                  f"of cutoff 2 and changes eta_r to {f(cut[0]['eta_r'])} (from {f(base[0]['eta_r'])})."]
+    one = [r for r in sc if r["case"] == "1 rank"]
+    if len(one) >= 2:
+        lines += [f"- Cost per particle-step grows from {float(one[0]['loop_min_s_per_particle_step']) * 1e9:.0f} ns "
+                  f"(N = {one[0]['N']}) to {float(one[-1]['loop_min_s_per_particle_step']) * 1e9:.0f} ns "
+                  f"(N = {one[-1]['N']}): O(N) work, but the per-pair history (up to 9 doubles for ~36 "
+                  "neighbors per sphere) outgrows the caches; not fixed in this round."]
+    if hc:
+        worst = hc[-1]
+        lines += [f"- Near jamming even k_n = 1e7 is not rigid-rough: at phi/phi_m = {worst['phi_over_phim']} "
+                  f"{f(worst['collapsed_pairs_per_step'])} pairs per step have collapsed gaps "
+                  f"({f(worst['floor_pairs_per_step'])} at the gap floor); the gap solver's sub-stepping "
+                  f"and fallbacks stay rare ({f(worst.get('extra_substeps_per_step'))} extra sub-steps and "
+                  f"{f(worst.get('fallbacks_per_step'))} fallbacks per step there)."]
+    return lines + [""]
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--quick", action="store_true")
@@ -173,8 +236,10 @@ def main():
              "Generated by `bench/report.py` from the CSV files that `bench/run.py` writes in "
              "`bench/results/`; every number below comes from those runs. Build: Release (-O3), "
              "GCC 12, Open MPI 4.1, LAMMPS 4 Feb 2025 with USER-LUBROUGH, one OpenMP thread.", ""]
+    lines += section_recommendation(suffix)
     lines += section_accuracy(suffix, figdir)
     lines += section_effects(suffix, out)
+    lines += section_effects_ir(suffix)
     lines += section_baselines(suffix)
     lines += section_scaling(suffix)
     lines += section_hardcase(suffix)

@@ -2,6 +2,7 @@
 """LubRough benchmarks: what each effect and each accuracy setting costs (not pass/fail tests).
 
     bench/run.py effects [--quick] [--repeats R]     cost of each effect of pair lubrough
+    bench/run.py effects-ir [--quick]                the same as instruction counts (valgrind callgrind)
     bench/run.py baselines [--quick]                 against LAMMPS' pair granular (history) etc.
     bench/run.py accuracy [--quick] [--phi 0.50 0.55] accuracy versus cost of dt, k_n, theta,
                                                      cutoff, N, averaging window (examples/in.shear)
@@ -129,6 +130,37 @@ def bench_effects(args):
     write_csv("effects" + ("_quick" if args.quick else ""),
               ["effects", "pair_style", "N", "steps", "repeats", "loop_min_s_per_particle_step",
                "loop_median", "pair_min_s_per_particle_step", "pair_median"], rows)
+
+
+def bench_effects_ir(args):
+    """Instruction counts (valgrind callgrind) of the same runs: deterministic, so the cost of an
+    effect shows even where wall-clock noise hides it on a shared machine."""
+    n, steps, warm = (250, 20, 10) if args.quick else (500, 100, 50)
+    data = packing(n, 0.50)
+    rows = []
+    for label, style in EFFECTS:
+        with tempfile.TemporaryDirectory() as d:
+            env = dict(os.environ, OMP_NUM_THREADS="1")
+            cmd = ["valgrind", "--tool=callgrind", "--callgrind-out-file=cg.out", str(LMP),
+                   "-log", "log.lammps", "-screen", "none", "-nocite", "-in", str(HERE / "in.bench"),
+                   "-var", "data", str(data), "-var", "pairstyle", style, "-var", "paircoeff", COEFF,
+                   "-var", "steps", str(steps), "-var", "warm", str(warm), "-var", "dt", "1e-5"]
+            res = subprocess.run(cmd, cwd=d, env=env, capture_output=True, text=True)
+            if res.returncode != 0:
+                sys.exit(f"callgrind run failed: {res.stderr[-2000:]}")
+            ann = subprocess.run(["callgrind_annotate", "cg.out"], cwd=d, capture_output=True, text=True).stdout
+        total = int(re.search(r"([0-9,]+)\s+(?:\([^)]*\)\s+)?PROGRAM TOTALS", ann).group(1).replace(",", ""))
+        pair = 0
+        for line in ann.splitlines():
+            m = re.match(r"\s*([0-9,]+)\s+(?:\([^)]*\)\s+)?(.*)$", line)
+            if m and ("PairLubrough" in m.group(2) or "pair_law" in m.group(2) or "LubRough::" in m.group(2)):
+                pair += int(m.group(1).replace(",", ""))
+        per = total / ((steps + warm) * n)
+        rows.append([label, style, n, steps + warm, total, pair, per, pair / ((steps + warm) * n)])
+        print(f"{label:45s} {per:10.0f} instructions per particle-step ({pair / ((steps + warm) * n):.0f} in the pair style)")
+    write_csv("effects_ir" + ("_quick" if args.quick else ""),
+              ["effects", "pair_style", "N", "steps", "instructions_total", "instructions_pair",
+               "instructions_per_particle_step", "pair_instructions_per_particle_step"], rows)
 
 
 def bench_baselines(args):
@@ -336,7 +368,7 @@ def bench_hardcase(args):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("what", choices=["effects", "baselines", "accuracy", "scaling", "hardcase", "all"])
+    ap.add_argument("what", choices=["effects", "effects-ir", "baselines", "accuracy", "scaling", "hardcase", "all"])
     ap.add_argument("--phi", type=float, nargs="+", default=[0.50, 0.55])
     ap.add_argument("--quick", action="store_true", help="small and short (a smoke test, seconds)")
     ap.add_argument("--repeats", type=int, default=None)
@@ -347,6 +379,8 @@ def main():
         sys.exit(f"{LMP} not found: build first (bash tools/build.sh)")
     if args.what in ("effects", "all"):
         bench_effects(args)
+    if args.what in ("effects-ir", "all"):
+        bench_effects_ir(args)
     if args.what in ("baselines", "all"):
         bench_baselines(args)
     if args.what in ("scaling", "all"):
