@@ -33,16 +33,34 @@ struct Vec3 {
   double x, y, z;
 };
 
-inline Vec3 operator+(const Vec3 &a, const Vec3 &b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-inline Vec3 operator-(const Vec3 &a, const Vec3 &b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-inline Vec3 operator-(const Vec3 &a) { return {-a.x, -a.y, -a.z}; }
-inline Vec3 operator*(double s, const Vec3 &a) { return {s * a.x, s * a.y, s * a.z}; }
-inline double dot(const Vec3 &a, const Vec3 &b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline Vec3 operator+(const Vec3 &a, const Vec3 &b)
+{
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+inline Vec3 operator-(const Vec3 &a, const Vec3 &b)
+{
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+inline Vec3 operator-(const Vec3 &a)
+{
+  return {-a.x, -a.y, -a.z};
+}
+inline Vec3 operator*(double s, const Vec3 &a)
+{
+  return {s * a.x, s * a.y, s * a.z};
+}
+inline double dot(const Vec3 &a, const Vec3 &b)
+{
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
 inline Vec3 cross(const Vec3 &a, const Vec3 &b)
 {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
-inline double norm(const Vec3 &a) { return std::sqrt(dot(a, a)); }
+inline double norm(const Vec3 &a)
+{
+  return std::sqrt(dot(a, a));
+}
 
 /* project v onto the plane normal to the unit vector n, keep its magnitude
    (the tangential history of LAMMPS' linear_history model) */
@@ -62,7 +80,10 @@ inline Vec3 rotate_into_plane(const Vec3 &v, const Vec3 &n)
 ------------------------------------------------------------------------- */
 
 // squeeze coefficient nu = (3/2) pi eta a^2 (mean radius) or 6 pi eta R*^2 (exact two-sphere)
-inline double squeeze_coeff(double eta, double a) { return 1.5 * PI * eta * a * a; }
+inline double squeeze_coeff(double eta, double a)
+{
+  return 1.5 * PI * eta * a * a;
+}
 
 // tangential lubrication (Frankel-Acrivos form of the reference implementation), gap u > 0
 inline double tangential_coeff(double eta, double a, double u)
@@ -131,7 +152,8 @@ namespace detail {
   }
 
   // coefficients of the linearised right-hand side for a contact status
-  inline void coefficients(const NormalParams &p, double un, bool contact, double &keff, double &une)
+  inline void coefficients(const NormalParams &p, double un, bool contact, double &keff,
+                           double &une)
   {
     if (contact && p.keps > 0.0) {
       keff = p.kn + p.keps;
@@ -224,7 +246,10 @@ inline NormalState normal_first(const NormalParams &p, double un, double undot)
 /* forces of the normal element, positive = repulsive.
    lubrication part -q/u, asperity part keps max(0, hc - u); they sum to kn (u - un) */
 
-inline double normal_lub_force(const NormalState &s) { return -s.q / s.u; }
+inline double normal_lub_force(const NormalState &s)
+{
+  return -s.q / s.u;
+}
 inline double normal_contact_force(const NormalParams &p, const NormalState &s)
 {
   return (s.u < p.hc) ? p.keps * (p.hc - s.u) : 0.0;
@@ -289,7 +314,10 @@ inline TangentialResult tangential_step(const Vec3 &fprev, const Vec3 &ds, doubl
      M = (M_p + k Omega dt) c / (c + k dt)
 ------------------------------------------------------------------------- */
 
-inline double maxwell_factor(double c, double k, double dt) { return c / (c + k * dt); }
+inline double maxwell_factor(double c, double k, double dt)
+{
+  return c / (c + k * dt);
+}
 
 }    // namespace LubRough
 

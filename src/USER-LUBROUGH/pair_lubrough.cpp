@@ -43,8 +43,8 @@ using LubRough::Vec3;
 
 static constexpr double KEEP_DEFLECTED = 0.99;    // keep a pair beyond the range while u < 0.99 u_n
 static constexpr double COLLAPSE_RATIO = 0.01;    // u < 0.01 h_c counts as a collapsed gap
-static constexpr double FIRST_GAP_FLOOR = 0.01;   // a new pair starts at u >= 0.01 h_c
-static constexpr double DT_SAFETY = 0.4;          // Gershgorin bound for 12 contacts, Verlet
+static constexpr double FIRST_GAP_FLOOR = 0.01;    // a new pair starts at u >= 0.01 h_c
+static constexpr double DT_SAFETY = 0.4;           // Gershgorin bound for 12 contacts, Verlet
 static constexpr double BIG = 1.0e300;
 
 static const char cite_pair_lubrough[] =
@@ -70,7 +70,10 @@ struct PairOut {
   int nsub, fallback, incontact, collapsed, floored;
 };
 
-inline Vec3 vec(const double *a) { return {a[0], a[1], a[2]}; }
+inline Vec3 vec(const double *a)
+{
+  return {a[0], a[1], a[2]};
+}
 inline void store(double *a, const Vec3 &v)
 {
   a[0] = v.x;
@@ -167,7 +170,8 @@ PairLubrough::~PairLubrough()
 ------------------------------------------------------------------------- */
 
 template <int... I>
-static std::array<PairLubrough::KernelFn, sizeof...(I)> make_kernels(std::integer_sequence<int, I...>)
+static std::array<PairLubrough::KernelFn, sizeof...(I)>
+make_kernels(std::integer_sequence<int, I...>)
 {
   return {{&PairLubrough::eval<I>...}};
 }
@@ -185,7 +189,8 @@ void PairLubrough::compute(int eflag, int vflag)
 
   if (dt_check && domain->deform_flag && !domain->deform_vremap && comm->me == 0 &&
       (domain->h_rate[3] != 0.0 || domain->h_rate[4] != 0.0 || domain->h_rate[5] != 0.0))
-    error->warning(FLERR, "Fix deform shears the box without 'remap v': particles crossing the "
+    error->warning(FLERR,
+                   "Fix deform shears the box without 'remap v': particles crossing the "
                    "sheared boundary get no Lees-Edwards velocity jump; pair lubrough expects "
                    "'remap v'");
   if (dt_check) {
@@ -195,11 +200,13 @@ void PairLubrough::compute(int eflag, int vflag)
     double kmax, mmin;
     const double dtstable = stable_timestep(kmax, mmin);
     if (comm->me == 0 && dtstable > 0.0) {
-      utils::logmesg(lmp, "Pair lubrough: estimated stable time step {:.6g} (stiffest spring {:.6g}, "
-                     "lightest sphere mass {:.6g}); time step in use {:.6g}\n", dtstable, kmax, mmin,
-                     update->dt);
+      utils::logmesg(lmp,
+                     "Pair lubrough: estimated stable time step {:.6g} (stiffest spring {:.6g}, "
+                     "lightest sphere mass {:.6g}); time step in use {:.6g}\n",
+                     dtstable, kmax, mmin, update->dt);
       if (update->dt > dtstable * (1.0 + 1.0e-6) && !dt_warned) {
-        error->warning(FLERR, "Pair lubrough: the time step {} exceeds the estimated stable step {}",
+        error->warning(FLERR,
+                       "Pair lubrough: the time step {} exceeds the estimated stable step {}",
                        update->dt, dtstable);
         dt_warned = 1;
       }
@@ -346,8 +353,8 @@ inline bool pair_law(const PairIn &in, double eta, double cut_lub, double theta,
         nut = LubRough::tangential_coeff(eta, abar, u);
         if (exact) {
           const double lam = in.rj / in.ri;
-          const double g2ya =
-              4.0 * lam * (2.0 + lam + 2.0 * lam * lam) / (15.0 * (1.0 + lam) * (1.0 + lam) * (1.0 + lam));
+          const double g2ya = 4.0 * lam * (2.0 + lam + 2.0 * lam * lam) /
+              (15.0 * (1.0 + lam) * (1.0 + lam) * (1.0 + lam));
           nut *= 6.0 * in.ri * g2ya / abar;
         }
       }
@@ -566,8 +573,9 @@ template <int EFF> void PairLubrough::eval(int history_update)
       if (o.floored) cnt[5] += wgt;
       if (lubn && (umin == 0.0 || o.u / in.hc < umin)) umin = o.u / in.hc;
 
-      if (evflag) ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, fi.x, fi.y, fi.z, in.del.x,
-                               in.del.y, in.del.z);
+      if (evflag)
+        ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, fi.x, fi.y, fi.z, in.del.x, in.del.y,
+                     in.del.z);
     }
   }
 
@@ -625,7 +633,8 @@ void PairLubrough::settings(int narg, char **arg)
   int n_effects = LUBN | CONTACT | FRICTION | LUBT | ROLL | TWIST, n_exact = 0;
 
   const double n_eta = utils::numeric(FLERR, arg[0], false, lmp);
-  if (n_eta <= 0.0) error->all(FLERR, "Pair style lubrough viscosity eta must be > 0, got {}", n_eta);
+  if (n_eta <= 0.0)
+    error->all(FLERR, "Pair style lubrough viscosity eta must be > 0, got {}", n_eta);
 
   int iarg = 1;
   while (iarg < narg) {
@@ -660,13 +669,19 @@ void PairLubrough::settings(int narg, char **arg)
     } else if (kw == "cutoff" || kw == "theta" || kw == "keps" || kw == "kroll") {
       const double x = utils::numeric(FLERR, val, false, lmp);
       if (kw == "cutoff") {
-        if (x <= 0.0) error->all(FLERR, "Pair style lubrough cutoff must be > 0 (in units of the mean radius), got {}", x);
+        if (x <= 0.0)
+          error->all(FLERR,
+                     "Pair style lubrough cutoff must be > 0 (in units of the mean radius), got {}",
+                     x);
         n_cut = x;
       } else if (kw == "theta") {
-        if (x <= 0.0 || x > 1.0) error->all(FLERR, "Pair style lubrough theta must be in (0,1], got {}", x);
+        if (x <= 0.0 || x > 1.0)
+          error->all(FLERR, "Pair style lubrough theta must be in (0,1], got {}", x);
         n_theta = x;
       } else if (kw == "keps") {
-        if (x <= 0.0) error->all(FLERR, "Pair style lubrough keps (asperity stiffness / k_n) must be > 0, got {}", x);
+        if (x <= 0.0)
+          error->all(FLERR,
+                     "Pair style lubrough keps (asperity stiffness / k_n) must be > 0, got {}", x);
         n_keps = x;
       } else {
         if (x <= 0.0) error->all(FLERR, "Pair style lubrough kroll must be > 0, got {}", x);
@@ -678,10 +693,12 @@ void PairLubrough::settings(int narg, char **arg)
   }
 
   if ((n_effects & (LUBT | ROLL | TWIST)) && !(n_effects & LUBN))
-    error->all(FLERR, "Pair style lubrough: tangential, rolling and twisting lubrication use the gap "
+    error->all(FLERR,
+               "Pair style lubrough: tangential, rolling and twisting lubrication use the gap "
                "of the normal lubrication element; switch them off or keep 'normal yes'");
   if ((n_effects & FRICTION) && !(n_effects & CONTACT))
-    error->all(FLERR, "Pair style lubrough: friction acts only in asperity contact; use 'friction no' "
+    error->all(FLERR,
+               "Pair style lubrough: friction acts only in asperity contact; use 'friction no' "
                "with 'contact no'");
   if (n_effects == 0)
     error->all(FLERR, "Pair style lubrough: all effects are switched off; nothing to compute");
@@ -702,7 +719,8 @@ void PairLubrough::settings(int narg, char **arg)
     // list must stay before fix deform); the per-pair states start afresh.
     // add_fix() with an existing ID and style replaces that fix in its slot
     if (comm->me == 0)
-      error->warning(FLERR, "Pair style lubrough: the active effects changed the per-pair history "
+      error->warning(FLERR,
+                     "Pair style lubrough: the active effects changed the per-pair history "
                      "layout; the stored pair states are reset");
     fix_history = dynamic_cast<FixNeighHistory *>(modify->add_fix(
         history_id + " all NEIGH_HISTORY/LUBROUGH " + std::to_string(size_history), 1));
@@ -757,28 +775,37 @@ void PairLubrough::coeff(int narg, char **arg)
     if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_coeff lubrough " + kw, error);
     const double val = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
     if (kw == "kn" || kw == "E") {
-      if (knm >= 0) error->all(FLERR, "Pair_coeff lubrough: give the normal stiffness once (kn or E)");
+      if (knm >= 0)
+        error->all(FLERR, "Pair_coeff lubrough: give the normal stiffness once (kn or E)");
       if (val <= 0.0) error->all(FLERR, "Pair_coeff lubrough {} must be > 0, got {}", kw, val);
       kn = val;
       knm = (kw == "E") ? 1 : 0;
     } else if (kw == "kt" || kw == "ktratio") {
-      if (ktgiven) error->all(FLERR, "Pair_coeff lubrough: give the tangential stiffness once (kt or ktratio)");
+      if (ktgiven)
+        error->all(FLERR,
+                   "Pair_coeff lubrough: give the tangential stiffness once (kt or ktratio)");
       ktgiven = 1;
       if (val <= 0.0) error->all(FLERR, "Pair_coeff lubrough {} must be > 0, got {}", kw, val);
       kt = val;
       ktm = (kw == "ktratio") ? 1 : 0;
     } else if (kw == "mu") {
-      if (val < 0.0) error->all(FLERR, "Pair_coeff lubrough friction coefficient mu must be >= 0, got {}", val);
+      if (val < 0.0)
+        error->all(FLERR, "Pair_coeff lubrough friction coefficient mu must be >= 0, got {}", val);
       mu = val;
     } else if (kw == "eps") {
-      if (val <= 0.0) error->all(FLERR, "Pair_coeff lubrough roughness eps must be > 0, got {}", val);
+      if (val <= 0.0)
+        error->all(FLERR, "Pair_coeff lubrough roughness eps must be > 0, got {}", val);
       eps = val;
     } else
-      error->all(FLERR, "Unknown pair_coeff lubrough keyword '{}' (expected kn, E, kt, ktratio, mu or eps)", kw);
+      error->all(
+          FLERR,
+          "Unknown pair_coeff lubrough keyword '{}' (expected kn, E, kt, ktratio, mu or eps)", kw);
     iarg += 2;
   }
   if (knm < 0)
-    error->all(FLERR, "Pair_coeff lubrough needs a normal stiffness: 'kn <force/length>' or 'E <modulus>'");
+    error->all(
+        FLERR,
+        "Pair_coeff lubrough needs a normal stiffness: 'kn <force/length>' or 'E <modulus>'");
 
   int count = 0;
   for (int i = ilo; i <= ihi; i++) {
@@ -801,15 +828,17 @@ void PairLubrough::coeff(int narg, char **arg)
 void PairLubrough::init_style()
 {
   if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
-    error->all(FLERR, "Pair style lubrough requires atom attributes radius, rmass, omega and torque "
+    error->all(FLERR,
+               "Pair style lubrough requires atom attributes radius, rmass, omega and torque "
                "(use atom_style sphere)");
   if (comm->ghost_velocity == 0)
-    error->all(FLERR, "Pair style lubrough requires ghost atoms store velocity: use comm_modify vel yes");
+    error->all(FLERR,
+               "Pair style lubrough requires ghost atoms store velocity: use comm_modify vel yes");
   if (comm->style != Comm::BRICK && force->newton_pair)
-    error->all(FLERR, "Pair style lubrough with comm_style tiled requires newton off for pair "
+    error->all(FLERR,
+               "Pair style lubrough with comm_style tiled requires newton off for pair "
                "(history exchange is not supported there): use 'newton off' or comm_style brick");
   if (atom->tag_enable == 0) error->all(FLERR, "Pair style lubrough requires atom IDs");
-
 
   neighbor->add_request(this, NeighConst::REQ_HISTORY);
   dt_check = 1;
@@ -817,7 +846,8 @@ void PairLubrough::init_style()
 
   if (fix_history == nullptr) {
     fix_history = dynamic_cast<FixNeighHistory *>(modify->replace_fix(
-        history_id + "_DUMMY", history_id + " all NEIGH_HISTORY/LUBROUGH " + std::to_string(size_history), 1));
+        history_id + "_DUMMY",
+        history_id + " all NEIGH_HISTORY/LUBROUGH " + std::to_string(size_history), 1));
     fix_history->pair = this;
     fix_dummy = nullptr;
   } else {
@@ -856,14 +886,20 @@ double PairLubrough::init_one(int i, int j)
     eps_side[i][j] = eps_side[j][i] = eps_in[i][j];
   } else {
     if (!setflag[i][i] || !setflag[j][j])
-      error->all(FLERR, "Pair lubrough coefficients for types {} {} are not set and cannot be mixed "
-                 "(set pair_coeff {} {} and {} {}, or {} {} explicitly)", i, j, i, i, j, j, i, j);
+      error->all(FLERR,
+                 "Pair lubrough coefficients for types {} {} are not set and cannot be mixed "
+                 "(set pair_coeff {} {} and {} {}, or {} {} explicitly)",
+                 i, j, i, i, j, j, i, j);
     if (kn_mode[i][i] != kn_mode[j][j])
-      error->all(FLERR, "Pair lubrough cannot mix types {} and {}: one gives kn, the other E; "
-                 "set pair_coeff {} {} explicitly", i, j, i, j);
+      error->all(FLERR,
+                 "Pair lubrough cannot mix types {} and {}: one gives kn, the other E; "
+                 "set pair_coeff {} {} explicitly",
+                 i, j, i, j);
     if (kt_mode[i][i] != kt_mode[j][j])
-      error->all(FLERR, "Pair lubrough cannot mix types {} and {}: one gives kt, the other ktratio; "
-                 "set pair_coeff {} {} explicitly", i, j, i, j);
+      error->all(FLERR,
+                 "Pair lubrough cannot mix types {} and {}: one gives kt, the other ktratio; "
+                 "set pair_coeff {} {} explicitly",
+                 i, j, i, j);
     kn_e[i][j] = kn_mode[i][i];
     if (kn_e[i][j]) {
       // Young's moduli enter per atom: k_n = 2 E_i R_i E_j R_j / (E_i R_i + E_j R_j)
@@ -894,8 +930,10 @@ double PairLubrough::init_one(int i, int j)
   const double epsmax = MAX(eps_side[i][j], eps_side[j][i]);
   // the asperities (h_c = eps_i r_i + eps_j r_j) must sit inside the lubrication range c_lub a
   if (anylub && epsmax >= 0.5 * cut_lub)
-    error->all(FLERR, "Pair lubrough roughness eps {} of types {} {} reaches beyond the lubrication "
-               "range: eps must be < cutoff/2 = {}", epsmax, i, j, 0.5 * cut_lub);
+    error->all(FLERR,
+               "Pair lubrough roughness eps {} of types {} {} reaches beyond the lubrication "
+               "range: eps must be < cutoff/2 = {}",
+               epsmax, i, j, 0.5 * cut_lub);
   const double factor = anylub ? 1.0 + 0.5 * cut_lub : 1.0 + epsmax;
   cutsq_pair[i][j] = cutsq_pair[j][i] = factor * factor;
   return factor * (maxrad[i] + maxrad[j]);
@@ -917,10 +955,12 @@ void PairLubrough::check_box_width()
   const double cutneigh = neighbor->cutneighmax;
   for (int d = 0; d < 3; d++) {
     if (periodic[d] && width[d] < 2.0 * cutneigh)
-      error->all(FLERR, "Pair lubrough: the periodic box width {:.6g} along {} is less than twice "
+      error->all(FLERR,
+                 "Pair lubrough: the periodic box width {:.6g} along {} is less than twice "
                  "the neighbor cutoff {:.6g} (interaction range + skin), so two images of one "
                  "sphere could interact with the same sphere; enlarge the box or reduce the "
-                 "pair_style cutoff or the neighbor skin", width[d], "xyz"[d], cutneigh);
+                 "pair_style cutoff or the neighbor skin",
+                 width[d], "xyz"[d], cutneigh);
   }
 }
 
@@ -975,9 +1015,10 @@ void PairLubrough::finish()
   double umin = (umin_ratio > 0.0) ? umin_ratio : BIG, uall;
   MPI_Allreduce(&umin, &uall, 1, MPI_DOUBLE, MPI_MIN, world);
   if (comm->me == 0 && (effects & LUBN) && uall < BIG) {
-    utils::logmesg(lmp, "Pair lubrough: smallest gap u/h_c = {:.6g} this run; {} pair-steps with a "
-                   "collapsed gap (u < {} h_c), {} held at the gap floor {} h_c\n", uall,
-                   (bigint) std::lround(nall), COLLAPSE_RATIO, (bigint) std::lround(nfloor),
+    utils::logmesg(lmp,
+                   "Pair lubrough: smallest gap u/h_c = {:.6g} this run; {} pair-steps with a "
+                   "collapsed gap (u < {} h_c), {} held at the gap floor {} h_c\n",
+                   uall, (bigint) std::lround(nall), COLLAPSE_RATIO, (bigint) std::lround(nfloor),
                    LubRough::GAP_FLOOR);
   }
   ncollapse_run = nfloor_run = 0;
@@ -1103,16 +1144,18 @@ void PairLubrough::write_data_all(FILE *fp)
                      kn_side[i][j], kt_ratio[i][j] ? "ktratio" : "kt", kt_val[i][j], mu_val[i][j],
                      eps_side[i][j]);
       else
-        error->all(FLERR, "Pair lubrough: write_data pair ij cannot express the mixed coefficients "
-                   "of types {} {} (Young's modulus and roughness act per atom); use 'pair ii'", i, j);
+        error->all(FLERR,
+                   "Pair lubrough: write_data pair ij cannot express the mixed coefficients "
+                   "of types {} {} (Young's modulus and roughness act per atom); use 'pair ii'",
+                   i, j);
     }
   }
 }
 
 /* ---------------------------------------------------------------------- */
 
-using LawFn = bool (*)(const PairIn &, double, double, double, double, double, int, double, int, int,
-                       int, int, int, double *, int &, int, PairOut &);
+using LawFn = bool (*)(const PairIn &, double, double, double, double, double, int, double, int,
+                       int, int, int, int, double *, int &, int, PairOut &);
 
 template <int... I>
 static std::array<LawFn, sizeof...(I)> make_laws(std::integer_sequence<int, I...>)
@@ -1166,8 +1209,8 @@ double PairLubrough::single(int i, int j, int itype, int jtype, double, double, 
   static const auto table = make_laws(std::make_integer_sequence<int, 1 << NEFFECTS>{});
 
   PairOut o;
-  if (!table[effects](in, eta, cut_lub, theta, keps_ratio, kroll, exact_radius, update->dt, h_u, h_q,
-                      h_ft, h_mr, h_tw, hist, touch, 0, o))
+  if (!table[effects](in, eta, cut_lub, theta, keps_ratio, kroll, exact_radius, update->dt, h_u,
+                      h_q, h_ft, h_mr, h_tw, hist, touch, 0, o))
     return 0.0;
   const double r = std::sqrt(dot(in.del, in.del));
   fforce = (o.fn_lub + o.fn_con) / r;
@@ -1220,4 +1263,3 @@ double PairLubrough::memory_usage()
   bytes += (double) nmax_split * NSTRESS * sizeof(double);
   return bytes;
 }
-

@@ -65,14 +65,14 @@ class PairLubrough : public Pair {
   using KernelFn = void (PairLubrough::*)(int);
 
  protected:
-  double eta;          // fluid viscosity
-  double cut_lub;      // lubrication range in units of the mean radius
-  double theta;        // theta of the gap integrator
-  double keps_ratio;   // asperity stiffness / k_n
-  double kroll;        // rotational spring of the roll/twist elements: kroll k_t a^2
-  int effects;         // active effect bits
-  int size_history;    // doubles of history per pair
-  int exact_radius;    // 1: exact two-sphere prefactors, 0: mean radius (reference model)
+  double eta;           // fluid viscosity
+  double cut_lub;       // lubrication range in units of the mean radius
+  double theta;         // theta of the gap integrator
+  double keps_ratio;    // asperity stiffness / k_n
+  double kroll;         // rotational spring of the roll/twist elements: kroll k_t a^2
+  int effects;          // active effect bits
+  int size_history;     // doubles of history per pair
+  int exact_radius;     // 1: exact two-sphere prefactors, 0: mean radius (reference model)
 
   // history layout (offsets into a pair's values, -1 if absent)
   int h_u, h_q, h_ft, h_mr, h_tw;
@@ -91,7 +91,7 @@ class PairLubrough : public Pair {
   std::string history_id;
 
   // diagnostics of the last compute() (rank-local; summed over ranks by compute pair)
-  double umin_ratio;    // smallest u/h_c seen during the run (rank-local)
+  double umin_ratio;                   // smallest u/h_c seen during the run (rank-local)
   double ncollapse_run, nfloor_run;    // pair-steps, summed with the virial weights
   int dt_warned, dt_check;
   int nmax_split;
@@ -101,7 +101,6 @@ class PairLubrough : public Pair {
   template <class In> void fill_coeffs(In &, int, int) const;
   double stable_timestep(double &kmax, double &mmin);
   void check_box_width();
-
 };
 
 }    // namespace LAMMPS_NS

@@ -34,7 +34,8 @@ int main()
     }
     par[tok.substr(0, eq)] = std::stod(tok.substr(eq + 1));
   }
-  for (const char *k : {"eta", "a", "kn", "keps", "hc", "theta", "dt", "kt", "mu", "contact", "fric", "lubt"})
+  for (const char *k :
+       {"eta", "a", "kn", "keps", "hc", "theta", "dt", "kt", "mu", "contact", "fric", "lubt"})
     if (!par.count(k)) {
       std::cerr << "law_driver: missing parameter " << k << "\n";
       return 2;
@@ -71,11 +72,12 @@ int main()
     const bool incontact = contact && s.u < np.hc;
     const double nut = lubt ? tangential_coeff(eta, a, s.u) : 0.0;
     const Vec3 fp = rotate_into_plane(ft, n);
-    const auto res = tangential_step(fp, dt * Vec3{vx, vy, 0.0}, kt, nut, dt, fric && incontact, mu * fcon);
+    const auto res =
+        tangential_step(fp, dt * Vec3{vx, vy, 0.0}, kt, nut, dt, fric && incontact, mu * fcon);
     ft = res.f;
     const Vec3 fc = (fric && incontact) ? res.fc : Vec3{0.0, 0.0, 0.0};
-    std::printf("%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %d %d\n", s.u, s.q, flub, fcon, fc.x,
-                fc.y, ft.x - fc.x, ft.y - fc.y, st.nsub, st.fallback);
+    std::printf("%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %d %d\n", s.u, s.q, flub, fcon,
+                fc.x, fc.y, ft.x - fc.x, ft.y - fc.y, st.nsub, st.fallback);
     first = false;
   }
   return 0;

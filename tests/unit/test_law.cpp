@@ -67,7 +67,8 @@ TEST_P(ConstantForce, ExponentialThenLogistic)
       const double ex = h0 * std::exp(-F * t / p.nu);
       maxerr_exp = std::max(maxerr_exp, std::fabs(s.u - ex) / ex);
     } else if (t > tc + 0.05) {
-      const double lg = ustar / (1.0 + (ustar / p.hc - 1.0) * std::exp(-(p.keps * ustar / p.nu) * (t - tc)));
+      const double lg =
+          ustar / (1.0 + (ustar / p.hc - 1.0) * std::exp(-(p.keps * ustar / p.nu) * (t - tc)));
       maxerr_log = std::max(maxerr_log, std::fabs(s.u - lg) / lg);
     }
     if (std::fabs(t - (tc + 1.0)) < 0.5 * dt) EXPECT_NEAR(s.u, 1.678976e-3, 0.005 * 1.678976e-3);
@@ -105,9 +106,11 @@ TEST(ThetaStep, SatisfiesDiscreteEquation)
       // nu (u - u_p)/dt = theta k u (u_n - u) + (1 - theta) q_p
       const double lhs = p.nu * (s.u - uprev) / dt;
       const double rhs = p.theta * p.kn * s.u * (un - s.u) + (1.0 - p.theta) * qprev;
-      const double scale = std::fabs(p.nu * s.u / dt) + std::fabs(p.nu * uprev / dt) + std::fabs(rhs) + std::fabs(qprev);
+      const double scale = std::fabs(p.nu * s.u / dt) + std::fabs(p.nu * uprev / dt) +
+          std::fabs(rhs) + std::fabs(qprev);
       EXPECT_LE(std::fabs(lhs - rhs), 1e-10 * scale);
-      EXPECT_NEAR(s.q, p.kn * s.u * (un - s.u), 1e-12 * (std::fabs(s.q) + p.kn * s.u * std::fabs(un)));
+      EXPECT_NEAR(s.q, p.kn * s.u * (un - s.u),
+                  1e-12 * (std::fabs(s.q) + p.kn * s.u * std::fabs(un)));
     }
   }
 }
