@@ -39,23 +39,30 @@ def shear_campaign(outdir, quick):
     return tables, N, strain
 
 
+SHIELDS = (0.25, 0.5, 1.0)
+
+
 def resuspension_campaign(outdir, quick):
     N, strain = (150, 0.02) if quick else (300, 12.0)
+    shields = SHIELDS[1:2] if quick else SHIELDS
     res = {}
     for name, comp in (("gradient", 2), ("vorticity", 3)):
         out = outdir / f"resusp_{name}.csv"
         example = REPO / "examples" / f"in.resusp.{name}"
-        sweep.run_points(example, [{"Sh": 0.5, "N": N, "strain": strain, "kappa": 1e6}], out,
-                         outputs={"ytop": "v_ytop", "h0": "v_h0"},
-                         files=(), progress=False)
-        rows = sweep.read_results(out, numeric=True)
-        row = {k: v[-1] for k, v in rows.items()} if isinstance(rows, dict) else rows[-1]
-        prof = Path(row["workdir"]) / f"phi.{name}.txt"
-        y, phi = dumps.profile_from_ave_time(prof)
-        csv = outdir / f"profile_{name}_Sh0.5.csv"
-        dumps.write_profile_csv(csv, y, phi, Sh=0.5, a=1.0, y_floor=2.0, component=comp,
-                                label=f"{name} direction")
-        res[name] = (row, y, phi, csv, comp)
+        sweep.run_points(example, [{"Sh": sh, "N": N, "strain": strain, "kappa": 1e6} for sh in shields],
+                         out, outputs={"ytop": "v_ytop", "h0": "v_h0"}, files=(), progress=False)
+        for row in sweep.read_results(out, numeric=True):
+            sh = float(row["Sh"])
+            if sh not in shields or float(row["N"]) != N or float(row["strain"]) != strain:
+                continue
+            prof = Path(row["workdir"])
+            if not prof.is_absolute():
+                prof = REPO / prof
+            y, phi = dumps.profile_from_ave_time(prof / f"phi.{name}.txt")
+            csv = outdir / f"profile_{name}_Sh{sh:g}.csv"
+            dumps.write_profile_csv(csv, y, phi, Sh=sh, a=1.0, y_floor=2.0, component=comp,
+                                    label=f"{name} direction, Sh = {sh:g}")
+            res[(name, sh)] = (row, y, phi, csv, comp)
     return res, N, strain
 
 
@@ -126,20 +133,23 @@ def write_report(outdir, shear, resusp, elapsed, quick):
     if resusp:
         res, N, strain = resusp
         lines += ["## Viscous resuspension", "",
-                  f"examples/in.resusp.gradient and in.resusp.vorticity: N = {N}, Sh = 0.5, "
+                  f"examples/in.resusp.gradient and in.resusp.vorticity: N = {N}, Sh = "
+                  f"{', '.join(f'{x:g}' for x in sorted({k[1] for k in res}))}, "
                   f"k_n = 1e6 eta gdot a, strain {strain}; phi(y) of compute lubrough/phi averaged over "
                   "the second half; eta_ii = (1/Sh) int_y^inf phi dy' (top 6 a removed). The "
                   f"{strain} strain units of this campaign are not shown to reach the steady state "
                   "(that needs a time series of the profile and longer runs): these rows show the "
                   "analysis chain on real profiles, not converged normal viscosities.", "",
-                  "| direction | h0 | top of the suspension | h/h0 | A | eta_ii range (phi range) | against the paper's eta_ii(phi) |",
-                  "|---|---|---|---|---|---|---|"]
-        for name, (row, y, phi, csv, comp) in res.items():
+                  "| direction | Sh | h0 | top of the suspension | h/h0 | A | eta_ii range (phi range) | against the paper's eta_ii(phi) |",
+                  "|---|---|---|---|---|---|---|---|"]
+        heights = []
+        for (name, sh), (row, y, phi, csv, comp) in sorted(res.items()):
             h0 = float(row["h0"])
             ytop = float(row["ytop"])
-            A = 4.5 * 0.5 / h0
+            A = 4.5 * sh / h0
+            heights.append((name, A, (ytop - 2.0) / h0))
             try:
-                ph, eta = sbm.eta_from_profile(y - 2.0, phi, 0.5)
+                ph, eta = sbm.eta_from_profile(y - 2.0, phi, sh)
                 law = corr.chevremont_eta22 if comp == 2 else corr.chevremont_eta33
                 rng = f"{eta.min():.3g} … {eta.max():.3g} (phi {ph.min():.2f} … {ph.max():.2f})" if len(ph) else "n/a"
                 # the paper's law over the same points: median ratio and the phi it predicts at the bottom
@@ -151,7 +161,14 @@ def write_report(outdir, shear, resusp, elapsed, quick):
                          f"(eta_ii = {eta.max():.3g}), the profile {ph.max():.2f}") if len(ph) else "n/a"
             except Exception as exc:  # a profile too short for the analysis (quick mode)
                 rng, paper = f"n/a ({exc})", "n/a"
-            lines.append(f"| {name} | {h0:.2f} | {ytop - 2.0:.2f} | {(ytop - 2.0) / h0:.3f} | {A:.3g} | {rng} | {paper} |")
+            lines.append(f"| {name} | {sh:g} | {h0:.2f} | {ytop - 2.0:.2f} | {(ytop - 2.0) / h0:.3f} | {A:.3g} | {rng} | {paper} |")
+        htable = figs / "height.csv"
+        htable.write_text("A,h_h0,source\n" + "".join(f"{A!r},{hh!r},{name} direction\n" for name, A, hh in heights))
+        try:
+            plots.plot_height(htable, figs / "height.png")
+            lines += ["", "![h/h0 versus A](validation/height.png)"]
+        except Exception as exc:
+            lines += ["", f"(height plot not made: {exc})"]
         lines.append("")
         profs = [str(r[3]) for r in res.values()]
         try:
