@@ -52,6 +52,33 @@ THERMO_COLS = ("step atoms c_W[37] c_W[38] c_W[41] c_W[42] c_mx[1] c_mx[2] c_mx[
                "pxx pyy pzz pxy")
 
 
+def loaded_pair_script(kn, F):
+    """Two spheres 0.05 a apart; the second (the only one integrated) is pushed onto the first by
+    a constant force F against a Stokes drag. The script stops after its set-up run if probe == 1."""
+    return HEADER + f"""
+region          box block -10 10 -10 10 -10 10
+create_box      1 box
+create_atoms    1 single 0 0 0
+create_atoms    1 single 2.05 0 0
+set             group all diameter 2.0
+set             group all density 1.0
+group           mobile id 2
+pair_style      lubrough 1.0
+pair_coeff      1 1 kn {kn!r} eps 1e-3 mu 0.5
+neighbor        0.3 bin
+neigh_modify    every 1 delay 0 check yes
+fix             integrate mobile nve/sphere
+fix             drag mobile viscous {STOKES_DRAG!r}
+fix             load mobile addforce {-F!r} 0 0
+{REDUCTIONS}
+thermo_style    custom {THERMO_COLS}
+thermo_modify   norm no lost error
+timestep        ${{dt}}
+run             0
+if              "${{probe}} == 1" then quit
+"""
+
+
 def sphere_mass_for_stokes(st, gdot=1.0, a=1.0):
     """m = 6 pi eta a St / gdot, and the density that gives it to a sphere of radius a."""
     m = 6.0 * math.pi * ETA * a * st / gdot
@@ -281,27 +308,7 @@ def test_gap_collapse_beyond_asperity_capacity(run_lammps, lmp_tools):
     log must report collapsed gaps and floor hits, forces stay finite and balance F."""
     kn, hc = 1.0e4, 2.0e-3
     F = 100.0 * kn * hc
-    script = HEADER + f"""
-region          box block -10 10 -10 10 -10 10
-create_box      1 box
-create_atoms    1 single 0 0 0
-create_atoms    1 single 2.05 0 0
-set             group all diameter 2.0
-set             group all density 1.0
-group           mobile id 2
-pair_style      lubrough 1.0
-pair_coeff      1 1 kn {kn!r} eps 1e-3 mu 0.5
-neighbor        0.3 bin
-neigh_modify    every 1 delay 0 check yes
-fix             integrate mobile nve/sphere
-fix             drag mobile viscous {STOKES_DRAG!r}
-fix             load mobile addforce {-F!r} 0 0
-{REDUCTIONS}
-thermo_style    custom {THERMO_COLS}
-thermo_modify   norm no lost error
-timestep        ${{dt}}
-run             0
-if              "${{probe}} == 1" then quit
+    script = loaded_pair_script(kn, F) + f"""
 thermo          20
 run             1000
 {FINAL_DUMPS}
@@ -523,27 +530,7 @@ def test_stiffness_range_two_sphere_approach(run_lammps, lmp_tools, kn):
     finite, u > 0, asperity contact reached (below the asperity capacity for k_n >= 1e5, a
     collapsed gap held by lubrication for smaller k_n)."""
     hc, F = 2.0e-3, 200.0
-    script = HEADER + f"""
-region          box block -10 10 -10 10 -10 10
-create_box      1 box
-create_atoms    1 single 0 0 0
-create_atoms    1 single 2.05 0 0
-set             group all diameter 2.0
-set             group all density 1.0
-group           mobile id 2
-pair_style      lubrough 1.0
-pair_coeff      1 1 kn {kn!r} eps 1e-3 mu 0.5
-neighbor        0.3 bin
-neigh_modify    every 1 delay 0 check yes
-fix             integrate mobile nve/sphere
-fix             drag mobile viscous {STOKES_DRAG!r}
-fix             load mobile addforce {-F!r} 0 0
-{REDUCTIONS}
-thermo_style    custom {THERMO_COLS}
-thermo_modify   norm no lost error
-timestep        ${{dt}}
-run             0
-if              "${{probe}} == 1" then quit
+    script = loaded_pair_script(kn, F) + f"""
 variable        n equal (round(0.3/dt)>2000)*round(0.3/dt)+(round(0.3/dt)<=2000)*2000
 thermo          $(floor(v_n/20))
 run             ${{n}}
