@@ -67,6 +67,8 @@ struct PairOut {
   Vec3 mr;                  // rolling torque on i
   double tw;                // twisting torque on i along n
   double u;                 // true gap
+  double r;                 // centre distance
+  Vec3 n;                   // unit normal (x_i - x_j)/r
   int nsub, fallback, incontact, collapsed, floored;
 };
 
@@ -278,6 +280,8 @@ inline bool pair_law(const PairIn &in, double eta, double cut_lub, double theta,
 
   const double rinv = 1.0 / r;
   const Vec3 n = rinv * in.del;
+  o.r = r;
+  o.n = n;
   const double undot = dot(n, in.v);
 
   LubRough::NormalParams np;
@@ -503,8 +507,8 @@ template <int EFF> void PairLubrough::eval(int history_update)
       }
       touch[jj] = t;
 
-      const double r = std::sqrt(dot(in.del, in.del));
-      const Vec3 n = (1.0 / r) * in.del;
+      const double r = o.r;
+      const Vec3 &n = o.n;
       const double fn = o.fn_lub + o.fn_con;
       const Vec3 fi = fn * n + o.ft;
 
@@ -1212,8 +1216,7 @@ double PairLubrough::single(int i, int j, int itype, int jtype, double, double, 
   if (!table[effects](in, eta, cut_lub, theta, keps_ratio, kroll, exact_radius, update->dt, h_u,
                       h_q, h_ft, h_mr, h_tw, hist, touch, 0, o))
     return 0.0;
-  const double r = std::sqrt(dot(in.del, in.del));
-  fforce = (o.fn_lub + o.fn_con) / r;
+  fforce = (o.fn_lub + o.fn_con) / o.r;
   svector[0] = o.fn_lub;
   svector[1] = o.fn_con;
   svector[2] = o.ft.x;
