@@ -183,6 +183,23 @@ def test_inject_before_last_run():
         sweep.inject_before_last_run("print hi\n# run 5\n", ["x"])
 
 
+def test_series_expressions_become_variables(tmp_path):
+    """References go to fix ave/time as they are; any other expression through a variable."""
+    src = tmp_path / "in.x"
+    src.write_text("variable s equal 2\nrun 10\n")
+    job = sweep.make_job(src, {"s": "v_s"}, series={"s": "v_s", "f": "f_avg[3]",
+                                                    "ycm": "xcm(mobile,y)"}, series_every="5")
+    sweep.write_inputs(job, tmp_path, "results.txt", "series.txt")
+    lines = (tmp_path / "in.example").read_text().splitlines()
+    assert lines[0] == "variable s equal 2" and lines[-1] == "run 10"
+    assert "variable _sweep_ycm equal xcm(mobile,y)" in lines
+    fix = [ln for ln in lines if ln.startswith("fix _sweep_ts")]
+    assert fix == ['fix _sweep_ts all ave/time 5 1 5 v_s f_avg[3] v__sweep_ycm file series.txt '
+                   'format " %.17g"']
+    assert lines.index("variable _sweep_ycm equal xcm(mobile,y)") < lines.index(fix[0]) \
+        < lines.index("run 10")
+
+
 def test_subprocess_command_uses_mpiexec_for_np_above_1(tmp_path):
     job = sweep.make_job(sweep.SHEAR_INPUT, sweep.SHEAR_OUTPUTS)
     lmp = sweep.lmp_binary()
