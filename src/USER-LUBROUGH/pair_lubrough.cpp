@@ -83,6 +83,42 @@ inline void store(double *a, const Vec3 &v)
   a[2] = v.z;
 }
 
+/* add l (x) f of one part of a pair's force to the split virial w (weight wgt, as ev_tally_xyz
+   does globally) and, when vs is given, half of it to each owned atom's per-atom split */
+
+inline void tally_split(double (*w)[9], double **vs, int i, int j, bool jown, double wgt,
+                        const double *l, int part, const Vec3 &fpart)
+{
+  const double fp[3] = {fpart.x, fpart.y, fpart.z};
+  for (int a = 0; a < 3; a++)
+    for (int b = 0; b < 3; b++) w[part][3 * a + b] += wgt * l[a] * fp[b];
+  if (vs) {
+    double *vi = &vs[i][9 * part];
+    for (int a = 0; a < 3; a++)
+      for (int b = 0; b < 3; b++) vi[3 * a + b] += 0.5 * l[a] * fp[b];
+    if (jown) {
+      double *vj = &vs[j][9 * part];
+      for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++) vj[3 * a + b] += 0.5 * l[a] * fp[b];
+    }
+  }
+}
+
+/* the diagnostic counters of pvector (pairs, contacts, extra sub-steps, fallbacks, collapsed,
+   floored) and the smallest u/h_c */
+
+inline void count_pair(double *cnt, double &umin, const PairOut &o, double wgt, double hc,
+                       bool lubn)
+{
+  cnt[0] += wgt;
+  if (o.incontact) cnt[1] += wgt;
+  cnt[2] += wgt * (o.nsub > 1 ? o.nsub - 1 : 0);
+  cnt[3] += wgt * o.fallback;
+  if (o.collapsed) cnt[4] += wgt;
+  if (o.floored) cnt[5] += wgt;
+  if (lubn && (umin == 0.0 || o.u / hc < umin)) umin = o.u / hc;
+}
+
 }    // namespace
 
 /* ---------------------------------------------------------------------- */
@@ -116,6 +152,7 @@ PairLubrough::PairLubrough(LAMMPS *lmp) :
   kroll = 1.0;
   effects = LUBN | CONTACT | FRICTION | LUBT | ROLL | TWIST;
   exact_radius = 0;
+  plain_kernel = 0;
   h_u = h_q = h_ft = h_mr = h_tw = -1;
   history_layout = -1;
   umin_ratio = 0.0;
@@ -227,7 +264,10 @@ void PairLubrough::compute(int eflag, int vflag)
 
   if (neighbor->ago == 0) check_box_width();
 
-  (this->*kernel_table[effects])(update->setupflag == 0);
+  if (plain_kernel)
+    eval_plain(update->setupflag == 0);
+  else
+    (this->*kernel_table[effects])(update->setupflag == 0);
 
   if (peratom_split) {
     if (force->newton_pair) comm->reverse_comm(this);
@@ -252,6 +292,70 @@ struct PairIn {
   double ri, rj;
   double kn, kt, mu, hc;
 };
+
+/* the parameters of a pair's normal element (mean-radius or exact two-sphere squeeze term) */
+
+inline LubRough::NormalParams normal_params(double kn, double hc, double ri, double rj, double eta,
+                                            double theta, double keps_ratio, bool contact,
+                                            int exact)
+{
+  LubRough::NormalParams np;
+  np.kn = kn;
+  np.keps = contact ? keps_ratio * kn : 0.0;
+  np.hc = hc;
+  np.theta = theta;
+  np.umin = LubRough::GAP_FLOOR * hc;
+  const double radsum = ri + rj;
+  if (exact) {
+    const double rstar = ri * rj / radsum;
+    np.nu = 6.0 * LubRough::PI * eta * rstar * rstar;
+  } else
+    np.nu = LubRough::squeeze_coeff(eta, 0.5 * radsum);
+  return np;
+}
+
+/* the normal lubrication element of a pair in range: its state (u, q) from the history at
+   hu, hq (written back when update), the lubrication and contact parts of the normal force and
+   the solver statistics into o; returns the true gap u */
+
+inline double normal_lub_element(const LubRough::NormalParams &np, double un, double undot,
+                                 double dt, double *hu, double *hq, int touch, int update,
+                                 PairOut &o)
+{
+  LubRough::NormalState s;
+  if (!touch) {
+    if (un > np.hc)
+      s = LubRough::normal_first(np, un, undot);
+    else {
+      // a new pair already closer than h_c: start from the static balance of the springs
+      const double ueq = LubRough::normal_gap_nolub(np, un);
+      s.u = (ueq > FIRST_GAP_FLOOR * np.hc) ? ueq : FIRST_GAP_FLOOR * np.hc;
+      s.q = np.nu * undot;
+    }
+    o.nsub = 1;
+  } else {
+    s.u = *hu;
+    s.q = *hq;
+    if (update) {
+      const auto stats = LubRough::normal_step(np, un, dt, s);
+      o.nsub = stats.nsub;
+      o.fallback = stats.fallback;
+      o.floored = stats.floored;
+    }
+  }
+  if (!touch && un > np.hc) {
+    o.fn_lub = 0.0;    // the first step of a new pair carries no force
+    o.fn_con = 0.0;
+  } else {
+    o.fn_con = LubRough::normal_contact_force(np, s);
+    o.fn_lub = np.kn * (s.u - un) - o.fn_con;    // = -q/u, exact sum k_n (u - u_n)
+  }
+  if (update) {
+    *hu = s.u;
+    *hq = s.q;
+  }
+  return s.u;
+}
 
 template <int EFF>
 inline bool pair_law(const PairIn &in, double eta, double cut_lub, double theta, double keps_ratio,
@@ -284,55 +388,14 @@ inline bool pair_law(const PairIn &in, double eta, double cut_lub, double theta,
   o.n = n;
   const double undot = dot(n, in.v);
 
-  LubRough::NormalParams np;
-  np.kn = in.kn;
-  np.keps = contact ? keps_ratio * in.kn : 0.0;
-  np.hc = in.hc;
-  np.theta = theta;
-  np.umin = LubRough::GAP_FLOOR * np.hc;
-  if (exact) {
-    const double rstar = in.ri * in.rj / radsum;
-    np.nu = 6.0 * LubRough::PI * eta * rstar * rstar;
-  } else
-    np.nu = LubRough::squeeze_coeff(eta, abar);
+  const LubRough::NormalParams np =
+      normal_params(in.kn, in.hc, in.ri, in.rj, eta, theta, keps_ratio, contact, exact);
 
   // ---- normal element
   double u;
   o.nsub = o.fallback = o.floored = 0;
   if (lubn) {
-    LubRough::NormalState s;
-    if (!touch) {
-      if (un > np.hc)
-        s = LubRough::normal_first(np, un, undot);
-      else {
-        // a new pair already closer than h_c: start from the static balance of the springs
-        const double ueq = LubRough::normal_gap_nolub(np, un);
-        s.u = (ueq > FIRST_GAP_FLOOR * np.hc) ? ueq : FIRST_GAP_FLOOR * np.hc;
-        s.q = np.nu * undot;
-      }
-      o.nsub = 1;
-    } else {
-      s.u = hist[h_u];
-      s.q = hist[h_q];
-      if (update) {
-        const auto stats = LubRough::normal_step(np, un, dt, s);
-        o.nsub = stats.nsub;
-        o.fallback = stats.fallback;
-        o.floored = stats.floored;
-      }
-    }
-    u = s.u;
-    if (!touch && un > np.hc) {
-      o.fn_lub = 0.0;    // the first step of a new pair carries no force
-      o.fn_con = 0.0;
-    } else {
-      o.fn_con = LubRough::normal_contact_force(np, s);
-      o.fn_lub = np.kn * (u - un) - o.fn_con;    // = -q/u, exact sum k_n (u - u_n)
-    }
-    if (update) {
-      hist[h_u] = s.u;
-      hist[h_q] = s.q;
-    }
+    u = normal_lub_element(np, un, undot, dt, hist + h_u, hist + h_q, touch, update, o);
   } else {
     u = LubRough::normal_gap_nolub(np, un);
     o.fn_lub = 0.0;
@@ -417,16 +480,26 @@ inline bool pair_law(const PairIn &in, double eta, double cut_lub, double theta,
    the coefficients of a pair from its types and radii (E per atom, eps per surface)
 ------------------------------------------------------------------------- */
 
-template <class In> inline void PairLubrough::fill_coeffs(In &in, int itype, int jtype) const
+inline double PairLubrough::pair_kn(int itype, int jtype, double ri, double rj) const
 {
   if (kn_e[itype][jtype]) {
-    const double ei = kn_side[itype][jtype] * in.ri, ej = kn_side[jtype][itype] * in.rj;
-    in.kn = 2.0 * ei * ej / (ei + ej);
-  } else
-    in.kn = kn_side[itype][jtype];
+    const double ei = kn_side[itype][jtype] * ri, ej = kn_side[jtype][itype] * rj;
+    return 2.0 * ei * ej / (ei + ej);
+  }
+  return kn_side[itype][jtype];
+}
+
+inline double PairLubrough::pair_hc(int itype, int jtype, double ri, double rj) const
+{
+  return eps_side[itype][jtype] * ri + eps_side[jtype][itype] * rj;
+}
+
+template <class In> inline void PairLubrough::fill_coeffs(In &in, int itype, int jtype) const
+{
+  in.kn = pair_kn(itype, jtype, in.ri, in.rj);
   in.kt = kt_ratio[itype][jtype] ? kt_val[itype][jtype] * in.kn : kt_val[itype][jtype];
   in.mu = mu_val[itype][jtype];
-  in.hc = eps_side[itype][jtype] * in.ri + eps_side[jtype][itype] * in.rj;
+  in.hc = pair_hc(itype, jtype, in.ri, in.rj);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -547,39 +620,120 @@ template <int EFF> void PairLubrough::eval(int history_update)
       // split virial l (x) f per part, weighted as ev_tally_xyz does globally
       const double wgt = jown ? 1.0 : 0.5;
       const double l[3] = {in.del.x, in.del.y, in.del.z};
-      auto add = [&](int part, const Vec3 &fpart) {
-        const double fp[3] = {fpart.x, fpart.y, fpart.z};
-        for (int a = 0; a < 3; a++)
-          for (int b = 0; b < 3; b++) w[part][3 * a + b] += wgt * l[a] * fp[b];
-        if (vs) {
-          double *vi = &vs[i][9 * part];
-          for (int a = 0; a < 3; a++)
-            for (int b = 0; b < 3; b++) vi[3 * a + b] += 0.5 * l[a] * fp[b];
-          if (jown) {
-            double *vj = &vs[j][9 * part];
-            for (int a = 0; a < 3; a++)
-              for (int b = 0; b < 3; b++) vj[3 * a + b] += 0.5 * l[a] * fp[b];
-          }
-        }
-      };
-      if (EFF & CONTACT) add(CONTACT_NORMAL, o.fn_con * n);
-      if (lubn) add(LUB_NORMAL, o.fn_lub * n);
+      if (EFF & CONTACT) tally_split(w, vs, i, j, jown, wgt, l, CONTACT_NORMAL, o.fn_con * n);
+      if (lubn) tally_split(w, vs, i, j, jown, wgt, l, LUB_NORMAL, o.fn_lub * n);
       if (tangential) {
-        add(CONTACT_TANGENTIAL, o.ftc);
-        add(LUB_TANGENTIAL, o.ft - o.ftc);
+        tally_split(w, vs, i, j, jown, wgt, l, CONTACT_TANGENTIAL, o.ftc);
+        tally_split(w, vs, i, j, jown, wgt, l, LUB_TANGENTIAL, o.ft - o.ftc);
       }
-
-      cnt[0] += wgt;
-      if (o.incontact) cnt[1] += wgt;
-      cnt[2] += wgt * (o.nsub > 1 ? o.nsub - 1 : 0);
-      cnt[3] += wgt * o.fallback;
-      if (o.collapsed) cnt[4] += wgt;
-      if (o.floored) cnt[5] += wgt;
-      if (lubn && (umin == 0.0 || o.u / in.hc < umin)) umin = o.u / in.hc;
+      count_pair(cnt, umin, o, wgt, in.hc, lubn);
 
       if (evflag)
         ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, fi.x, fi.y, fi.z, in.del.x, in.del.y,
                      in.del.z);
+    }
+  }
+
+  for (int k = 0; k < NPART; k++)
+    for (int m = 0; m < 9; m++) wsplit[k][m] += w[k][m];
+  for (int m = 0; m < NCOUNT; m++) pvector[NSTRESS + m] += cnt[m];
+  umin_ratio = umin;
+  if (history_update) {
+    ncollapse_run += cnt[4];
+    nfloor_run += cnt[5];
+  }
+}
+
+/* ----------------------------------------------------------------------
+   the plain kernel (pair_style lubrough ... kernel plain): normal lubrication
+   and asperity contact written out with none of the other effects' code; the
+   reference that the generic kernel with those effects off is measured
+   against (bench/run.py effects). Same forces, virial split and counters.
+------------------------------------------------------------------------- */
+
+void PairLubrough::eval_plain(int history_update)
+{
+  double **x = atom->x;
+  double **v = atom->v;
+  double **f = atom->f;
+  double *radius = atom->radius;
+  int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const int newton_pair = force->newton_pair;
+  const double dt = update->dt;
+
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+  int **firsttouch = fix_history->firstflag;
+  double **firsthistory = fix_history->firstvalue;
+
+  double w[NPART][9];
+  std::memset(w, 0, sizeof(w));
+  double **vs = peratom_split ? vsplit : nullptr;
+  double cnt[NCOUNT] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  double umin = umin_ratio;
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int itype = type[i];
+    const int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    int *touch = firsttouch[i];
+    double *allhistory = firsthistory[i];
+
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const int jtype = type[j];
+      double *hist = &allhistory[size_history * jj];
+      const double l[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
+      const double ri = radius[i], rj = radius[j], radsum = ri + rj;
+      const double rsq = l[0] * l[0] + l[1] * l[1] + l[2] * l[2];
+      bool inrange = rsq < cutsq_pair[itype][jtype] * radsum * radsum || touch[jj];
+      double r = 0.0, un = 0.0;
+      if (inrange) {
+        r = std::sqrt(rsq);
+        un = r - radsum;
+        inrange = un < cut_lub * 0.5 * radsum || (touch[jj] && hist[h_u] < KEEP_DEFLECTED * un);
+      }
+      if (!inrange || r == 0.0) {
+        if (touch[jj]) {
+          touch[jj] = 0;
+          for (int m = 0; m < size_history; m++) hist[m] = 0.0;
+        }
+        continue;
+      }
+
+      const Vec3 n = (1.0 / r) * Vec3{l[0], l[1], l[2]};
+      const Vec3 dv{v[i][0] - v[j][0], v[i][1] - v[j][1], v[i][2] - v[j][2]};
+      const double hc = pair_hc(itype, jtype, ri, rj);
+      const LubRough::NormalParams np = normal_params(pair_kn(itype, jtype, ri, rj), hc, ri, rj,
+                                                      eta, theta, keps_ratio, true, exact_radius);
+      PairOut o;
+      o.nsub = o.fallback = o.floored = 0;
+      o.u = normal_lub_element(np, un, dot(n, dv), dt, hist + h_u, hist + h_q, touch[jj],
+                               history_update, o);
+      if (history_update) touch[jj] = 1;
+      o.incontact = o.u < hc;
+      o.collapsed = o.u < COLLAPSE_RATIO * hc;
+
+      const Vec3 fi = (o.fn_lub + o.fn_con) * n;
+      f[i][0] += fi.x;
+      f[i][1] += fi.y;
+      f[i][2] += fi.z;
+      const bool jown = newton_pair || j < nlocal;
+      if (jown) {
+        f[j][0] -= fi.x;
+        f[j][1] -= fi.y;
+        f[j][2] -= fi.z;
+      }
+      const double wgt = jown ? 1.0 : 0.5;
+      tally_split(w, vs, i, j, jown, wgt, l, CONTACT_NORMAL, o.fn_con * n);
+      tally_split(w, vs, i, j, jown, wgt, l, LUB_NORMAL, o.fn_lub * n);
+      count_pair(cnt, umin, o, wgt, hc, true);
+      if (evflag)
+        ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, fi.x, fi.y, fi.z, l[0], l[1], l[2]);
     }
   }
 
@@ -634,7 +788,7 @@ void PairLubrough::settings(int narg, char **arg)
   // parse and check everything first: a rejected command leaves the pair style as it was.
   // A repeated pair_style command starts again from the defaults.
   double n_cut = 2.0, n_theta = 0.55, n_keps = 1.0, n_kroll = 1.0;
-  int n_effects = LUBN | CONTACT | FRICTION | LUBT | ROLL | TWIST, n_exact = 0;
+  int n_effects = LUBN | CONTACT | FRICTION | LUBT | ROLL | TWIST, n_exact = 0, n_plain = 0;
 
   const double n_eta = utils::numeric(FLERR, arg[0], false, lmp);
   if (n_eta <= 0.0)
@@ -670,6 +824,13 @@ void PairLubrough::settings(int narg, char **arg)
         n_exact = 1;
       else
         error->all(FLERR, "Pair style lubrough radius must be 'mean' or 'exact', got '{}'", val);
+    } else if (kw == "kernel") {
+      if (val == "generic")
+        n_plain = 0;
+      else if (val == "plain")
+        n_plain = 1;
+      else
+        error->all(FLERR, "Pair style lubrough kernel must be 'generic' or 'plain', got '{}'", val);
     } else if (kw == "cutoff" || kw == "theta" || kw == "keps" || kw == "kroll") {
       const double x = utils::numeric(FLERR, val, false, lmp);
       if (kw == "cutoff") {
@@ -706,6 +867,11 @@ void PairLubrough::settings(int narg, char **arg)
                "with 'contact no'");
   if (n_effects == 0)
     error->all(FLERR, "Pair style lubrough: all effects are switched off; nothing to compute");
+  if (n_plain && n_effects != (LUBN | CONTACT))
+    error->all(FLERR,
+               "Pair style lubrough: kernel plain computes normal lubrication and asperity "
+               "contact only; add 'friction no tangential no rolling no twisting no' (and keep "
+               "'normal yes contact yes') or use 'kernel generic'");
 
   // accepted
   eta = n_eta;
@@ -715,6 +881,7 @@ void PairLubrough::settings(int narg, char **arg)
   kroll = n_kroll;
   effects = n_effects;
   exact_radius = n_exact;
+  plain_kernel = n_plain;
 
   const int old_layout = history_layout;
   set_history_layout();

@@ -62,6 +62,7 @@ class PairLubrough : public Pair {
   void unpack_reverse_comm(int, int *, double *) override;
 
   template <int EFF> void eval(int history_update);
+  void eval_plain(int history_update);
   using KernelFn = void (PairLubrough::*)(int);
 
  protected:
@@ -73,6 +74,7 @@ class PairLubrough : public Pair {
   int effects;          // active effect bits
   int size_history;     // doubles of history per pair
   int exact_radius;     // 1: exact two-sphere prefactors, 0: mean radius (reference model)
+  int plain_kernel;     // 1: the hand-written normal + contact kernel (benchmark reference)
 
   // history layout (offsets into a pair's values, -1 if absent)
   int h_u, h_q, h_ft, h_mr, h_tw;
@@ -99,6 +101,8 @@ class PairLubrough : public Pair {
   void allocate();
   void set_history_layout();
   template <class In> void fill_coeffs(In &, int, int) const;
+  double pair_kn(int, int, double, double) const;
+  double pair_hc(int, int, double, double) const;
   double stable_timestep(double &kmax, double &mmin);
   void check_box_width();
 };

@@ -95,6 +95,13 @@ PAIR_STYLE_ERRORS = [
     ("eta_zero", "pair_style lubrough 0", "viscosity eta must be > 0, got 0"),
     ("eta_negative", "pair_style lubrough -2.5", "viscosity eta must be > 0, got -2.5"),
     ("theta_zero", "pair_style lubrough 1.0 theta 0", "theta must be in (0,1], got 0"),
+    ("kernel_bad_value", "pair_style lubrough 1.0 kernel fast",
+     "kernel must be 'generic' or 'plain', got 'fast'"),
+    ("kernel_plain_with_tangential_effects", "pair_style lubrough 1.0 kernel plain",
+     "kernel plain computes normal lubrication and asperity"),
+    ("kernel_plain_without_contact",
+     "pair_style lubrough 1.0 kernel plain contact no friction no tangential no rolling no "
+     "twisting no", "kernel plain computes normal lubrication"),
     ("theta_negative", "pair_style lubrough 1.0 theta -0.5", "theta must be in (0,1], got -0.5"),
     ("theta_above_one", "pair_style lubrough 1.0 theta 1.01", "theta must be in (0,1], got 1.01"),
     ("cutoff_zero", "pair_style lubrough 1.0 cutoff 0", "cutoff must be > 0"),
