@@ -52,7 +52,21 @@ def section_effects(suffix, out):
     for r in rows:
         p = float(r["pair_min_s_per_particle_step"])
         lines.append(f"| {r['effects']} | `{r['pair_style']}` | {p * 1e9:.1f} ({float(r['pair_median']) * 1e9:.1f}) | {p / full:.2f} |")
+    lines += ["", *all_off_versus_plain(rows, "pair_min_s_per_particle_step", "Pair time (min over the repeats)")]
     return lines + [""]
+
+
+def all_off_versus_plain(rows, column, what):
+    """The generic kernel with the extras off against the plain kernel (no code of the extras)."""
+    off = [r for r in rows if r["effects"].startswith("extras off")]
+    plain = [r for r in rows if r["effects"].startswith("plain kernel")]
+    if not off or not plain:
+        return []
+    ratio = float(off[0][column]) / float(plain[0][column])
+    verdict = "within" if abs(ratio - 1.0) <= 0.02 else "not within"
+    return [f"All effects but normal lubrication and contact off, against the plain kernel that has "
+            f"no code of the other effects (`kernel plain`, same forces to the last bit): {what} "
+            f"ratio {ratio:.3f}, {verdict} 2 %."]
 
 
 def section_effects_ir(suffix):
@@ -68,6 +82,8 @@ def section_effects_ir(suffix):
     for r in rows:
         p = float(r["pair_instructions_per_particle_step"])
         lines.append(f"| {r['effects']} | {float(r['instructions_per_particle_step']):.0f} | {p:.0f} | {p / full:.2f} |")
+    lines += ["", *all_off_versus_plain(rows, "pair_instructions_per_particle_step",
+                                        "instructions in the pair style")]
     return lines + [""]
 
 
@@ -78,14 +94,31 @@ def section_baselines(suffix):
     gran = [r for r in rows if r["case"].startswith("granular")]
     ref = float(gran[0]["pair_min_s_per_particle_step"]) if gran else float("nan")
     lines = ["## Against the LAMMPS baselines", "", f"Machine and date: {machine}.", "",
-             "Same packing and neighbor settings (k_n = 1e6, k_t = 5e5, mu = 0.5); `pair granular` with a "
-             "linear history contact is the floor cost of a history pair style. `pair lubricate` is not "
-             "included: it needs monodisperse spheres (lubricate/poly: a different flow set-up) and "
-             "replaces rather than overlays the contact law.", "",
-             "| case | pair_style | pair ns per particle-step (min) | ratio to pair granular |", "|---|---|---|---|"]
+             f"Same packing (N = {rows[0]['N']}, phi = 0.50, 5 % polydisperse, sheared) and neighbor "
+             "skin; k_n = 1e6, k_t = 5e5, mu = 0.5. `pair granular` with a linear history contact is "
+             "the floor cost of a history pair style; run again with lubrough's neighbor range "
+             "(pair_coeff ... cutoff 4.6) it shows what the longer list alone costs. LAMMPS' own "
+             "lubrication is `lubricate/poly` (Ball-Melrose squeeze and log terms, no FLD, no "
+             "volume-fraction correction, inner cutoff 2.002, outer 4.6) overlaid on granular; it "
+             "needs newton off, so lubrough is timed with newton off too. Each case runs at the "
+             "benchmark's step 1e-5 where it stays finite, else at the largest of 1e-6, 3e-7, 1e-7 "
+             "that does (column dt): the explicit lubrication needs dt below m h_in/(6 pi eta a^2), "
+             "lubrough's implicit elements do not.", "",
+             "| case | pair_style | dt | pair ns per particle-step (min) | median | ratio to pair granular | wall time per unit strain relative to lubrough (same newton) |",
+             "|---|---|---|---|---|---|---|"]
+    lub = {("off" if "newton off" in r["case"] else "on"): r for r in rows
+           if r["case"].startswith("lubrough full model")}
     for r in rows:
         p = float(r["pair_min_s_per_particle_step"])
-        lines.append(f"| {r['case']} | `{r['pair_style']}` | {p * 1e9:.1f} | {p / ref:.2f} |")
+        dt = float(r.get("dt") or 1e-5)
+        nw = "off" if "newton off" in r["case"] else "on"
+        rel = ""
+        if nw in lub:
+            lp = float(lub[nw]["pair_min_s_per_particle_step"])
+            ldt = float(lub[nw].get("dt") or 1e-5)
+            rel = f"{(p / dt) / (lp / ldt):.3g}"
+        lines.append(f"| {r['case']} | `{r['pair_style']}` | {dt:g} | {p * 1e9:.1f} | "
+                     f"{float(r['pair_median']) * 1e9:.1f} | {p / ref:.2f} | {rel} |")
     return lines + [""]
 
 
@@ -132,8 +165,10 @@ def section_accuracy(suffix, figdir):
     machine, rows = read("accuracy" + suffix)
     if not rows:
         return ["(no accuracy results)"]
+    phis = sorted({r["phi"] for r in rows}, key=float)
     lines = ["## Accuracy versus cost", "", f"Machine and date: {machine}.", "",
-             "examples/in.shear at mu = 0.5, one setting changed at a time from the base (N = 300, strain "
+             f"examples/in.shear at mu = 0.5 and phi = {', '.join(phis)}, one setting changed at a "
+             "time from the base (N = 300, strain "
              "1.5, k_n = 1e7 eta gdot a, dt = 0.8 x the printed stable step, theta = 0.55, cutoff 2); "
              "eta_r and eta_22 averaged over the last half of the strain, with block-averaged standard "
              "errors. The deviation is from the converged end of each axis (smallest dt, stiffest k_n, "
@@ -155,21 +190,26 @@ def section_accuracy(suffix, figdir):
                      f"{f(r['eta_22'])} ± {f(r['eta_22_err'], 2)} | {dev_r * 100:+.1f} % | {dev_22 * 100:+.1f} % | "
                      f"{f(r['s_per_unit_strain'])} | {float(r['s_per_particle_step']) * 1e9:.0f} | {f(r['collapsed_pairs_mean'])} |")
         if axis != "window" and math.isfinite(dev_r):
-            pts.append((float(r["s_per_unit_strain"]), abs(dev_r), f"{axis}={r['value']}"))
+            pts.append((float(r["s_per_unit_strain"]), abs(dev_r), f"{axis}={r['value']}", r["phi"]))
     if pts:
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
         figdir.mkdir(parents=True, exist_ok=True)
         fig, ax = plt.subplots(figsize=(6, 4.5))
-        for cost, err, label in pts:
-            ax.plot(cost, max(err, 1e-4), "o")
+        markers = dict(zip(phis, "os^vD"))
+        colors = dict(zip(phis, ("C0", "C3", "C2", "C1", "C4")))
+        for phi in phis:
+            ax.plot([], [], markers[phi], color=colors[phi], label=f"phi = {phi}")
+        for cost, err, label, phi in pts:
+            ax.plot(cost, max(err, 1e-4), markers[phi], color=colors[phi])
             ax.annotate(label, (cost, max(err, 1e-4)), fontsize=7)
+        ax.legend(fontsize=8)
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel("wall time per unit strain (s)")
         ax.set_ylabel("|relative deviation of eta_r| from the converged setting")
-        ax.set_title("accuracy versus cost (in.shear, phi = 0.50)")
+        ax.set_title("accuracy versus cost (in.shear)")
         fig.tight_layout()
         fig.savefig(figdir / f"pareto{suffix}.png", dpi=120)
         plt.close(fig)

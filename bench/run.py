@@ -48,17 +48,29 @@ EFFECTS = [
     ("extras off (normal lubrication + contact)",
      "lubrough 1.0 tangential no rolling no twisting no friction no"),
     ("contact only", "lubrough 1.0 normal no tangential no rolling no twisting no friction no"),
+    # the reference of the all-off kernel: the same physics written without any other effect's code
+    ("plain kernel (normal lubrication + contact, no code of the other effects)",
+     "lubrough 1.0 tangential no rolling no twisting no friction no kernel plain"),
 ]
+ALL_OFF = "extras off (normal lubrication + contact)"
+PLAIN = EFFECTS[-1][0]
 COEFF = "1 1 kn 1e6 ktratio 0.5 mu 0.5 eps 1e-3"
 
 
-def run_lmp(args, cwd):
+class RunFailed(RuntimeError):
+    pass
+
+
+def run_lmp(args, cwd, fatal=True):
     env = dict(os.environ, OMP_NUM_THREADS="1")
     cmd = [str(LMP), "-log", "log.lammps", "-screen", "none", "-nocite"] + args
     res = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True)
     log = (Path(cwd) / "log.lammps").read_text() if (Path(cwd) / "log.lammps").exists() else ""
     if res.returncode != 0:
-        sys.exit(f"lmp failed: {' '.join(cmd)}\n{res.stdout[-2000:]}{res.stderr[-2000:]}{log[-2000:]}")
+        msg = f"lmp failed: {' '.join(cmd)}\n{res.stdout[-2000:]}{res.stderr[-2000:]}{log[-2000:]}"
+        if not fatal:
+            raise RunFailed(msg)
+        sys.exit(msg)
     return log
 
 
@@ -80,14 +92,34 @@ def parse_timing(log):
     return float(loop), float(pairs[-1]), int(steps), int(atoms)
 
 
-def time_point(data, pairstyle, paircoeff, steps, warm, dt, repeats):
+def bench_args(data, pairstyle, paircoeff, steps, warm, dt, newton="on"):
+    """in.bench's variables; paircoeff: the pair_coeff arguments, or a pair of them (hybrid)."""
+    coeffs = [paircoeff] if isinstance(paircoeff, str) else list(paircoeff)
+    return ["-in", str(HERE / "in.bench"), "-var", "data", str(data),
+            "-var", "pairstyle", pairstyle, "-var", "paircoeff", coeffs[0],
+            "-var", "ncoeff", str(len(coeffs)), "-var", "paircoeff2", coeffs[-1],
+            "-var", "steps", str(steps), "-var", "warm", str(warm),
+            "-var", "dt", str(dt), "-var", "newton", newton]
+
+
+def stable_dt(data, pairstyle, paircoeff, steps, warm, dts, newton="on"):
+    """The largest time step of ``dts`` over which the benchmark run stays finite."""
+    for dt in sorted(dts, reverse=True):
+        with tempfile.TemporaryDirectory() as d:
+            try:
+                run_lmp(bench_args(data, pairstyle, paircoeff, steps, warm, dt, newton), d,
+                        fatal=False)
+                return dt
+            except RunFailed:
+                continue
+    sys.exit(f"{pairstyle}: unstable at every time step of {dts}")
+
+
+def time_point(data, pairstyle, paircoeff, steps, warm, dt, repeats, newton="on"):
     rows = []
     for _ in range(repeats):
         with tempfile.TemporaryDirectory() as d:
-            log = run_lmp(["-in", str(HERE / "in.bench"), "-var", "data", str(data),
-                           "-var", "pairstyle", pairstyle, "-var", "paircoeff", paircoeff,
-                           "-var", "steps", str(steps), "-var", "warm", str(warm),
-                           "-var", "dt", str(dt)], d)
+            log = run_lmp(bench_args(data, pairstyle, paircoeff, steps, warm, dt, newton), d)
         loop, pair, nsteps, natoms = parse_timing(log)
         rows.append((loop / (nsteps * natoms), pair / (nsteps * natoms)))
     return rows
@@ -166,26 +198,40 @@ def bench_effects_ir(args):
 def bench_baselines(args):
     n, steps, warm = (500, 300, 100) if args.quick else (2000, 1500, 300)
     data = packing(n, 0.50)
+    gran = "hooke 1e6 0.0 tangential linear_history 5e5 0.0 0.5 damping mass_velocity"
+    # lubrough's neighbor range: max(r_i + r_j)(1 + cutoff/2) with radii up to 1.15 (5 %
+    # polydisperse, 3 sigma) and cutoff 2
+    lub_range = 4.6
+    # LAMMPS' own lubrication (Ball-Melrose squeeze, log terms; no FLD, no volume-fraction
+    # correction) over granular contacts, up to the same gap as lubrough's cutoff 2 (centre
+    # distance 4 for two unit spheres); lubricate/poly needs newton off
+    lubricate = f"lubricate/poly 2.002 {lub_range}"
     cases = [
-        ("lubrough full model", "lubrough 1.0", COEFF),
+        ("lubrough full model", "lubrough 1.0", COEFF, "on"),
         ("lubrough contact + friction only",
-         "lubrough 1.0 normal no tangential no rolling no twisting no", COEFF),
-        ("granular hooke + linear_history", "granular",
-         "* * hooke 1e6 0.0 tangential linear_history 5e5 0.0 0.5 damping mass_velocity"),
-        ("gran/hooke/history", "gran/hooke/history 1e6 5e5 0.0 0.0 0.5 1", ""),
+         "lubrough 1.0 normal no tangential no rolling no twisting no", COEFF, "on"),
+        ("granular hooke + linear_history", "granular", "* * " + gran, "on"),
+        ("granular hooke + linear_history, lubrough's neighbor range", "granular",
+         f"* * {gran} cutoff {lub_range}", "on"),
+        ("gran/hooke/history", "gran/hooke/history 1e6 5e5 0.0 0.0 0.5 1", "* *", "on"),
+        ("lubrough full model, newton off", "lubrough 1.0", COEFF, "off"),
+        ("lubricate/poly + granular overlay, newton off",
+         "hybrid/overlay lubricate/poly 1.0 1 0 2.002 4.6 1 0 granular",
+         (f"* * {lubricate}", f"* * granular {gran}"), "off"),
     ]
     rows = []
-    for label, style, coeff in cases:
-        if not coeff:
-            coeff = "* *"
-        t = time_point(data, style, coeff, steps, warm, 1e-5, args.repeats)
+    for label, style, coeff, newton in cases:
+        # every case at the benchmark's step 1e-5 if it stays finite there, else at the largest
+        # smaller step that does (explicit lubrication: dt < m h / (6 pi eta a^2) ~ 1e-6 here)
+        dt = stable_dt(data, style, coeff, steps, warm, (1e-5, 1e-6, 3e-7, 1e-7), newton)
+        t = time_point(data, style, coeff, steps, warm, dt, args.repeats, newton)
         pairs = [b for _, b in t]
         loops = [a for a, _ in t]
-        rows.append([label, style, n, steps, args.repeats, min(loops), statistics.median(loops),
+        rows.append([label, style, n, steps, args.repeats, dt, min(loops), statistics.median(loops),
                      min(pairs), statistics.median(pairs)])
-        print(f"{label:45s} pair {min(pairs) * 1e9:8.1f} ns/particle-step")
+        print(f"{label:45s} pair {min(pairs) * 1e9:8.1f} ns/particle-step at dt {dt:g}")
     write_csv("baselines" + ("_quick" if args.quick else ""),
-              ["case", "pair_style", "N", "steps", "repeats", "loop_min_s_per_particle_step",
+              ["case", "pair_style", "N", "steps", "repeats", "dt", "loop_min_s_per_particle_step",
                "loop_median", "pair_min_s_per_particle_step", "pair_median"], rows)
 
 
@@ -274,9 +320,24 @@ def bench_accuracy(args):
                         e1, de1, e2, de2, nc = window_stats(series, params["strain"], frac)
                         rows.append([phi, "window", frac, params["N"], params["strain"], e1, de1, e2, de2,
                                      nc, loop * frac, strain_time, loop / (steps * atoms), wall])
-    write_csv("accuracy" + ("_quick" if args.quick else ""),
-              ["phi", "axis", "value", "N", "strain", "eta_r", "eta_r_err", "eta_22", "eta_22_err",
-               "collapsed_pairs_mean", "loop_s", "s_per_unit_strain", "s_per_particle_step", "wall_s"], rows)
+    header = ["phi", "axis", "value", "N", "strain", "eta_r", "eta_r_err", "eta_22", "eta_22_err",
+              "collapsed_pairs_mean", "loop_s", "s_per_unit_strain", "s_per_particle_step", "wall_s"]
+    name = "accuracy" + ("_quick" if args.quick else "")
+    # the rows of the other volume fractions stay (each phi is its own campaign of runs)
+    kept = [r for r in read_csv_rows(name, header) if float(r[0]) not in [float(p) for p in phis]]
+    write_csv(name, header, kept + rows)
+
+
+def read_csv_rows(name, header):
+    """Rows of an earlier results file with the same columns (none if absent or different)."""
+    path = RESULTS / f"{name}.csv"
+    if not path.exists():
+        return []
+    with open(path, newline="") as fh:
+        rows = [r for r in csv.reader(fh) if r and not r[0].startswith("#")]
+    if not rows or rows[0] != header:
+        return []
+    return rows[1:]
 
 
 # ---------------------------------------------------------------------------------------------
