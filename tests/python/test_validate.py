@@ -17,5 +17,11 @@ def test_quick_validation_writes_report(tmp_path):
     assert "## Homogeneous simple shear" in text and "## Viscous resuspension" in text
     rows = [l for l in text.splitlines() if l.startswith("| yes |") or l.startswith("| no |")]
     assert len(rows) == 4
-    for png in ("viscosities_rolling_yes.png", "ratios_rolling_no.png", "profiles.png"):
-        assert (tmp_path / "validation" / png).stat().st_size > 1000
+    for png in ("viscosities_rolling_yes.png", "ratios_rolling_no.png", "profiles.png",
+                "height.png", "height_series.png", "resusp_vs_shear_22.png",
+                "resusp_vs_shear_33.png"):
+        assert (tmp_path / "validation" / png).stat().st_size > 1000, png
+    # the resuspension table: gradient and vorticity rows, and the inertia rows at raised Re_p
+    resusp = [l for l in text.splitlines() if l.startswith("| 150 |")]
+    assert any("| gradient |" in l for l in resusp) and any("| vorticity |" in l for l in resusp)
+    assert any("| 0.02 |" in l.split("| vorticity |")[1] for l in resusp if "| vorticity |" in l)

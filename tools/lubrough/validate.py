@@ -27,43 +27,143 @@ REPO = Path(__file__).resolve().parents[2]
 PHIM = 0.58   # the paper's jamming fraction for mu = 0.5
 
 
-def shear_campaign(outdir, quick):
-    phis = [0.45, 0.50] if quick else [0.40, 0.45, 0.50, 0.55]
-    N, strain = (150, 0.05) if quick else (300, 1.5)
-    tables = {}
-    for rolling in ("yes", "no"):
-        out = outdir / f"shear_rolling_{rolling}.csv"
-        sweep.phi_sweep(phis, [0.5], N, strain, out=out, kappa=1e7, mode="series",
-                        extra={"rolling": rolling}, progress=False)
-        tables[rolling] = sweep.read_results(out)
-    return tables, N, strain
+SHIELDS = (0.25, 0.5, 1.0)   # the earlier N = 300 campaign
+PARTS = ("shear-rolling-yes", "shear-rolling-no", "resusp-gradient", "resusp-vorticity", "inertia")
 
 
-SHIELDS = (0.25, 0.5, 1.0)
+class Campaign:
+    """The sizes of one campaign (full or quick) and what each part runs."""
+
+    def __init__(self, quick=False, N=1000, strain=2.0, strain_norolling=1.5, resusp_N=1000,
+                 resusp_strain=16.0, shields=(0.5, 1.0), shields_gradient=(0.5,), jobs=1):
+        self.quick = quick
+        if quick:
+            N, strain, strain_norolling = 150, 0.05, 0.05
+            resusp_N, resusp_strain, shields, shields_gradient = 150, 0.02, (0.5,), (0.5,)
+        self.N, self.strain, self.strain_norolling = int(N), float(strain), float(strain_norolling)
+        self.phis = [0.45, 0.50] if quick else [0.40, 0.45, 0.50, 0.55]
+        self.resusp_N, self.resusp_strain = int(resusp_N), float(resusp_strain)
+        self.shields = {"gradient": tuple(shields_gradient), "vorticity": tuple(shields)}
+        # the inertia study: the vorticity scene at the Acrivos number of Sh = 0.5 and the
+        # campaign's h0, Re_p raised from the viscous 3e-3 to 2e-2 and 5e-2 (small N: cheap)
+        self.inertia_N = 150 if quick else 300
+        self.inertia_strain = 0.02 if quick else 12.0
+        self.inertia_rep = (3e-3, 2e-2) if quick else (3e-3, 2e-2, 5e-2)
+        self.jobs = int(jobs)
+
+    @staticmethod
+    def lxz(N):
+        """Periodic box side of the resuspension scenes: the bed height h0 = 12.8 a of N = 300 in a
+        14 a box, whatever N (so that a Shields number gives the same Acrivos number)."""
+        return 14.0 * math.sqrt(N / 300.0)
+
+    def strain_for(self, rolling):
+        return self.strain if rolling == "yes" else self.strain_norolling
 
 
-def resuspension_campaign(outdir, quick):
-    N, strain = (150, 0.02) if quick else (300, 12.0)
-    shields = SHIELDS[1:2] if quick else SHIELDS
+def shear_file(outdir, rolling):
+    return outdir / f"shear_rolling_{rolling}.csv"
+
+
+def run_shear(outdir, c, rolling):
+    sweep.phi_sweep(c.phis, [0.5], c.N, c.strain_for(rolling), out=shear_file(outdir, rolling),
+                    kappa=1e7, mode="series", extra={"rolling": rolling}, progress=False,
+                    jobs=c.jobs)
+
+
+#: the resuspension series: the mean height of the mobile spheres, for the steady-state check
+RESUSP_SERIES = {"ycm": "xcm(mobile,y)", "ytop": "v_ytop"}
+RESUSP_OUTPUTS = {"ytop_end": "v_ytop", "h0": "v_h0", "Sh_used": "v_Sh"}
+
+
+def resusp_file(outdir, name, N):
+    return outdir / f"resusp_{name}_N{N}.csv"
+
+
+def run_resusp(outdir, name, points, out, jobs):
+    example = REPO / "examples" / f"in.resusp.{name}"
+    sweep.run_points(example, points, out, outputs=RESUSP_OUTPUTS, series=RESUSP_SERIES,
+                     series_every="${every}", files=(), progress=False, jobs=jobs)
+
+
+def resusp_points(c, name):
+    N = c.resusp_N
+    return [{"Sh": sh, "N": N, "strain": c.resusp_strain, "kappa": 1e6, "Lxz": round(c.lxz(N), 6)}
+            for sh in c.shields[name]]
+
+
+def inertia_points(c):
+    h0 = c.inertia_N * 4.0 / 3.0 * math.pi / (0.5 * c.lxz(c.inertia_N) ** 2)
+    A = sbm.acrivos(0.5, 1.0, h0)
+    return [{"A": round(A, 6), "Rep": rep, "N": c.inertia_N, "strain": c.inertia_strain,
+             "kappa": 1e6, "Lxz": round(c.lxz(c.inertia_N), 6)} for rep in c.inertia_rep]
+
+
+def run_part(outdir, c, part):
+    if part.startswith("shear-rolling-"):
+        run_shear(outdir, c, part.rsplit("-", 1)[1])
+    elif part.startswith("resusp-"):
+        name = part.split("-", 1)[1]
+        run_resusp(outdir, name, resusp_points(c, name), resusp_file(outdir, name, c.resusp_N), c.jobs)
+    elif part == "inertia":
+        run_resusp(outdir, "vorticity", inertia_points(c), outdir / "inertia_vorticity.csv", c.jobs)
+    else:
+        raise ValueError(f"unknown part {part!r}; the parts are {', '.join(PARTS)}")
+
+
+def drift(workdir, every_strain=0.05, nblocks=10):
+    """Steady-state check of a resuspension run: the slope d(ycm)/d(strain) of the mean height of the
+    mobile spheres over the averaging window (the second half of the run), fitted to nblocks block
+    means (so that the error allows for correlated samples), with its standard error."""
+    data = np.loadtxt(Path(workdir) / "series.txt", comments="#", ndmin=2)
+    ycm = data[:, 1]
+    n = ycm.size
+    half = ycm[n // 2:]
+    nb = min(nblocks, half.size)
+    if nb < 3:
+        return float("nan"), float("nan"), data
+    blocks = np.array_split(half, nb)
+    t = np.array([np.mean(np.arange(len(b)) + sum(len(x) for x in blocks[:k])) for k, b in enumerate(blocks)])
+    t = t * every_strain
+    m = np.array([b.mean() for b in blocks])
+    A = np.vstack([t, np.ones_like(t)]).T
+    coef, res, *_ = np.linalg.lstsq(A, m, rcond=None)
+    resid = m - A @ coef
+    s2 = resid @ resid / max(1, nb - 2)
+    err = math.sqrt(s2 / np.sum((t - t.mean()) ** 2))
+    return float(coef[0]), float(err), data
+
+
+def resusp_results(outdir, name, N, strain, shields, comp, out=None, match=None):
+    """Rows of a resuspension table with their time-averaged profiles, written as profile CSVs."""
+    out = out or resusp_file(outdir, name, N)
     res = {}
-    for name, comp in (("gradient", 2), ("vorticity", 3)):
-        out = outdir / f"resusp_{name}.csv"
-        example = REPO / "examples" / f"in.resusp.{name}"
-        sweep.run_points(example, [{"Sh": sh, "N": N, "strain": strain, "kappa": 1e6} for sh in shields],
-                         out, outputs={"ytop": "v_ytop", "h0": "v_h0"}, files=(), progress=False)
-        for row in sweep.read_results(out, numeric=True):
-            sh = float(row["Sh"])
-            if sh not in shields or float(row["N"]) != N or float(row["strain"]) != strain:
-                continue
-            prof = Path(row["workdir"])
-            if not prof.is_absolute():
-                prof = REPO / prof
-            y, phi = dumps.profile_from_ave_time(prof / f"phi.{name}.txt")
-            csv = outdir / f"profile_{name}_Sh{sh:g}.csv"
-            dumps.write_profile_csv(csv, y, phi, Sh=sh, a=1.0, y_floor=2.0, component=comp,
-                                    label=f"{name} direction, Sh = {sh:g}")
-            res[(name, sh)] = (row, y, phi, csv, comp)
-    return res, N, strain
+    for row in sweep.read_results(out, numeric=True) if out.exists() else []:
+        for k in RESUSP_OUTPUTS:   # series mode stores the outputs as window_<name>
+            if k not in row and "window_" + k in row:
+                row[k] = row["window_" + k]
+        if float(row["N"]) != N or float(row["strain"]) != strain:
+            continue
+        if match is not None and not match(row):
+            continue
+        sh = float(row["Sh_used"]) if "Sh_used" in row else float(row["Sh"])
+        if match is None and float(row["Sh"]) not in shields:
+            continue
+        wd = Path(row["workdir"])
+        if not wd.is_absolute():
+            wd = REPO / wd
+        y, phi = dumps.profile_from_ave_time(wd / f"phi.{name}.txt")
+        tag = f"Sh{sh:g}" if match is None else f"Rep{float(row['Rep']):g}"
+        csv = outdir / f"profile_{name}_N{N}_{tag}.csv"
+        dumps.write_profile_csv(csv, y, phi, Sh=sh, a=1.0, y_floor=2.0, component=comp,
+                                label=f"{name}, Sh = {sh:.3g}" + (f", Re_p = {float(row['Rep']):g}"
+                                                                 if match is not None else ""))
+        slope, slope_err, series = (drift(wd) if (wd / "series.txt").exists()
+                                    else (float("nan"), float("nan"), None))
+        key = sh if match is None else float(row["Rep"])
+        res[key] = {"row": row, "y": y, "phi": phi, "csv": csv, "comp": comp, "slope": slope,
+                    "slope_err": slope_err, "series": series, "Sh": sh}
+    return res
 
 
 def _col(table, name):
@@ -78,7 +178,235 @@ def _relativize(path):
     Path(path).write_text(text.replace(str(REPO) + "/", ""))
 
 
-def write_report(outdir, shear, resusp, elapsed, quick):
+def _shear_groups(table):
+    """(rolling, N, strain) -> rows, in a stable order."""
+    groups = {}
+    for r in table:
+        groups.setdefault((str(r["rolling"]), int(float(r["N"])), float(r["strain"])), []).append(r)
+    return {k: sorted(v, key=lambda r: float(r["phi"])) for k, v in sorted(groups.items(),
+            key=lambda kv: (kv[0][0] != "yes", -kv[0][1], kv[0][2]))}
+
+
+def _write_rows(path, rows):
+    cols = list(rows[0])
+    with open(path, "w") as fh:
+        fh.write(",".join(cols) + "\n")
+        for r in rows:
+            fh.write(",".join(sweep._csv_text(r.get(c, "")) for c in cols) + "\n")
+    return path
+
+
+def _pm(row, name):
+    x = float(row[name])
+    e = float(row.get(name + "_err", float("nan")) or float("nan"))
+    return f"{x:.3g} ± {e:.2g}" if math.isfinite(e) else f"{x:.3g}"
+
+
+def shear_section(outdir, c):
+    figs = outdir / "validation"
+    lines = ["## Homogeneous simple shear", "",
+             "examples/in.shear: 5 % polydisperse spheres, eps = 1e-3, mu = 0.5, k_n = 1e7 eta gdot a "
+             "(rigid-rough), Re_p = 3e-3; means after the MSER transient cut with block-averaged "
+             "standard errors (lubrough.sweep series mode). "
+             f"This campaign: N = {c.N}, strain {c.strain:g} (rolling lubrication on) and "
+             f"{c.strain_norolling:g} (off); the rows of other N are earlier, smaller runs kept in "
+             "the same tables for the finite-size comparison.", "",
+             "| rolling | N | strain | phi | eta_r | eta_22 | eta_22 paper | ratio | eta_33 | "
+             "eta_33 paper | ratio | lambda_3 | lambda_3 paper |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    campaign = {}
+    allrows = {}
+    for rolling in ("yes", "no"):
+        f = shear_file(figs, rolling)
+        if not f.exists():
+            continue
+        for (rol, N, strain), rows in _shear_groups(sweep.read_results(f, numeric=True)).items():
+            rows = [r for r in rows if float(r["mu"]) == 0.5]
+            allrows[(rol, N)] = rows
+            if N == c.N and strain == c.strain_for(rol):
+                campaign[rol] = rows
+            for r in rows:
+                phi = float(r["phi"])
+                e22, e33 = float(r["eta22"]), float(r["eta33"])
+                p22 = float(corr.chevremont_eta22(phi, phim=PHIM))
+                p33 = float(corr.chevremont_eta33(phi, phim=PHIM))
+                pl3 = float(corr.chevremont_lambda3(phi))
+                lines.append(f"| {rol} | {N} | {strain:g} | {phi:.2f} | {_pm(r, 'etar')} | "
+                             f"{_pm(r, 'eta22')} | {p22:.3g} | {e22 / p22:.2f} | {_pm(r, 'eta33')} | "
+                             f"{p33:.3g} | {e33 / p33:.2f} | {e33 / e22:.3g} | {pl3:.3g} |")
+    # the finite-size effect, measured: eta_r at the campaign's N over eta_r of the smallest N
+    fs = []
+    for rol in ("yes", "no"):
+        sizes = sorted(N for (r, N) in allrows if r == rol)
+        if len(sizes) < 2 or c.N not in sizes:
+            continue
+        small = {float(r["phi"]): r for r in allrows[(rol, sizes[0])]}
+        for r in allrows[(rol, c.N)]:
+            phi = float(r["phi"])
+            if phi in small:
+                fs.append(f"rolling {rol}, phi {phi:.2f}: eta_r {float(r['etar']) / float(small[phi]['etar']):.2f}, "
+                          f"eta_22 {float(r['eta22']) / float(small[phi]['eta22']):.2f}")
+    lines += [""]
+    if fs:
+        lines += [f"Finite size, measured (N = {c.N} over the smallest N of the table, same phi): "
+                  + "; ".join(fs) + ".", ""]
+    lines += ["Where the results differ from the paper, and why (read with the table): the paper "
+              "used N = 10 000 spheres and long steady-state windows, this campaign "
+              f"N = {c.N} and {c.strain:g} strain units, so the error bars are the block-averaged "
+              "standard errors of a short window and the finite-size effect (the line above) is not "
+              "removed; near phi_m both grow. The rolling-lubrication convention matters most: the "
+              "near-contact rolling resistance of the reference implementation, (3/2) pi eta a^3 "
+              "ln(a/u), is 2.5 times the Jeffrey-Onishi value (model.md section 4), and the table "
+              "shows how far the viscosities move with it on and off. The ratio lambda_3 = "
+              "eta_33/eta_22 does not depend on the magnitude and is the cleanest comparison.", ""]
+    for rolling, rows in campaign.items():
+        src = _write_rows(figs / f"shear_rolling_{rolling}_N{c.N}.csv", rows)
+        plots.plot_viscosities(src, figs / f"viscosities_rolling_{rolling}.png", phim=PHIM)
+        plots.plot_ratios(src, figs / f"ratios_rolling_{rolling}.png", phim=PHIM)
+        lines += [f"![normal viscosities, rolling {rolling}, N = {c.N}](validation/viscosities_rolling_{rolling}.png)",
+                  f"![lambda ratios, rolling {rolling}, N = {c.N}](validation/ratios_rolling_{rolling}.png)", ""]
+    return lines, campaign
+
+
+def _height(entry):
+    """h (interface of the time-averaged profile above the floor top y = 2 a) and h/h0."""
+    h0 = float(entry["row"]["h0"])
+    h = sbm.interface_height(entry["y"], entry["phi"]) - 2.0
+    return h, h / h0, h0
+
+
+def _against_paper(entry):
+    ph, eta = sbm.eta_from_profile(entry["y"] - 2.0, entry["phi"], entry["Sh"])
+    if not len(ph):
+        return "n/a", "n/a", ph, eta
+    law = corr.chevremont_eta22 if entry["comp"] == 2 else corr.chevremont_eta33
+    ref = law(ph, phim=PHIM)
+    ok = (ph > 0.05) & (ph < PHIM) & (ref > 0)
+    ratio = np.median(eta[ok] / ref[ok]) if np.any(ok) else float("nan")
+    rng = f"{eta.min():.3g} … {eta.max():.3g} (phi {ph.min():.2f} … {ph.max():.2f})"
+    return rng, f"{ratio:.2f}", ph, eta
+
+
+def _against_shear(ph, eta, shear_rows, comp):
+    """Median ratio of the resuspension eta_ii to the homogeneous-shear eta_ii of the same campaign,
+    interpolated in log eta between the shear volume fractions (only inside their range)."""
+    if not shear_rows or not len(ph):
+        return "n/a"
+    name = f"eta{comp}{comp}"
+    sp = np.array([float(r["phi"]) for r in shear_rows])
+    se = np.array([float(r[name]) for r in shear_rows])
+    good = se > 0
+    sp, se = sp[good], se[good]
+    inside = (ph >= sp.min()) & (ph <= sp.max())
+    if sp.size < 2 or not np.any(inside):
+        return "n/a (no overlap in phi)"
+    ref = np.exp(np.interp(ph[inside], sp, np.log(se)))
+    return f"{np.median(eta[inside] / ref):.2f} (phi {ph[inside].min():.2f} … {ph[inside].max():.2f})"
+
+
+def _steady(entry, h0):
+    s, e = entry["slope"], entry["slope_err"]
+    if entry["series"] is None:
+        return "not recorded"
+    if not math.isfinite(s):
+        return "series too short to tell"
+    # the drift of the mean height over the averaging window, relative to h0, per 10 strain units
+    rel = 10.0 * s / h0
+    verdict = "steady" if abs(s) <= 2.0 * e or abs(rel) < 0.01 else "drifting"
+    return f"{rel * 100:+.1f} ± {10.0 * e / h0 * 100:.1f} % h0 per 10 strain ({verdict})"
+
+
+def resusp_section(outdir, c, shear_campaign):
+    figs = outdir / "validation"
+    lines = ["## Viscous resuspension", "",
+             f"examples/in.resusp.gradient and in.resusp.vorticity: N = {c.resusp_N} mobile spheres on a "
+             f"floor, box {c.lxz(c.resusp_N):.1f} a wide (h0 = 12.8 a as for N = 300 in 14 a), "
+             f"k_n = 1e6 eta gdot a, strain {c.resusp_strain:g}; phi(y) of compute lubrough/phi "
+             "averaged over the second half; h is where that profile falls to 1e-3 (sbm.interface_"
+             "height) above the floor top; eta_ii = (1/Sh) int_y^inf phi dy' with the top 6 a "
+             "removed. Steady state: the slope of the mean height of the mobile spheres over the "
+             "averaging window (a line fitted to 10 block means; 'steady' when it is within two "
+             "standard errors of zero or below 1 % of h0 per 10 strain units).", "",
+             "| N | strain | direction | Sh | A | Re_p | h0 | h | h/h0 | drift of the mean height | "
+             "eta_ii range (phi range) | / paper's eta_ii(phi) | / homogeneous shear (same N) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    heights, profiles = [], {2: [], 3: []}
+    series_plots = []
+    tables = []
+    for name, comp in (("gradient", 2), ("vorticity", 3)):
+        tables.append((name, comp, c.resusp_N, c.resusp_strain,
+                       resusp_results(figs, name, c.resusp_N, c.resusp_strain, c.shields[name], comp),
+                       f"N = {c.resusp_N}", True))
+        if not c.quick:   # the earlier N = 300 campaign, 12 strain units (no time series)
+            old = figs / f"resusp_{name}.csv"
+            if old.exists():
+                tables.append((name, comp, 300, 12.0,
+                               resusp_results(figs, name, 300, 12.0, SHIELDS, comp, out=old),
+                               "N = 300", False))
+    inertia = resusp_results(figs, "vorticity", c.inertia_N, c.inertia_strain, (), 3,
+                             out=figs / "inertia_vorticity.csv", match=lambda r: True)
+    tables.append(("vorticity", 3, c.inertia_N, c.inertia_strain, inertia,
+                   f"inertia, N = {c.inertia_N}", False))
+    for name, comp, N, strain, res, source, main in tables:
+        for key, entry in sorted(res.items()):
+            h, hh, h0 = _height(entry)
+            sh = entry["Sh"]
+            A = float(sbm.acrivos(sh, 1.0, h0))
+            rep = float(entry["row"].get("Rep", 3e-3) or 3e-3)
+            rng, paper, ph, eta = _against_paper(entry)
+            vs = _against_shear(ph, eta, shear_campaign.get("yes"), comp) if main else "—"
+            lines.append(f"| {N} | {strain:g} | {name} | {sh:.3g} | {A:.3g} | {rep:g} | {h0:.2f} | "
+                         f"{h:.2f} | {hh:.3f} | {_steady(entry, h0)} | {rng} | {paper} | {vs} |")
+            heights.append((A, hh, rep, f"{name} direction ({source})".replace(",", ";")))
+            if main:
+                profiles[comp].append(str(entry["csv"]))
+            if entry["series"] is not None:
+                series_plots.append((f"{name}, Sh = {sh:.3g}, Re_p = {rep:g}, N = {N}", entry["series"], h0))
+    htable = figs / "height.csv"
+    htable.write_text("A,h_h0,Rep,source\n" + "".join(f"{A!r},{hh!r},{rep!r},{src}\n"
+                                                      for A, hh, rep, src in heights))
+    lines.append("")
+    try:
+        plots.plot_height(htable, figs / "height.png",
+                          inset_A=float(inertia_points(c)[0]["A"]) if inertia else None)
+        lines += ["![h/h0 versus A, inset: versus Re_p at fixed A](validation/height.png)", ""]
+    except Exception as exc:
+        lines += [f"(height plot not made: {exc})", ""]
+    allprof = profiles[2] + profiles[3]
+    if allprof:
+        try:
+            plots.plot_profiles(allprof, figs / "profiles.png")
+            lines += ["![phi profiles, raw and collapsed in y/(a Sh)](validation/profiles.png)", ""]
+        except Exception as exc:
+            lines += [f"(profile plot not made: {exc})", ""]
+    shear_src = figs / f"shear_rolling_yes_N{c.N}.csv"
+    for comp in (2, 3):
+        if not profiles[comp]:
+            continue
+        try:
+            plots.plot_resuspension_vs_shear(profiles[comp], figs / f"resusp_vs_shear_{comp}{comp}.png",
+                                             shear=shear_src if shear_src.exists() else None,
+                                             component=comp, phim=PHIM)
+            lines += [f"![eta_{comp}{comp} from resuspension versus homogeneous shear]"
+                      f"(validation/resusp_vs_shear_{comp}{comp}.png)", ""]
+        except Exception as exc:
+            lines += [f"(eta_{comp}{comp} plot not made: {exc})", ""]
+    if series_plots:
+        plt = plots._pyplot()
+        fig, ax = plt.subplots(figsize=(6.4, 4.0))
+        for label, data, h0 in series_plots:
+            ax.plot(data[:, 0] / data[-1, 0] if data[-1, 0] else data[:, 0], 2.0 * (data[:, 1] - 2.0) / h0,
+                    lw=0.8, label=label)
+        ax.set_xlabel("time step / last step of the run (averaging: second half)")
+        ax.set_ylabel(r"$2(\bar y - 2a)/h_0$")
+        ax.legend(fontsize=6)
+        fig.tight_layout()
+        plots._save(fig, figs / "height_series.png")
+        lines += ["![mean height of the mobile spheres during the runs](validation/height_series.png)", ""]
+    return lines
+
+
+def write_report(outdir, c, elapsed, skip_resuspension=False):
     figs = outdir / "validation"
     for csvfile in figs.glob("*.csv"):
         _relativize(csvfile)
@@ -89,93 +417,16 @@ def write_report(outdir, shear, resusp, elapsed, quick):
         except Exception:
             pass
     lines = ["# Validation: the paper's normal viscosities, reproduced on a 2-core machine", "",
-             "Generated by `tools/lubrough-validate` (this file, its tables and plots); its LAMMPS runs "
-             f"took {point_time / 60:.1f} min of wall time in all (this invocation {elapsed / 60:.1f} min; a "
-             "re-run skips finished points)"
-             f"{' (quick mode: a smoke test, not physics)' if quick else ''}.",
+             "Generated by `tools/lubrough-validate` (this file, its tables and plots); the LAMMPS runs "
+             f"of its tables took {point_time / 60:.1f} min of process wall time in all (this invocation "
+             f"{elapsed / 60:.1f} min; points ran {c.jobs} at a time; a re-run skips finished points)"
+             f"{' (quick mode: a smoke test, not physics)' if c.quick else ''}.",
              "", "Reference: the 2021 paper's new expressions (lubrough.correlations: `chevremont_eta22`, "
              f"`chevremont_eta33`, `chevremont_lambda3`) with phi_m = {PHIM} for mu = 0.5.", ""]
-    tables, N, strain = shear
-    lines += ["## Homogeneous simple shear", "",
-              f"examples/in.shear: N = {N} spheres (5 % polydisperse), eps = 1e-3, mu = 0.5, "
-              f"k_n = 1e7 eta gdot a (rigid-rough), Re_p = 3e-3, strain {strain}; means after the MSER "
-              "transient cut with block-averaged standard errors (lubrough.sweep series mode).", ""]
-    lines += ["| rolling | phi | eta_r | eta_22 | eta_22 paper | ratio | eta_33 | eta_33 paper | ratio | lambda_3 | lambda_3 paper |",
-              "|---|---|---|---|---|---|---|---|---|---|---|"]
-    for rolling, t in tables.items():
-        phi = _col(t, "phi")
-        for k in range(len(phi)):
-            def v(name):
-                x = _col(t, name)[k]
-                e = _col(t, name + "_err")[k] if (name + "_err") in (t if isinstance(t, dict) else t[0]) else float("nan")
-                return f"{x:.3g} ± {e:.2g}" if math.isfinite(e) else f"{x:.3g}"
-            e22, e33 = _col(t, "eta22")[k], _col(t, "eta33")[k]
-            p22 = float(corr.chevremont_eta22(phi[k], phim=PHIM))
-            p33 = float(corr.chevremont_eta33(phi[k], phim=PHIM))
-            pl3 = float(corr.chevremont_lambda3(phi[k]))
-            lines.append(f"| {rolling} | {phi[k]:.2f} | {v('etar')} | {v('eta22')} | {p22:.3g} | {e22 / p22:.2f} | "
-                         f"{v('eta33')} | {p33:.3g} | {e33 / p33:.2f} | {e33 / e22:.3g} | {pl3:.3g} |")
-    lines += ["", "Where the results differ from the paper, and why (read with the table): the paper "
-              "used N = 10 000 spheres and long steady-state windows, this campaign N = "
-              f"{N} and {strain} strain units (half of them averaged), so the error bars are the "
-              "block-averaged standard errors of a short window and finite-size effects are not "
-              "removed; near phi_m both grow. The rolling-lubrication convention matters most: the "
-              "near-contact rolling resistance of the reference implementation, (3/2) pi eta a^3 "
-              "ln(a/u), is 2.5 times the Jeffrey-Onishi value (model.md section 4), and the table "
-              "shows how far the viscosities move with it on and off. The ratio lambda_3 = "
-              "eta_33/eta_22 does not depend on the magnitude and is the cleanest comparison.", ""]
-    for rolling, t in tables.items():
-        src = figs / f"shear_rolling_{rolling}.csv"
-        plots.plot_viscosities(src, figs / f"viscosities_rolling_{rolling}.png", phim=PHIM)
-        plots.plot_ratios(src, figs / f"ratios_rolling_{rolling}.png", phim=PHIM)
-        lines += [f"![normal viscosities, rolling {rolling}](validation/viscosities_rolling_{rolling}.png)",
-                  f"![lambda ratios, rolling {rolling}](validation/ratios_rolling_{rolling}.png)", ""]
-    if resusp:
-        res, N, strain = resusp
-        lines += ["## Viscous resuspension", "",
-                  f"examples/in.resusp.gradient and in.resusp.vorticity: N = {N}, Sh = "
-                  f"{', '.join(f'{x:g}' for x in sorted({k[1] for k in res}))}, "
-                  f"k_n = 1e6 eta gdot a, strain {strain}; phi(y) of compute lubrough/phi averaged over "
-                  "the second half; eta_ii = (1/Sh) int_y^inf phi dy' (top 6 a removed). The "
-                  f"{strain} strain units of this campaign are not shown to reach the steady state "
-                  "(that needs a time series of the profile and longer runs): these rows show the "
-                  "analysis chain on real profiles, not converged normal viscosities.", "",
-                  "| direction | Sh | h0 | top of the suspension | h/h0 | A | eta_ii range (phi range) | against the paper's eta_ii(phi) |",
-                  "|---|---|---|---|---|---|---|---|"]
-        heights = []
-        for (name, sh), (row, y, phi, csv, comp) in sorted(res.items()):
-            h0 = float(row["h0"])
-            ytop = float(row["ytop"])
-            A = 4.5 * sh / h0
-            heights.append((name, A, (ytop - 2.0) / h0))
-            try:
-                ph, eta = sbm.eta_from_profile(y - 2.0, phi, sh)
-                law = corr.chevremont_eta22 if comp == 2 else corr.chevremont_eta33
-                rng = f"{eta.min():.3g} … {eta.max():.3g} (phi {ph.min():.2f} … {ph.max():.2f})" if len(ph) else "n/a"
-                # the paper's law over the same points: median ratio and the phi it predicts at the bottom
-                ok = (ph > 0.05) & (ph < PHIM)
-                ratio = np.median(eta[ok] / law(ph[ok], phim=PHIM)) if np.any(ok) else float("nan")
-                grid = np.linspace(0.05, PHIM - 1e-3, 2000)
-                phib = grid[np.argmin(np.abs(law(grid, phim=PHIM) - eta.max()))]
-                paper = (f"median ratio {ratio:.2f}; the law gives phi = {phib:.2f} at the bottom "
-                         f"(eta_ii = {eta.max():.3g}), the profile {ph.max():.2f}") if len(ph) else "n/a"
-            except Exception as exc:  # a profile too short for the analysis (quick mode)
-                rng, paper = f"n/a ({exc})", "n/a"
-            lines.append(f"| {name} | {sh:g} | {h0:.2f} | {ytop - 2.0:.2f} | {(ytop - 2.0) / h0:.3f} | {A:.3g} | {rng} | {paper} |")
-        htable = figs / "height.csv"
-        htable.write_text("A,h_h0,source\n" + "".join(f"{A!r},{hh!r},{name} direction\n" for name, A, hh in heights))
-        try:
-            plots.plot_height(htable, figs / "height.png")
-            lines += ["", "![h/h0 versus A](validation/height.png)"]
-        except Exception as exc:
-            lines += ["", f"(height plot not made: {exc})"]
-        lines.append("")
-        profs = [str(r[3]) for r in res.values()]
-        try:
-            plots.plot_profiles(profs, figs / "profiles.png")
-            lines += ["![phi profiles](validation/profiles.png)", ""]
-        except Exception as exc:
-            lines += [f"(profile plot not made: {exc})", ""]
+    shear_lines, campaign = shear_section(outdir, c)
+    lines += shear_lines
+    if not skip_resuspension:
+        lines += resusp_section(outdir, c, campaign)
     (outdir / "validation.md").write_text("\n".join(lines) + "\n")
     return outdir / "validation.md"
 
@@ -185,14 +436,38 @@ def main(argv=None):
     ap.add_argument("--out", default=str(REPO / "doc"))
     ap.add_argument("--quick", action="store_true", help="tiny and short: checks the pipeline only")
     ap.add_argument("--skip-resuspension", action="store_true")
+    ap.add_argument("--parts", default=",".join(PARTS),
+                    help="comma-separated parts to run (default all): " + ", ".join(PARTS))
+    ap.add_argument("--no-run", action="store_true", help="only write the report from the tables")
+    ap.add_argument("--no-report", action="store_true", help="only run (e.g. parts in parallel)")
+    ap.add_argument("--jobs", type=int, default=1, help="points run at a time (subprocess runner)")
+    ap.add_argument("--N", type=int, default=1000, help="spheres of the homogeneous shear")
+    ap.add_argument("--strain", type=float, default=2.0, help="shear strain, rolling lubrication on")
+    ap.add_argument("--strain-norolling", type=float, default=1.5, help="shear strain, rolling off")
+    ap.add_argument("--resusp-N", type=int, default=1000)
+    ap.add_argument("--resusp-strain", type=float, default=16.0)
+    ap.add_argument("--shields", type=float, nargs="+", default=[0.5, 1.0],
+                    help="Shields numbers of the vorticity scene")
+    ap.add_argument("--shields-gradient", type=float, nargs="+", default=[0.5])
     args = ap.parse_args(argv)
+    c = Campaign(args.quick, args.N, args.strain, args.strain_norolling, args.resusp_N,
+                 args.resusp_strain, args.shields, args.shields_gradient, args.jobs)
     outdir = Path(args.out)
     (outdir / "validation").mkdir(parents=True, exist_ok=True)
+    parts = [p for p in args.parts.split(",") if p]
+    for p in parts:
+        if p not in PARTS:
+            ap.error(f"unknown part {p!r}; the parts are {', '.join(PARTS)}")
+    if args.skip_resuspension:
+        parts = [p for p in parts if p.startswith("shear")]
     t0 = time.time()
-    shear = shear_campaign(outdir / "validation", args.quick)
-    resusp = None if args.skip_resuspension else resuspension_campaign(outdir / "validation", args.quick)
-    path = write_report(outdir, shear, resusp, time.time() - t0, args.quick)
-    print(f"wrote {path} in {(time.time() - t0) / 60:.1f} min")
+    if not args.no_run:
+        for p in parts:
+            run_part(outdir / "validation", c, p)
+            print(f"lubrough-validate: {p} done after {(time.time() - t0) / 60:.1f} min", flush=True)
+    if not args.no_report:
+        path = write_report(outdir, c, time.time() - t0, args.skip_resuspension)
+        print(f"wrote {path} in {(time.time() - t0) / 60:.1f} min")
 
 
 if __name__ == "__main__":
