@@ -19,6 +19,14 @@
 
 #include <cmath>
 
+// the force loops call these laws once per pair and step: inline them whatever the compiler's
+// size heuristics say (one template instantiation per set of effects makes those loops large)
+#if defined(__GNUC__) || defined(__clang__)
+#define LUBROUGH_INLINE inline __attribute__((always_inline))
+#else
+#define LUBROUGH_INLINE inline
+#endif
+
 namespace LubRough {
 
 static constexpr double PI = 3.14159265358979323846;
@@ -65,7 +73,7 @@ inline double norm(const Vec3 &a)
 /* project v onto the plane normal to the unit vector n, keep its magnitude
    (the tangential history of LAMMPS' linear_history model) */
 
-inline Vec3 rotate_into_plane(const Vec3 &v, const Vec3 &n)
+LUBROUGH_INLINE Vec3 rotate_into_plane(const Vec3 &v, const Vec3 &n)
 {
   const double mag2 = dot(v, v);
   if (mag2 == 0.0) return v;
@@ -86,18 +94,18 @@ inline double squeeze_coeff(double eta, double a)
 }
 
 // tangential lubrication (Frankel-Acrivos form of the reference implementation), gap u > 0
-inline double tangential_coeff(double eta, double a, double u)
+LUBROUGH_INLINE double tangential_coeff(double eta, double a, double u)
 {
   return 0.5 * PI * eta * (-2.0 * a + (2.0 * a + u) * std::log1p(2.0 * a / u));
 }
 
 // rolling and twisting resistances; zero for u >= a
-inline double rolling_coeff(double eta, double a, double u)
+LUBROUGH_INLINE double rolling_coeff(double eta, double a, double u)
 {
   if (u >= a) return 0.0;
   return PI * eta * a * a * (1.5 * a + 0.126 * u) * std::log(a / u);
 }
-inline double twisting_coeff(double eta, double a, double u)
+LUBROUGH_INLINE double twisting_coeff(double eta, double a, double u)
 {
   if (u >= a) return 0.0;
   return PI * eta * a * a * u * std::log(a / u);
@@ -132,7 +140,7 @@ struct NormalStats {
 namespace detail {
 
   // positive root of u^2 + b u + c = 0 closest to uprev; false if none
-  inline bool positive_root(double b, double c, double uprev, double &u)
+  LUBROUGH_INLINE bool positive_root(double b, double c, double uprev, double &u)
   {
     const double disc = b * b - 4.0 * c;
     if (!(disc >= 0.0)) return false;
@@ -152,8 +160,8 @@ namespace detail {
   }
 
   // coefficients of the linearised right-hand side for a contact status
-  inline void coefficients(const NormalParams &p, double un, bool contact, double &keff,
-                           double &une)
+  LUBROUGH_INLINE void coefficients(const NormalParams &p, double un, bool contact, double &keff,
+                                    double &une)
   {
     if (contact && p.keps > 0.0) {
       keff = p.kn + p.keps;
@@ -165,8 +173,8 @@ namespace detail {
   }
 
   // one theta-step with a given contact status; false when no positive root exists
-  inline bool theta_solve(const NormalParams &p, double theta, bool contact, double un, double dt,
-                          const NormalState &prev, NormalState &next)
+  LUBROUGH_INLINE bool theta_solve(const NormalParams &p, double theta, bool contact, double un,
+                                   double dt, const NormalState &prev, NormalState &next)
   {
     double keff, une;
     coefficients(p, un, contact, keff, une);
@@ -181,8 +189,8 @@ namespace detail {
   }
 
   // theta-step with the contact-status correction (one re-solve)
-  inline bool step_once(const NormalParams &p, double theta, double un, double dt,
-                        const NormalState &prev, NormalState &next)
+  LUBROUGH_INLINE bool step_once(const NormalParams &p, double theta, double un, double dt,
+                                 const NormalState &prev, NormalState &next)
   {
     const bool status = (p.keps > 0.0) && prev.u < p.hc;
     if (!theta_solve(p, theta, status, un, dt, prev, next)) return false;
@@ -219,10 +227,19 @@ namespace detail {
 /* advance the gap state over dt to the undeformed gap un (end of step).
    With theta = 1 no sub-stepping is ever needed. */
 
-inline NormalStats normal_step(const NormalParams &p, double un, double dt, NormalState &s)
+LUBROUGH_INLINE NormalStats normal_step(const NormalParams &p, double un, double dt, NormalState &s)
 {
   NormalStats stats{0, 0, 0};
-  detail::step_recursive(p, un, dt, 0, s, stats);
+  // the usual case, one step, written out so that it inlines into the force loop; the
+  // recursion (sub-steps, fallback) only when it fails: the same as step_recursive at level 0
+  NormalState next;
+  if (detail::step_once(p, p.theta, un, dt, s, next)) {
+    s = next;
+    stats.nsub = 1;
+  } else {
+    detail::step_recursive(p, un, 0.5 * dt, 1, s, stats);
+    detail::step_recursive(p, un, 0.5 * dt, 1, s, stats);
+  }
   if (s.u < p.umin) {
     // a gap loaded far beyond the asperities' capacity decays exponentially without bound; hold it
     // at umin (the element then acts as the spring k_n) and report it
@@ -238,7 +255,7 @@ inline NormalStats normal_step(const NormalParams &p, double un, double dt, Norm
 /* the state of a pair that has just come into range: u = u_n, q = nu du_n/dt;
    the normal force is zero on this first step */
 
-inline NormalState normal_first(const NormalParams &p, double un, double undot)
+LUBROUGH_INLINE NormalState normal_first(const NormalParams &p, double un, double undot)
 {
   return {un, p.nu * undot};
 }
@@ -250,7 +267,7 @@ inline double normal_lub_force(const NormalState &s)
 {
   return -s.q / s.u;
 }
-inline double normal_contact_force(const NormalParams &p, const NormalState &s)
+LUBROUGH_INLINE double normal_contact_force(const NormalParams &p, const NormalState &s)
 {
   return (s.u < p.hc) ? p.keps * (p.hc - s.u) : 0.0;
 }
@@ -258,7 +275,7 @@ inline double normal_contact_force(const NormalParams &p, const NormalState &s)
 /* without normal lubrication the element is algebraic:
    k_n (u_n - u) = -k_eps max(0, h_c - u) */
 
-inline double normal_gap_nolub(const NormalParams &p, double un)
+LUBROUGH_INLINE double normal_gap_nolub(const NormalParams &p, double un)
 {
   if (un >= p.hc || p.keps <= 0.0) return un;
   return (p.kn * un + p.keps * p.hc) / (p.kn + p.keps);
@@ -280,8 +297,8 @@ struct TangentialResult {
   bool slip;
 };
 
-inline TangentialResult tangential_step(const Vec3 &fprev, const Vec3 &ds, double kt, double nut,
-                                        double dt, bool friction, double cap)
+LUBROUGH_INLINE TangentialResult tangential_step(const Vec3 &fprev, const Vec3 &ds, double kt,
+                                                 double nut, double dt, bool friction, double cap)
 {
   TangentialResult r;
   r.slip = false;
@@ -314,7 +331,7 @@ inline TangentialResult tangential_step(const Vec3 &fprev, const Vec3 &ds, doubl
      M = (M_p + k Omega dt) c / (c + k dt)
 ------------------------------------------------------------------------- */
 
-inline double maxwell_factor(double c, double k, double dt)
+LUBROUGH_INLINE double maxwell_factor(double c, double k, double dt)
 {
   return c / (c + k * dt);
 }

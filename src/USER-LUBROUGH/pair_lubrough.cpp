@@ -86,8 +86,8 @@ inline void store(double *a, const Vec3 &v)
 /* add l (x) f of one part of a pair's force to the split virial w (weight wgt, as ev_tally_xyz
    does globally) and, when vs is given, half of it to each owned atom's per-atom split */
 
-inline void tally_split(double (*w)[9], double **vs, int i, int j, bool jown, double wgt,
-                        const double *l, int part, const Vec3 &fpart)
+LUBROUGH_INLINE void tally_split(double (*w)[9], double **vs, int i, int j, bool jown, double wgt,
+                                 const double *l, int part, const Vec3 &fpart)
 {
   const double fp[3] = {fpart.x, fpart.y, fpart.z};
   for (int a = 0; a < 3; a++)
@@ -107,8 +107,8 @@ inline void tally_split(double (*w)[9], double **vs, int i, int j, bool jown, do
 /* the diagnostic counters of pvector (pairs, contacts, extra sub-steps, fallbacks, collapsed,
    floored) and the smallest u/h_c */
 
-inline void count_pair(double *cnt, double &umin, const PairOut &o, double wgt, double hc,
-                       bool lubn)
+LUBROUGH_INLINE void count_pair(double *cnt, double &umin, const PairOut &o, double wgt, double hc,
+                                bool lubn)
 {
   cnt[0] += wgt;
   if (o.incontact) cnt[1] += wgt;
@@ -289,15 +289,16 @@ namespace {
 
 struct PairIn {
   Vec3 del, v, wi, wj;    // x_i - x_j, v_i - v_j, omega_i, omega_j
+  double r, un;           // centre distance |del| and undeformed gap r - r_i - r_j
   double ri, rj;
   double kn, kt, mu, hc;
 };
 
 /* the parameters of a pair's normal element (mean-radius or exact two-sphere squeeze term) */
 
-inline LubRough::NormalParams normal_params(double kn, double hc, double ri, double rj, double eta,
-                                            double theta, double keps_ratio, bool contact,
-                                            int exact)
+LUBROUGH_INLINE LubRough::NormalParams normal_params(double kn, double hc, double ri, double rj,
+                                                     double eta, double theta, double keps_ratio,
+                                                     bool contact, int exact)
 {
   LubRough::NormalParams np;
   np.kn = kn;
@@ -318,9 +319,9 @@ inline LubRough::NormalParams normal_params(double kn, double hc, double ri, dou
    hu, hq (written back when update), the lubrication and contact parts of the normal force and
    the solver statistics into o; returns the true gap u */
 
-inline double normal_lub_element(const LubRough::NormalParams &np, double un, double undot,
-                                 double dt, double *hu, double *hq, int touch, int update,
-                                 PairOut &o)
+LUBROUGH_INLINE double normal_lub_element(const LubRough::NormalParams &np, double un, double undot,
+                                          double dt, double *hu, double *hq, int touch, int update,
+                                          PairOut &o)
 {
   LubRough::NormalState s;
   if (!touch) {
@@ -357,10 +358,24 @@ inline double normal_lub_element(const LubRough::NormalParams &np, double un, do
   return s.u;
 }
 
+/* whether a pair interacts: undeformed gap un below its range, or (normal lubrication) a pair
+   still held deflected, u < 0.99 u_n, beyond it; never at r = 0 */
+
+LUBROUGH_INLINE bool in_range(double r, double un, double range, bool lubn, int touch,
+                              const double *hist, int h_u)
+{
+  bool inrange = un < range;
+  if (lubn && !inrange && touch) inrange = hist[h_u] < KEEP_DEFLECTED * un;
+  return inrange && r != 0.0;
+}
+
+/* the law of a pair in range (in_range true; in.r, in.un set) */
+
 template <int EFF>
-inline bool pair_law(const PairIn &in, double eta, double cut_lub, double theta, double keps_ratio,
-                     double kroll, int exact, double dt, int h_u, int h_q, int h_ft, int h_mr,
-                     int h_tw, double *hist, int &touch, int update, PairOut &o)
+LUBROUGH_INLINE bool pair_law(const PairIn &in, double eta, double cut_lub, double theta,
+                              double keps_ratio, double kroll, int exact, double dt, int h_u,
+                              int h_q, int h_ft, int h_mr, int h_tw, double *hist, int &touch,
+                              int update, PairOut &o)
 {
   constexpr bool lubn = EFF & PairLubrough::LUBN;
   constexpr bool contact = EFF & PairLubrough::CONTACT;
@@ -369,18 +384,11 @@ inline bool pair_law(const PairIn &in, double eta, double cut_lub, double theta,
   constexpr bool roll = EFF & PairLubrough::ROLL;
   constexpr bool twist = EFF & PairLubrough::TWIST;
   constexpr bool tangential = fric || lubt;
-  constexpr bool anylub = lubn || lubt || roll || twist;
 
-  const double rsq = dot(in.del, in.del);
-  const double r = std::sqrt(rsq);
+  const double r = in.r;
   const double radsum = in.ri + in.rj;
-  const double un = r - radsum;
+  const double un = in.un;
   const double abar = 0.5 * radsum;
-  const double range = anylub ? cut_lub * abar : in.hc;
-
-  bool inrange = un < range;
-  if (lubn && !inrange && touch) inrange = hist[h_u] < KEEP_DEFLECTED * un;
-  if (!inrange || r == 0.0) return false;
 
   const double rinv = 1.0 / r;
   const Vec3 n = rinv * in.del;
@@ -507,6 +515,7 @@ template <class In> inline void PairLubrough::fill_coeffs(In &in, int itype, int
 template <int EFF> void PairLubrough::eval(int history_update)
 {
   constexpr bool lubn = EFF & LUBN;
+  constexpr bool anylub = EFF & (LUBN | LUBT | ROLL | TWIST);
   constexpr bool tangential = (EFF & (FRICTION | LUBT)) && ((EFF & CONTACT) || (EFF & LUBT));
   constexpr bool rot = EFF & (ROLL | TWIST);
 
@@ -547,13 +556,10 @@ template <int EFF> void PairLubrough::eval(int history_update)
       const int jtype = type[j];
       double *hist = &allhistory[size_history * jj];
 
-      PairIn in;
-      in.del = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
-      in.ri = radius[i];
-      in.rj = radius[j];
-      const double radsum = in.ri + in.rj;
       // cheap rejection before anything else
-      if (dot(in.del, in.del) >= cutsq_pair[itype][jtype] * radsum * radsum &&
+      const double l[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
+      const double radsum = radius[i] + radius[j];
+      if (l[0] * l[0] + l[1] * l[1] + l[2] * l[2] >= cutsq_pair[itype][jtype] * radsum * radsum &&
           !(lubn && touch[jj])) {
         if (touch[jj]) {
           touch[jj] = 0;
@@ -561,29 +567,45 @@ template <int EFF> void PairLubrough::eval(int history_update)
         }
         continue;
       }
-      in.v = {v[i][0] - v[j][0], v[i][1] - v[j][1], v[i][2] - v[j][2]};
-      if (tangential || rot) {
-        in.wi = vec(omega[i]);
-        in.wj = vec(omega[j]);
-      }
-      fill_coeffs(in, itype, jtype);
-
-      PairOut o;
-      int t = touch[jj];
-      if (!pair_law<EFF>(in, eta, cut_lub, theta, keps_ratio, kroll, exact_radius, dt, h_u, h_q,
-                         h_ft, h_mr, h_tw, hist, t, history_update, o)) {
+      PairIn in;
+      in.ri = radius[i];
+      in.rj = radius[j];
+      in.r = std::sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
+      in.un = in.r - radsum;
+      if (!in_range(in.r, in.un,
+                    anylub ? cut_lub * 0.5 * radsum : pair_hc(itype, jtype, in.ri, in.rj), lubn,
+                    touch[jj], hist, h_u)) {
         if (touch[jj]) {
           touch[jj] = 0;
           for (int m = 0; m < size_history; m++) hist[m] = 0.0;
         }
         continue;
       }
+      in.del = {l[0], l[1], l[2]};
+      in.v = {v[i][0] - v[j][0], v[i][1] - v[j][1], v[i][2] - v[j][2]};
+      if (tangential || rot) {
+        in.wi = vec(omega[i]);
+        in.wj = vec(omega[j]);
+      }
+      // only what the active effects read: k_t for the tangential and rotational springs, mu
+      // for friction
+      in.kn = pair_kn(itype, jtype, in.ri, in.rj);
+      in.hc = pair_hc(itype, jtype, in.ri, in.rj);
+      if (tangential || rot)
+        in.kt = kt_ratio[itype][jtype] ? kt_val[itype][jtype] * in.kn : kt_val[itype][jtype];
+      if (EFF & FRICTION) in.mu = mu_val[itype][jtype];
+
+      PairOut o;
+      int t = touch[jj];
+      pair_law<EFF>(in, eta, cut_lub, theta, keps_ratio, kroll, exact_radius, dt, h_u, h_q, h_ft,
+                    h_mr, h_tw, hist, t, history_update, o);
       touch[jj] = t;
 
       const double r = o.r;
       const Vec3 &n = o.n;
       const double fn = o.fn_lub + o.fn_con;
-      const Vec3 fi = fn * n + o.ft;
+      Vec3 fi = fn * n;
+      if (tangential) fi = fi + o.ft;
 
       f[i][0] += fi.x;
       f[i][1] += fi.y;
@@ -619,7 +641,6 @@ template <int EFF> void PairLubrough::eval(int history_update)
 
       // split virial l (x) f per part, weighted as ev_tally_xyz does globally
       const double wgt = jown ? 1.0 : 0.5;
-      const double l[3] = {in.del.x, in.del.y, in.del.z};
       if (EFF & CONTACT) tally_split(w, vs, i, j, jown, wgt, l, CONTACT_NORMAL, o.fn_con * n);
       if (lubn) tally_split(w, vs, i, j, jown, wgt, l, LUB_NORMAL, o.fn_lub * n);
       if (tangential) {
@@ -695,9 +716,9 @@ void PairLubrough::eval_plain(int history_update)
       if (inrange) {
         r = std::sqrt(rsq);
         un = r - radsum;
-        inrange = un < cut_lub * 0.5 * radsum || (touch[jj] && hist[h_u] < KEEP_DEFLECTED * un);
+        inrange = in_range(r, un, cut_lub * 0.5 * radsum, true, touch[jj], hist, h_u);
       }
-      if (!inrange || r == 0.0) {
+      if (!inrange) {
         if (touch[jj]) {
           touch[jj] = 0;
           for (int m = 0; m < size_history; m++) hist[m] = 0.0;
@@ -1379,10 +1400,15 @@ double PairLubrough::single(int i, int j, int itype, int jtype, double, double, 
 
   static const auto table = make_laws(std::make_integer_sequence<int, 1 << NEFFECTS>{});
 
-  PairOut o;
-  if (!table[effects](in, eta, cut_lub, theta, keps_ratio, kroll, exact_radius, update->dt, h_u,
-                      h_q, h_ft, h_mr, h_tw, hist, touch, 0, o))
+  in.r = norm(in.del);
+  in.un = in.r - (in.ri + in.rj);
+  const bool anylub = effects & (LUBN | LUBT | ROLL | TWIST);
+  if (!in_range(in.r, in.un, anylub ? 0.5 * cut_lub * (in.ri + in.rj) : in.hc, effects & LUBN,
+                touch, hist, h_u))
     return 0.0;
+  PairOut o;
+  table[effects](in, eta, cut_lub, theta, keps_ratio, kroll, exact_radius, update->dt, h_u, h_q,
+                 h_ft, h_mr, h_tw, hist, touch, 0, o);
   fforce = (o.fn_lub + o.fn_con) / o.r;
   svector[0] = o.fn_lub;
   svector[1] = o.fn_con;
