@@ -87,6 +87,28 @@ def section_effects_ir(suffix):
     return lines + [""]
 
 
+def section_before_after(suffix):
+    """Instruction counts of the pair style before and after this round's kernel changes
+    (effects_ir_before.csv: the same command, bench/run.py effects-ir, at an earlier commit)."""
+    _, before = read("effects_ir_before" + suffix)
+    _, after = read("effects_ir" + suffix)
+    if not before or not after:
+        return []
+    old = {r["effects"]: float(r["pair_instructions_per_particle_step"]) for r in before}
+    lines = ["### Bottleneck fixed: the force loop", "",
+             "Callgrind showed GCC no longer inlining the recursive gap solver into the 64 force loops "
+             "once the normal element was shared with the plain kernel, and the generic loop gathering "
+             "velocities, coefficients and parameters of every pair before its fine range test. The laws "
+             "are now forced inline, the gap solver takes its single theta-step before any recursion, and "
+             "the range test comes first. Pair-style instructions per particle-step, same runs:", "",
+             "| effects | before | after | after / before |", "|---|---|---|---|"]
+    for r in after:
+        if r["effects"] in old:
+            a = float(r["pair_instructions_per_particle_step"])
+            lines.append(f"| {r['effects']} | {old[r['effects']]:.0f} | {a:.0f} | {a / old[r['effects']]:.3f} |")
+    return lines + [""]
+
+
 def section_baselines(suffix):
     machine, rows = read("baselines" + suffix)
     if not rows:
@@ -173,8 +195,9 @@ def section_accuracy(suffix, figdir):
              "eta_r and eta_22 averaged over the last half of the strain, with block-averaged standard "
              "errors. The deviation is from the converged end of each axis (smallest dt, stiffest k_n, "
              "theta = 1, cutoff 2, largest N). Cost: LAMMPS loop time of the shear run per unit strain "
-             "and per particle-step (one run per setting, with the other core busy with the validation campaign: "
-             "repeated timings on this shared machine spread by up to ~15 %, see the repeats below).", ""]
+             "and per particle-step (one run per setting, on a machine shared with the validation campaign: "
+             "the timings carry the load of the moment; the repeated timings of the effects and baseline "
+             "sections show the spread).", ""]
     ref_end = {"dtfrac": 0.4, "kappa": 3e7, "theta": 1.0, "cutlub": 2.0, "N": 600, "window": 0.5}
     lines += ["| phi | setting | value | eta_r | eta_22 | dev eta_r | dev eta_22 | s per unit strain | ns per particle-step | collapsed pairs (mean) |",
               "|---|---|---|---|---|---|---|---|---|---|"]
@@ -221,39 +244,84 @@ def section_recommendation(suffix):
     _, acc = read("accuracy" + suffix)
     _, sc = read("scaling" + suffix)
     _, hc = read("hardcase" + suffix)
+    _, bl = read("baselines" + suffix)
+    _, ir = read("effects_ir" + suffix)
     if not acc:
         return []
-    base = [r for r in acc if r["axis"] == "dtfrac" and float(r["value"]) == 0.8]
-    lines = ["## Recommended setting and findings", ""]
-    if base:
-        b = base[0]
-        lines += [f"Recommended (the examples' default): dt = 0.8 x the printed stable step, k_n = 1e7 "
-                  f"eta gdot a, theta = 0.55, lubrication cutoff 2 mean radii. Cost at N = {b['N']}, "
-                  f"phi = {b['phi']}: {f(b['s_per_unit_strain'])} s per unit strain "
-                  f"({float(b['s_per_particle_step']) * 1e9:.0f} ns per particle-step). Its deviations "
-                  "from the converged end of each axis are in the table above; all settings start from "
-                  "the same packing, so their trajectories are correlated and the deviations between "
-                  "settings are smaller than the error bars suggest where the runs stay close (theta "
-                  "changes eta_r by less than 0.1 %).", ""]
-    soft = [r for r in acc if r["axis"] == "kappa" and float(r["value"]) == 1e6]
-    if soft:
-        lines += [f"- k_n = 1e6 eta gdot a (the reference implementation's example) is not rigid-rough at "
-                  f"phi = 0.50: on average {f(soft[0]['collapsed_pairs_mean'])} pairs have collapsed gaps "
-                  "(load beyond the asperities' capacity k h_c), which raises the viscosities; 1e7 has none."]
-    nn = [r for r in acc if r["axis"] == "N"]
-    if len(nn) >= 2:
-        lines += [f"- System size dominates the error at these sizes: eta_r is {f(nn[0]['eta_r'])} at N = "
-                  f"{nn[0]['N']} and {f(nn[-1]['eta_r'])} at N = {nn[-1]['N']}."]
-    cut = [r for r in acc if r["axis"] == "cutlub" and float(r["value"]) == 1.0]
-    if cut and base:
-        lines += [f"- A lubrication cutoff of 1 mean radius costs {f(float(cut[0]['s_per_unit_strain']) / float(base[0]['s_per_unit_strain']), 2)} "
-                  f"of cutoff 2 and changes eta_r to {f(cut[0]['eta_r'])} (from {f(base[0]['eta_r'])})."]
+    lines = ["## Recommended setting and findings", "",
+             "Recommended (the examples' default): dt = 0.8 x the printed stable step, k_n = 1e7 eta "
+             "gdot a, theta = 0.55, lubrication cutoff 2 mean radii. All settings of one phi start from "
+             "the same packing, so their trajectories are correlated and the deviations between settings "
+             "can be smaller than the error bars suggest where the runs stay close.", ""]
+    base = {}
+    for phi in sorted({r["phi"] for r in acc}, key=float):
+        rows = [r for r in acc if r["phi"] == phi]
+        b = [r for r in rows if r["axis"] == "dtfrac" and float(r["value"]) == 0.8]
+        if not b:
+            continue
+        b = base[phi] = b[0]
+        ref = [r for r in rows if r["axis"] == "dtfrac" and float(r["value"]) == 0.4]
+        dev = (f"; eta_r {float(b['eta_r']) / float(ref[0]['eta_r']) - 1.0:+.0%} from dt = 0.4 x stable "
+               f"(error bars ±{float(b['eta_r_err']) / float(b['eta_r']):.0%})") if ref else ""
+        lines.append(f"- phi = {phi}: {f(b['s_per_unit_strain'])} s per unit strain at N = {b['N']} "
+                     f"({float(b['s_per_particle_step']) * 1e9:.0f} ns per particle-step), eta_r "
+                     f"{f(b['eta_r'])} ± {f(b['eta_r_err'], 2)}{dev}.")
+        soft = [r for r in rows if r["axis"] == "kappa" and float(r["value"]) == 1e6]
+        if soft:
+            lines.append(f"  k_n = 1e6 eta gdot a (the reference implementation's example): "
+                         f"{f(soft[0]['collapsed_pairs_mean'])} collapsed gaps on average (load beyond "
+                         f"the asperities' capacity k h_c) and eta_r {f(soft[0]['eta_r'])} against "
+                         f"{f(b['eta_r'])} at 1e7: not rigid-rough.")
+        nn = [r for r in rows if r["axis"] == "N"]
+        if len(nn) >= 2:
+            lines.append(f"  System size: eta_r {f(nn[0]['eta_r'])} at N = {nn[0]['N']}, "
+                         f"{f(nn[-1]['eta_r'])} at N = {nn[-1]['N']}.")
+        cut = [r for r in rows if r["axis"] == "cutlub" and float(r["value"]) == 1.0]
+        if cut:
+            lines.append(f"  Cutoff 1 mean radius: {f(float(cut[0]['s_per_unit_strain']) / float(b['s_per_unit_strain']), 2)} "
+                         f"of the cost of cutoff 2, eta_r {f(cut[0]['eta_r'])}.")
+    if ir:
+        off = [r for r in ir if r["effects"].startswith("extras off")]
+        pl = [r for r in ir if r["effects"].startswith("plain kernel")]
+        full = float(ir[0]["pair_instructions_per_particle_step"])
+        if off and pl:
+            lines.append(f"- Effects: the generic kernel with the extras off runs "
+                         f"{float(off[0]['pair_instructions_per_particle_step']) / float(pl[0]['pair_instructions_per_particle_step']):.3f} "
+                         "x the instructions of the plain kernel that has no code of them; tangential "
+                         f"lubrication off {float([r for r in ir if r['effects'].startswith('tangential')][0]['pair_instructions_per_particle_step']) / full:.2f}, "
+                         f"extras off {float(off[0]['pair_instructions_per_particle_step']) / full:.2f} of the full model.")
+    if bl:
+        g = [r for r in bl if r["case"] == "granular hooke + linear_history"]
+        lub = [r for r in bl if r["case"] == "lubrough full model"]
+        cf = [r for r in bl if r["case"] == "lubrough contact + friction only"]
+        lp = [r for r in bl if r["case"].startswith("lubricate/poly")]
+        lo = [r for r in bl if r["case"] == "lubrough full model, newton off"]
+        if g and lub:
+            gp = float(g[0]["pair_min_s_per_particle_step"])
+            txt = (f"- Against pair granular (linear history): the full model costs "
+                   f"{float(lub[0]['pair_min_s_per_particle_step']) / gp:.0f} x per particle-step (it "
+                   "integrates lubrication over a 2-mean-radius range that granular does not compute)")
+            if cf:
+                txt += (f"; the same physics as granular (contact + friction only) costs "
+                        f"{float(cf[0]['pair_min_s_per_particle_step']) / gp:.2f} x")
+            if lp and lo:
+                r1 = float(lp[0]["pair_min_s_per_particle_step"]) / float(lo[0]["pair_min_s_per_particle_step"])
+                r2 = r1 * float(lo[0].get("dt") or 1e-5) / float(lp[0].get("dt") or 1e-5)
+                txt += (f". LAMMPS' own lubricate/poly + granular costs {r1:.1f} x lubrough's full model per "
+                        f"particle-step and, needing dt = {float(lp[0]['dt']):g} to stay finite, {r2:.0f} x "
+                        "per unit strain")
+            lines.append(txt + ".")
     one = [r for r in sc if r["case"] == "1 rank"]
     if len(one) >= 2:
         lines += [f"- Cost per particle-step grows from {float(one[0]['loop_min_s_per_particle_step']) * 1e9:.0f} ns "
                   f"(N = {one[0]['N']}) to {float(one[-1]['loop_min_s_per_particle_step']) * 1e9:.0f} ns "
                   f"(N = {one[-1]['N']}): O(N) work, but the per-pair history (up to 9 doubles for ~36 "
                   "neighbors per sphere) outgrows the caches; not fixed in this round."]
+    ranks = {r["case"]: float(r["loop_min_s_per_particle_step"]) for r in sc if r["case"].endswith("ranks")}
+    if "1 ranks" in ranks and "2 ranks" in ranks:
+        nbig = [r["N"] for r in sc if r["case"] == "2 ranks"][0]
+        lines += [f"- Two MPI ranks at N = {nbig}: {ranks['1 ranks'] / (2.0 * ranks['2 ranks']) * 100:.0f} % "
+                  "parallel efficiency."]
     if hc:
         worst = hc[-1]
         lines += [f"- Near jamming even k_n = 1e7 is not rigid-rough: at phi/phi_m = {worst['phi_over_phim']} "
@@ -280,6 +348,7 @@ def main():
     lines += section_accuracy(suffix, figdir)
     lines += section_effects(suffix, out)
     lines += section_effects_ir(suffix)
+    lines += section_before_after(suffix)
     lines += section_baselines(suffix)
     lines += section_scaling(suffix)
     lines += section_hardcase(suffix)

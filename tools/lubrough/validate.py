@@ -27,7 +27,6 @@ REPO = Path(__file__).resolve().parents[2]
 PHIM = 0.58   # the paper's jamming fraction for mu = 0.5
 
 
-SHIELDS = (0.25, 0.5, 1.0)   # the earlier N = 300 campaign
 PARTS = ("shear-rolling-yes", "shear-rolling-no", "resusp-gradient", "resusp-vorticity", "inertia")
 
 
@@ -223,7 +222,8 @@ def shear_section(outdir, c):
         for (rol, N, strain), rows in _shear_groups(sweep.read_results(f, numeric=True)).items():
             rows = [r for r in rows if float(r["mu"]) == 0.5]
             allrows[(rol, N)] = rows
-            if N == c.N and strain == c.strain_for(rol):
+            # plotted: the campaign's N, else the largest N run (the groups come largest N first)
+            if (N == c.N and strain == c.strain_for(rol)) or rol not in campaign:
                 campaign[rol] = rows
             for r in rows:
                 phi = float(r["phi"])
@@ -260,11 +260,12 @@ def shear_section(outdir, c):
               "shows how far the viscosities move with it on and off. The ratio lambda_3 = "
               "eta_33/eta_22 does not depend on the magnitude and is the cleanest comparison.", ""]
     for rolling, rows in campaign.items():
-        src = _write_rows(figs / f"shear_rolling_{rolling}_N{c.N}.csv", rows)
+        N = int(float(rows[0]["N"]))
+        src = _write_rows(figs / f"shear_rolling_{rolling}_N{N}.csv", rows)
         plots.plot_viscosities(src, figs / f"viscosities_rolling_{rolling}.png", phim=PHIM)
         plots.plot_ratios(src, figs / f"ratios_rolling_{rolling}.png", phim=PHIM)
-        lines += [f"![normal viscosities, rolling {rolling}, N = {c.N}](validation/viscosities_rolling_{rolling}.png)",
-                  f"![lambda ratios, rolling {rolling}, N = {c.N}](validation/ratios_rolling_{rolling}.png)", ""]
+        lines += [f"![normal viscosities, rolling {rolling}, N = {N}](validation/viscosities_rolling_{rolling}.png)",
+                  f"![lambda ratios, rolling {rolling}, N = {N}](validation/ratios_rolling_{rolling}.png)", ""]
     return lines, campaign
 
 
@@ -337,12 +338,6 @@ def resusp_section(outdir, c, shear_campaign):
         tables.append((name, comp, c.resusp_N, c.resusp_strain,
                        resusp_results(figs, name, c.resusp_N, c.resusp_strain, c.shields[name], comp),
                        f"N = {c.resusp_N}", True))
-        if not c.quick:   # the earlier N = 300 campaign, 12 strain units (no time series)
-            old = figs / f"resusp_{name}.csv"
-            if old.exists():
-                tables.append((name, comp, 300, 12.0,
-                               resusp_results(figs, name, 300, 12.0, SHIELDS, comp, out=old),
-                               "N = 300", False))
     inertia = resusp_results(figs, "vorticity", c.inertia_N, c.inertia_strain, (), 3,
                              out=figs / "inertia_vorticity.csv", match=lambda r: True)
     tables.append(("vorticity", 3, c.inertia_N, c.inertia_strain, inertia,
