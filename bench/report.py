@@ -199,11 +199,30 @@ def section_accuracy(suffix, figdir):
              "the timings carry the load of the moment; the repeated timings of the effects and baseline "
              "sections show the spread).", ""]
     ref_end = {"dtfrac": 0.4, "kappa": 3e7, "theta": 1.0, "cutlub": 2.0, "N": 600, "window": 0.5}
-    lines += ["| phi | setting | value | eta_r | eta_22 | dev eta_r | dev eta_22 | s per unit strain | ns per particle-step | collapsed pairs (mean) |",
+    _, costrows = read("accuracy" + suffix + "_cost")
+    cost = {(c["phi"], c["axis"], c["value"]): c for c in costrows}
+    if cost:
+        lines += [f"Cost columns: {costrows[0]['repeats']} repeated short runs of every setting "
+                  "(bench/run.py accuracy-cost: in.bench on a packing at the same phi and N, with the "
+                  "setting's pair style, k_n and time step), minimum (median) of the LAMMPS loop time; "
+                  "s per unit strain = that per particle-step x N / dt. The window rows reuse the base "
+                  "run (same cost).", ""]
+    lines += ["| phi | setting | value | eta_r | eta_22 | dev eta_r | dev eta_22 | s per unit strain, min (median) | ns per particle-step, min (median) | collapsed pairs (mean) |",
               "|---|---|---|---|---|---|---|---|---|---|"]
     pts = []
+    base_cost = {c["phi"]: c for c in costrows if c["axis"] == "dtfrac" and float(c["value"]) == 0.8}
     for r in rows:
         axis, val = r["axis"], float(r["value"])
+        c = cost.get((r["phi"], axis, r["value"])) or (base_cost.get(r["phi"]) if axis == "window" else None)
+        if c:
+            spu = float(c["s_per_unit_strain_min"])
+            cost_s = f"{spu:.3g} ({float(c['s_per_unit_strain_median']):.3g})"
+            cost_p = (f"{float(c['loop_min_s_per_particle_step']) * 1e9:.0f} "
+                      f"({float(c['loop_median_s_per_particle_step']) * 1e9:.0f})")
+        else:
+            spu = float(r["s_per_unit_strain"])
+            cost_s = f(r["s_per_unit_strain"]) + " (single run)"
+            cost_p = f"{float(r['s_per_particle_step']) * 1e9:.0f} (single run)"
         ref = [q for q in rows if q["axis"] == axis and q["phi"] == r["phi"] and float(q["value"]) == ref_end.get(axis)]
         dev_r = dev_22 = float("nan")
         if ref:
@@ -211,9 +230,9 @@ def section_accuracy(suffix, figdir):
             dev_22 = float(r["eta_22"]) / float(ref[0]["eta_22"]) - 1.0
         lines.append(f"| {r['phi']} | {axis} | {r['value']} | {f(r['eta_r'])} ± {f(r['eta_r_err'], 2)} | "
                      f"{f(r['eta_22'])} ± {f(r['eta_22_err'], 2)} | {dev_r * 100:+.1f} % | {dev_22 * 100:+.1f} % | "
-                     f"{f(r['s_per_unit_strain'])} | {float(r['s_per_particle_step']) * 1e9:.0f} | {f(r['collapsed_pairs_mean'])} |")
+                     f"{cost_s} | {cost_p} | {f(r['collapsed_pairs_mean'])} |")
         if axis != "window" and math.isfinite(dev_r):
-            pts.append((float(r["s_per_unit_strain"]), abs(dev_r), f"{axis}={r['value']}", r["phi"]))
+            pts.append((spu, abs(dev_r), f"{axis}={r['value']}", r["phi"]))
     if pts:
         import matplotlib
         matplotlib.use("Agg")

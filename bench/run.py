@@ -6,6 +6,7 @@
     bench/run.py baselines [--quick]                 against LAMMPS' pair granular (history) etc.
     bench/run.py accuracy [--quick] [--phi 0.50 0.55] accuracy versus cost of dt, k_n, theta,
                                                      cutoff, N, averaging window (examples/in.shear)
+    bench/run.py accuracy-cost [--quick]             the cost of each accuracy setting, repeated
     bench/run.py scaling [--quick]                   cost per particle-step versus N; 1 vs 2 ranks
     bench/run.py hardcase [--quick]                  cost and gap-solver sub-stepping near phi_m
     bench/run.py all [--quick]                       all of them
@@ -340,6 +341,53 @@ def read_csv_rows(name, header):
     return rows[1:]
 
 
+def shear_dt(dtfrac, kappa, rep=3e-3):
+    """examples/in.shear's time step (dtfrac x its stable-step estimate) for eta = gdot = a = 1."""
+    m = 4.0 / 3.0 * np.pi * rep * 0.85 ** 3
+    return dtfrac * 0.4 * np.sqrt(m / (3.5 * 0.5 * kappa + 2.5 * 0.5 * kappa))
+
+
+def bench_accuracy_cost(args):
+    """The cost of every accuracy setting, timed with repeats: short sheared runs of in.bench on a
+    packing at the setting's phi and N with the setting's pair style, coefficients and time step
+    (the long accuracy runs give the answers; their single loop times are not the cost figures)."""
+    name = "accuracy" + ("_quick" if args.quick else "")
+    header = ["phi", "axis", "value", "N", "strain", "eta_r", "eta_r_err", "eta_22", "eta_22_err",
+              "collapsed_pairs_mean", "loop_s", "s_per_unit_strain", "s_per_particle_step", "wall_s"]
+    rows = read_csv_rows(name, header)
+    if not rows:
+        sys.exit(f"no {name}.csv: run bench/run.py accuracy first")
+    steps, warm = (100, 50) if args.quick else (1000, 300)
+    out, seen = [], {}
+    for r in rows:
+        phi, axis, val = float(r[0]), r[1], float(r[2])
+        if axis == "window":
+            continue
+        p = dict(BASE, phi=phi)
+        if axis != "window":
+            p[axis] = int(val) if axis == "N" else val
+        if args.quick:
+            p["N"] = min(int(p["N"]), 250)
+        key = tuple(sorted(p.items()))
+        if key in seen:
+            out.append([phi, axis, r[2]] + seen[key])
+            continue
+        data = packing(int(p["N"]), round(phi, 3))
+        dt = shear_dt(p["dtfrac"], p["kappa"])
+        style = f"lubrough 1.0 theta {p['theta']} cutoff {p['cutlub']}"
+        coeff = f"1 1 kn {p['kappa']} ktratio 0.5 mu {p['mu']} eps 1e-3"
+        t = time_point(data, style, coeff, steps, warm, dt, args.repeats)
+        loops = [a for a, _ in t]
+        mn, md = min(loops), statistics.median(loops)
+        seen[key] = [int(p["N"]), dt, args.repeats, mn, md, mn * int(p["N"]) / dt, md * int(p["N"]) / dt]
+        out.append([phi, axis, r[2]] + seen[key])
+        print(f"phi {phi} {axis}={r[2]}: {mn * 1e9:.0f} ns per particle-step (median {md * 1e9:.0f}), "
+              f"{mn * int(p['N']) / dt:.1f} s per unit strain")
+    write_csv(name + "_cost", ["phi", "axis", "value", "N", "dt", "repeats",
+                               "loop_min_s_per_particle_step", "loop_median_s_per_particle_step",
+                               "s_per_unit_strain_min", "s_per_unit_strain_median"], out)
+
+
 # ---------------------------------------------------------------------------------------------
 # scaling with N and with ranks
 
@@ -429,7 +477,8 @@ def bench_hardcase(args):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("what", choices=["effects", "effects-ir", "baselines", "accuracy", "scaling", "hardcase", "all"])
+    ap.add_argument("what", choices=["effects", "effects-ir", "baselines", "accuracy", "accuracy-cost",
+                                     "scaling", "hardcase", "all"])
     ap.add_argument("--phi", type=float, nargs="+", default=[0.50, 0.55])
     ap.add_argument("--quick", action="store_true", help="small and short (a smoke test, seconds)")
     ap.add_argument("--repeats", type=int, default=None)
@@ -450,6 +499,8 @@ def main():
         bench_hardcase(args)
     if args.what in ("accuracy", "all"):
         bench_accuracy(args)
+    if args.what in ("accuracy-cost", "all"):
+        bench_accuracy_cost(args)
 
 
 if __name__ == "__main__":
