@@ -655,6 +655,17 @@ template <int EFF> void PairLubrough::eval(int history_update)
     }
   }
 
+  accumulate(w, cnt, umin, history_update);
+}
+
+/* ----------------------------------------------------------------------
+   a kernel's rank-local sums into the split virial, the counters of pvector
+   and the run's diagnostics
+------------------------------------------------------------------------- */
+
+void PairLubrough::accumulate(const double (*w)[9], const double *cnt, double umin,
+                              int history_update)
+{
   for (int k = 0; k < NPART; k++)
     for (int m = 0; m < 9; m++) wsplit[k][m] += w[k][m];
   for (int m = 0; m < NCOUNT; m++) pvector[NSTRESS + m] += cnt[m];
@@ -758,14 +769,7 @@ void PairLubrough::eval_plain(int history_update)
     }
   }
 
-  for (int k = 0; k < NPART; k++)
-    for (int m = 0; m < 9; m++) wsplit[k][m] += w[k][m];
-  for (int m = 0; m < NCOUNT; m++) pvector[NSTRESS + m] += cnt[m];
-  umin_ratio = umin;
-  if (history_update) {
-    ncollapse_run += cnt[4];
-    nfloor_run += cnt[5];
-  }
+  accumulate(w, cnt, umin, history_update);
 }
 
 /* ----------------------------------------------------------------------

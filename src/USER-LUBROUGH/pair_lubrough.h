@@ -63,6 +63,7 @@ class PairLubrough : public Pair {
 
   template <int EFF> void eval(int history_update);
   void eval_plain(int history_update);
+  void accumulate(const double (*)[9], const double *, double, int);
   using KernelFn = void (PairLubrough::*)(int);
 
  protected:
