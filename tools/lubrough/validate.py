@@ -298,8 +298,10 @@ def _against_shear(ph, eta, shear_rows, comp):
     se = np.array([float(r[name]) for r in shear_rows])
     good = se > 0
     sp, se = sp[good], se[good]
+    if sp.size < 2:
+        return "n/a (fewer than two shear points)"
     inside = (ph >= sp.min()) & (ph <= sp.max())
-    if sp.size < 2 or not np.any(inside):
+    if not np.any(inside):
         return "n/a (no overlap in phi)"
     ref = np.exp(np.interp(ph[inside], sp, np.log(se)))
     return f"{np.median(eta[inside] / ref):.2f} (phi {ph[inside].min():.2f} … {ph[inside].max():.2f})"
