@@ -480,6 +480,19 @@ def plot_resuspension_vs_shear(profiles, out, shear=None, component=None, phim=N
     return _save(fig, out)
 
 
+def _log_ticks(ax, values):
+    """Readable ticks on a log x axis that may span less than a decade: limits padded by a factor
+    1.5, ticks at 1, 2, 5 x 10^k labelled plainly, no minor labels."""
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+    v = np.asarray(values, dtype=float)
+    v = v[np.isfinite(v) & (v > 0)]
+    if v.size:
+        ax.set_xlim(v.min() / 1.5, v.max() * 1.5)
+    ax.xaxis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+    ax.xaxis.set_major_formatter(FuncFormatter(lambda x, _: "%g" % x))
+    ax.xaxis.set_minor_formatter(NullFormatter())
+
+
 def plot_height(table, out, rep_max=5e-3, inset_A=None):
     """h/h0 versus the Acrivos number A (log axis) with an inset h/h0 versus Re_p at fixed A."""
     plt = _pyplot()
@@ -499,6 +512,7 @@ def plot_height(table, out, rep_max=5e-3, inset_A=None):
             ax.errorbar(cols["A"][idx], cols["h_h0"][idx], yerr=None if err is None else err[idx],
                         fmt=MARKERS[g % len(MARKERS)], ms=5, capsize=2, label=s)
     ax.set_xscale("log")
+    _log_ticks(ax, cols["A"])
     ax.set_xlabel(r"$A = \frac{9}{2}\,\eta\dot\gamma/(\Delta\rho\, g\, h_0)$")
     ax.set_ylabel(r"$h/h_0$")
     ax.legend(fontsize=7, loc="lower right")
@@ -516,6 +530,7 @@ def plot_height(table, out, rep_max=5e-3, inset_A=None):
             order = np.argsort(rep[sel])
             ins.plot(rep[sel][order], cols["h_h0"][sel][order], "o-", ms=3, color="k", lw=0.7)
             ins.set_xscale("log")
+            _log_ticks(ins, np.append(rep[sel], rep_max))
             ins.axvline(rep_max, color="0.6", ls=":", lw=0.8)
             ins.set_xlabel(r"$Re_p$", fontsize=7)
             ins.set_title("A = %g" % float(inset_A), fontsize=7)

@@ -264,8 +264,10 @@ def shear_section(outdir, c):
         src = _write_rows(figs / f"shear_rolling_{rolling}_N{N}.csv", rows)
         plots.plot_viscosities(src, figs / f"viscosities_rolling_{rolling}.png", phim=PHIM)
         plots.plot_ratios(src, figs / f"ratios_rolling_{rolling}.png", phim=PHIM)
+        plots.plot_split(src, figs / f"split_rolling_{rolling}.png", phim=PHIM)
         lines += [f"![normal viscosities, rolling {rolling}, N = {N}](validation/viscosities_rolling_{rolling}.png)",
-                  f"![lambda ratios, rolling {rolling}, N = {N}](validation/ratios_rolling_{rolling}.png)", ""]
+                  f"![lambda ratios, rolling {rolling}, N = {N}](validation/ratios_rolling_{rolling}.png)",
+                  f"![contact and lubrication parts, rolling {rolling}, N = {N}](validation/split_rolling_{rolling}.png)", ""]
     return lines, campaign
 
 
