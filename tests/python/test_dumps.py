@@ -277,3 +277,42 @@ def test_read_ave_time_vector(tmp_path):
     np.testing.assert_allclose(phim, [0.2, 0.3, 0.4], rtol=1e-15)
     _, phic = dumps.profile_from_ave_time(path, block=0, phi_column=4)
     np.testing.assert_array_equal(phic, [0.2, 0.0, 0.4])
+
+
+def test_velocity_profile_of_a_linear_shear(tmp_path):
+    """Atoms moving with vx = 2 y (plus type-2 atoms at rest that are filtered out): the slab means
+    are 2 x the mean y of the atoms in each slab, exactly."""
+    rng = np.random.default_rng(4)
+    path = tmp_path / "shear.dump"
+    allrows = []
+    with open(path, "w") as fh:
+        for step in (0, 10, 20):
+            y = rng.uniform(0.0, 10.0, 400)
+            types = np.where(np.arange(400) < 350, 1, 2)
+            vx = np.where(types == 1, 2.0 * y, 0.0)
+            allrows.append((y, types))
+            fh.write(f"ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ATOMS\n400\n"
+                     "ITEM: BOX BOUNDS pp ff pp\n0 5\n0 10\n0 5\nITEM: ATOMS id type x y z vx vy vz\n")
+            for k in range(400):
+                fh.write(f"{k + 1} {types[k]} 1.0 {y[k]!r} 2.0 {vx[k]!r} 0 0\n")
+    yc, v, n = dumps.velocity_profile(path, axis=1, component=0, nbins=5, types=[1])
+    assert np.allclose(yc, [1, 3, 5, 7, 9])
+    ys = np.concatenate([y[t == 1] for y, t in allrows])
+    for k in range(5):
+        sel = (ys >= 2 * k) & (ys < 2 * k + 2)
+        assert v[k] == pytest.approx(2.0 * ys[sel].mean(), rel=1e-12)
+        assert n[k] == pytest.approx(sel.sum() / 3.0)
+    # the last frame only, and a missing column
+    _, v1, _ = dumps.velocity_profile(path, nbins=5, types=[1], frames=slice(-1, None))
+    y_last, t_last = allrows[-1]
+    sel = (y_last[t_last == 1] < 2.0)
+    assert v1[0] == pytest.approx(2.0 * y_last[t_last == 1][sel].mean(), rel=1e-12)
+    with pytest.raises(ValueError, match="no column"):
+        dumps.velocity_profile(_no_velocity_dump(tmp_path), nbins=2)
+
+
+def _no_velocity_dump(tmp_path):
+    path = tmp_path / "novel.dump"
+    path.write_text("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp pp\n"
+                    "0 1\n0 1\n0 1\nITEM: ATOMS id type x y z\n1 1 0.5 0.5 0.5\n")
+    return path

@@ -374,6 +374,46 @@ def phi_profile_from_dump(path, axis, nbins, lo=None, hi=None, method="exact", f
     return y, profiles.mean(axis=0)
 
 
+def velocity_profile(path, axis=1, component=0, nbins=10, lo=None, hi=None, types=None,
+                     frames=None):
+    """Mean velocity component ``component`` (0, 1, 2 = vx, vy, vz) of the atoms in slabs along
+    ``axis`` of a LAMMPS text dump with velocity columns, averaged over ``frames`` (a slice of the
+    snapshots, default all) and over the atoms in each slab (atom centres, not volumes).
+
+    ``types``: keep only these atom types (e.g. the mobile spheres); lo, hi: the slab range
+    (default the box). Returns (centres, mean velocity, atoms per slab per frame); slabs without
+    atoms give nan.
+    """
+    vcol = ("vx", "vy", "vz")[component]
+    snaps = list(_iter_text_frames(path))
+    if frames is not None:
+        snaps = snaps[frames]
+    if not snaps:
+        raise ValueError("%s: no snapshots selected" % path)
+    step, box, cols, data = snaps[0]
+    for c in (vcol, "xyz"[axis]):
+        if c not in cols:
+            raise ValueError("%s: the dump has no column %r" % (path, c))
+    lo = box.lo[axis] if lo is None else float(lo)
+    hi = box.hi[axis] if hi is None else float(hi)
+    edges = np.linspace(lo, hi, int(nbins) + 1)
+    sums = np.zeros(int(nbins))
+    counts = np.zeros(int(nbins))
+    for step, box, cols, data in snaps:
+        x = data[:, cols.index("xyz"[axis])]
+        v = data[:, cols.index(vcol)]
+        keep = np.ones(len(x), dtype=bool)
+        if types is not None:
+            keep &= np.isin(data[:, cols.index("type")].astype(int), list(types))
+        idx = np.digitize(x[keep], edges) - 1
+        ok = (idx >= 0) & (idx < nbins)
+        np.add.at(sums, idx[ok], v[keep][ok])
+        np.add.at(counts, idx[ok], 1.0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        mean = sums / counts
+    return 0.5 * (edges[1:] + edges[:-1]), mean, counts / len(snaps)
+
+
 def write_profile_csv(path, y, phi, **meta):
     """Write a profile as CSV: '# key = value' metadata lines (e.g. Sh=0.5, a=1), then y,phi rows."""
     path = Path(path)

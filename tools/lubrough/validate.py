@@ -309,6 +309,25 @@ def _against_shear(ph, eta, shear_rows, comp):
     return f"{np.median(eta[inside] / ref):.2f} (phi {ph[inside].min():.2f} … {ph[inside].max():.2f})"
 
 
+def _bed_velocity(entry, h):
+    """vx / U per 2 a slab from the floor top to the interface (gradient scene, from its dump)."""
+    wd = Path(entry["row"]["workdir"])
+    wd = wd if wd.is_absolute() else REPO / wd
+    dump = wd / "resusp.gradient.dump"
+    if not dump.exists():
+        return "no dump"
+    nb = max(1, int(h // 2.0))
+    try:
+        nframes = sum(1 for line in open(dump) if line.startswith("ITEM: TIMESTEP"))
+        yc, v, n = dumps.velocity_profile(dump, axis=1, component=0, nbins=nb, lo=2.0,
+                                          hi=2.0 + 2.0 * nb, types=[1],
+                                          frames=slice(nframes // 2, None))
+    except ValueError as exc:
+        return f"n/a ({exc})"
+    return ", ".join(f"{yc[k] - 2.0:.0f} a: {v[k]:.3g}/{yc[k] - 2.0:.0f}" for k in range(nb)
+                     if math.isfinite(v[k]))
+
+
 def _steady(entry, h0):
     s, e = entry["slope"], entry["slope_err"]
     if entry["series"] is None:
@@ -336,6 +355,7 @@ def resusp_section(outdir, c, shear_campaign):
              "eta_ii range (phi range) | / paper's eta_ii(phi) | / homogeneous shear (same N) |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     heights, profiles = [], {2: [], 3: []}
+    shear_checks = []
     series_plots = []
     tables = []
     for name, comp in (("gradient", 2), ("vorticity", 3)):
@@ -357,10 +377,25 @@ def resusp_section(outdir, c, shear_campaign):
             lines.append(f"| {N} | {strain:g} | {name} | {sh:.3g} | {A:.3g} | {rep:g} | {h0:.2f} | "
                          f"{h:.2f} | {hh:.3f} | {_steady(entry, h0)} | {rng} | {paper} | {vs} |")
             heights.append((A, hh, rep, f"{name} direction ({source})".replace(",", ";")))
+            if name == "gradient":
+                shear_checks.append((sh, N, _bed_velocity(entry, h)))
             if main:
                 profiles[comp].append(str(entry["csv"]))
             if entry["series"] is not None:
                 series_plots.append((f"{name}, Sh = {sh:.3g}, Re_p = {rep:g}, N = {N}", entry["series"], h0))
+    for sh, N, text in shear_checks:
+        lines += ["", f"Is the gradient-direction bed sheared at gdot (Sh = {sh:g}, N = {N})? Mean vx of the "
+                  "mobile spheres in slabs of 2 a above the floor top, over the second half of the dump "
+                  "frames, against U = gdot (y - 2 a) at the slab centre: " + text + "."]
+    lines += ["", "Reading the table: the resuspension scenes run with the settings of the reference "
+              "implementation's resuspension example (lubrication cutoff 1 mean radius, k_n = 1e6 eta gdot "
+              "a), the homogeneous shear with the paper's (cutoff 2, k_n = 1e7); doc/performance.md "
+              "measures what the cutoff and k_n change in eta_r at phi = 0.50 and 0.55, so the last column "
+              "compares two settings as well as two scenes. The gradient-direction scene shears its bed "
+              "only through the mean-field drag toward U = gdot y e_x: where the bed stays dense (phi "
+              "near or above phi_m, h/h0 near 1) it is not sheared at gdot and the suspension balance, "
+              "which assumes it is, does not apply there; the velocity profile of the bed is what to "
+              "check next. The inertia rows keep A fixed and raise Re_p.", ""]
     htable = figs / "height.csv"
     htable.write_text("A,h_h0,Rep,source\n" + "".join(f"{A!r},{hh!r},{rep!r},{src}\n"
                                                       for A, hh, rep, src in heights))
