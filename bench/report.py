@@ -52,7 +52,15 @@ def section_effects(suffix, out):
     for r in rows:
         p = float(r["pair_min_s_per_particle_step"])
         lines.append(f"| {r['effects']} | `{r['pair_style']}` | {p * 1e9:.1f} ({float(r['pair_median']) * 1e9:.1f}) | {p / full:.2f} |")
-    lines += ["", *all_off_versus_plain(rows, "pair_min_s_per_particle_step", "Pair time (min over the repeats)")]
+    off = [r for r in rows if r["effects"].startswith("extras off")]
+    plain = [r for r in rows if r["effects"].startswith("plain kernel")]
+    if off and plain:
+        rmin = float(off[0]["pair_min_s_per_particle_step"]) / float(plain[0]["pair_min_s_per_particle_step"])
+        rmed = float(off[0]["pair_median"]) / float(plain[0]["pair_median"])
+        lines += ["", f"Extras off against the plain kernel (`kernel plain`, no code of the other effects, the "
+                  f"same forces to the last bit): Pair time ratio {rmin:.3f} (min) and {rmed:.3f} (median). "
+                  "The timings of one setting spread by more than the 2 % in question on this shared "
+                  "machine, so the instruction counts below decide."]
     return lines + [""]
 
 
@@ -96,11 +104,13 @@ def section_before_after(suffix):
         return []
     old = {r["effects"]: float(r["pair_instructions_per_particle_step"]) for r in before}
     lines = ["### Bottleneck fixed: the force loop", "",
-             "Callgrind showed GCC no longer inlining the recursive gap solver into the 64 force loops "
-             "once the normal element was shared with the plain kernel, and the generic loop gathering "
-             "velocities, coefficients and parameters of every pair before its fine range test. The laws "
-             "are now forced inline, the gap solver takes its single theta-step before any recursion, and "
-             "the range test comes first. Pair-style instructions per particle-step, same runs:", "",
+             "Callgrind of the force loop showed the laws (gap solver, tangential and rotational elements) "
+             "not fully inlined into the 64 template loops, and every pair's velocities, coefficients and "
+             "parameters gathered, and spilled to the stack, before its fine range test. Now the laws are "
+             "forced inline, the gap solver takes its single theta-step before any recursion, the range "
+             "test comes first and only the coefficients an active effect reads are loaded (results "
+             "bitwise unchanged). Pair-style instructions per particle-step, the previous round's "
+             "kernel (before) and this one's (after), same command and packing:", "",
              "| effects | before | after | after / before |", "|---|---|---|---|"]
     for r in after:
         if r["effects"] in old:
@@ -123,7 +133,7 @@ def section_baselines(suffix):
              "lubrication is `lubricate/poly` (Ball-Melrose squeeze and log terms, no FLD, no "
              "volume-fraction correction, inner cutoff 2.002, outer 4.6) overlaid on granular; it "
              "needs newton off, so lubrough is timed with newton off too. Each case runs at the "
-             "benchmark's step 1e-5 where it stays finite, else at the largest of 1e-6, 3e-7, 1e-7 "
+             "benchmark's step 1e-5 where it stays finite, else at the largest of 1e-6, 1e-7, 3e-8, 1e-8 "
              "that does (column dt): the explicit lubrication needs dt below m h_in/(6 pi eta a^2), "
              "lubrough's implicit elements do not.", "",
              "| case | pair_style | dt | pair ns per particle-step (min) | median | ratio to pair granular | wall time per unit strain relative to lubrough (same newton) |",
@@ -131,6 +141,9 @@ def section_baselines(suffix):
     lub = {("off" if "newton off" in r["case"] else "on"): r for r in rows
            if r["case"].startswith("lubrough full model")}
     for r in rows:
+        if r.get("dt") == "unstable":
+            lines.append(f"| {r['case']} | `{r['pair_style']}` | unstable down to 1e-8 | n/a | n/a | n/a | n/a |")
+            continue
         p = float(r["pair_min_s_per_particle_step"])
         dt = float(r.get("dt") or 1e-5)
         nw = "off" if "newton off" in r["case"] else "on"
@@ -278,7 +291,12 @@ def section_recommendation(suffix):
         b = [r for r in rows if r["axis"] == "dtfrac" and float(r["value"]) == 0.8]
         if not b:
             continue
-        b = base[phi] = b[0]
+        b = base[phi] = dict(b[0])
+        _, costrows = read("accuracy" + suffix + "_cost")
+        c = [x for x in costrows if x["phi"] == phi and x["axis"] == "dtfrac" and float(x["value"]) == 0.8]
+        if c:
+            b["s_per_unit_strain"] = c[0]["s_per_unit_strain_min"]
+            b["s_per_particle_step"] = c[0]["loop_min_s_per_particle_step"]
         ref = [r for r in rows if r["axis"] == "dtfrac" and float(r["value"]) == 0.4]
         dev = (f"; eta_r {float(b['eta_r']) / float(ref[0]['eta_r']) - 1.0:+.0%} from dt = 0.4 x stable "
                f"(error bars ±{float(b['eta_r_err']) / float(b['eta_r']):.0%})") if ref else ""
@@ -296,6 +314,9 @@ def section_recommendation(suffix):
             lines.append(f"  System size: eta_r {f(nn[0]['eta_r'])} at N = {nn[0]['N']}, "
                          f"{f(nn[-1]['eta_r'])} at N = {nn[-1]['N']}.")
         cut = [r for r in rows if r["axis"] == "cutlub" and float(r["value"]) == 1.0]
+        cc = [x for x in costrows if x["phi"] == phi and x["axis"] == "cutlub" and float(x["value"]) == 1.0]
+        if cut and cc:
+            cut = [dict(cut[0], s_per_unit_strain=cc[0]["s_per_unit_strain_min"])]
         if cut:
             lines.append(f"  Cutoff 1 mean radius: {f(float(cut[0]['s_per_unit_strain']) / float(b['s_per_unit_strain']), 2)} "
                          f"of the cost of cutoff 2, eta_r {f(cut[0]['eta_r'])}.")
@@ -323,7 +344,7 @@ def section_recommendation(suffix):
             if cf:
                 txt += (f"; the same physics as granular (contact + friction only) costs "
                         f"{float(cf[0]['pair_min_s_per_particle_step']) / gp:.2f} x")
-            if lp and lo:
+            if lp and lo and lp[0].get("dt") != "unstable":
                 r1 = float(lp[0]["pair_min_s_per_particle_step"]) / float(lo[0]["pair_min_s_per_particle_step"])
                 r2 = r1 * float(lo[0].get("dt") or 1e-5) / float(lp[0].get("dt") or 1e-5)
                 txt += (f". LAMMPS' own lubricate/poly + granular costs {r1:.1f} x lubrough's full model per "

@@ -113,7 +113,7 @@ def stable_dt(data, pairstyle, paircoeff, steps, warm, dts, newton="on"):
                 return dt
             except RunFailed:
                 continue
-    sys.exit(f"{pairstyle}: unstable at every time step of {dts}")
+    return None
 
 
 def time_point(data, pairstyle, paircoeff, steps, warm, dt, repeats, newton="on"):
@@ -223,8 +223,14 @@ def bench_baselines(args):
     rows = []
     for label, style, coeff, newton in cases:
         # every case at the benchmark's step 1e-5 if it stays finite there, else at the largest
-        # smaller step that does (explicit lubrication: dt < m h / (6 pi eta a^2) ~ 1e-6 here)
-        dt = stable_dt(data, style, coeff, steps, warm, (1e-5, 1e-6, 3e-7, 1e-7), newton)
+        # smaller step that does (explicit lubrication: dt < m h_in / (6 pi eta a^2) ~ 1e-6 for one
+        # pair at the inner cutoff, less with a dozen such neighbours)
+        dts = (1e-5, 1e-6, 1e-7, 3e-8, 1e-8)
+        dt = stable_dt(data, style, coeff, steps, warm, dts, newton)
+        if dt is None:
+            print(f"{label:45s} unstable at every time step of {dts}")
+            rows.append([label, style, n, steps, 0, "unstable"] + [float("nan")] * 4)
+            continue
         t = time_point(data, style, coeff, steps, warm, dt, args.repeats, newton)
         pairs = [b for _, b in t]
         loops = [a for a, _ in t]
