@@ -110,11 +110,11 @@ def run_part(outdir, c, part):
         raise ValueError(f"unknown part {part!r}; the parts are {', '.join(PARTS)}")
 
 
-def drift(workdir, every_strain=0.05, nblocks=10):
+def drift(series_file, every_strain=0.05, nblocks=10):
     """Steady-state check of a resuspension run: the slope d(ycm)/d(strain) of the mean height of the
     mobile spheres over the averaging window (the second half of the run), fitted to nblocks block
     means (so that the error allows for correlated samples), with its standard error."""
-    data = np.loadtxt(Path(workdir) / "series.txt", comments="#", ndmin=2)
+    data = np.loadtxt(series_file, comments="#", ndmin=2)
     ycm = data[:, 1]
     n = ycm.size
     half = ycm[n // 2:]
@@ -151,13 +151,24 @@ def resusp_results(outdir, name, N, strain, shields, comp, out=None, match=None)
         wd = Path(row["workdir"])
         if not wd.is_absolute():
             wd = REPO / wd
-        y, phi = dumps.profile_from_ave_time(wd / f"phi.{name}.txt")
         tag = f"Sh{sh:g}" if match is None else f"Rep{float(row['Rep']):g}"
         csv = outdir / f"profile_{name}_N{N}_{tag}.csv"
-        dumps.write_profile_csv(csv, y, phi, Sh=sh, a=1.0, y_floor=2.0, component=comp,
-                                label=f"{name}, Sh = {sh:.3g}" + (f", Re_p = {float(row['Rep']):g}"
-                                                                 if match is not None else ""))
-        slope, slope_err, series = (drift(wd) if (wd / "series.txt").exists()
+        if (wd / f"phi.{name}.txt").exists():
+            y, phi = dumps.profile_from_ave_time(wd / f"phi.{name}.txt")
+            dumps.write_profile_csv(csv, y, phi, Sh=sh, a=1.0, y_floor=2.0, component=comp,
+                                    label=f"{name}, Sh = {sh:.3g}" + (f", Re_p = {float(row['Rep']):g}"
+                                                                     if match is not None else ""))
+        elif csv.exists():   # a checkout without the runs' work directories: the committed profile
+            prof = plots.read_profile(csv)
+            y, phi = np.asarray(prof.y), np.asarray(prof.phi)
+        else:
+            continue
+        # the mean-height series, kept beside the profile so that the report can be rewritten from
+        # a checkout without the runs' work directories
+        kept = outdir / f"series_{name}_N{N}_{tag}.txt"
+        if (wd / "series.txt").exists():
+            kept.write_text((wd / "series.txt").read_text())
+        slope, slope_err, series = (drift(kept) if kept.exists()
                                     else (float("nan"), float("nan"), None))
         key = sh if match is None else float(row["Rep"])
         res[key] = {"row": row, "y": y, "phi": phi, "csv": csv, "comp": comp, "slope": slope,
@@ -356,6 +367,7 @@ def resusp_section(outdir, c, shear_campaign):
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     heights, profiles = [], {2: [], 3: []}
     shear_checks = []
+    bulk = []
     series_plots = []
     tables = []
     for name, comp in (("gradient", 2), ("vorticity", 3)):
@@ -379,6 +391,12 @@ def resusp_section(outdir, c, shear_campaign):
             heights.append((A, hh, rep, f"{name} direction ({source})".replace(",", ";")))
             if name == "gradient":
                 shear_checks.append((sh, N, _bed_velocity(entry, h)))
+            yy, pp = entry["y"] - 2.0, entry["phi"]
+            core = (yy >= 3.0) & (yy <= h - 6.0)
+            if np.count_nonzero(core) >= 2:
+                bulk.append(f"{name} Sh = {sh:.3g}, N = {N}, Re_p = {rep:g}: {pp[core].mean():.3f} "
+                            f"({pp[core].min():.3f} … {pp[core].max():.3f}) over "
+                            f"{yy[core].max() - yy[core].min():.1f} a")
             if main:
                 profiles[comp].append(str(entry["csv"]))
             if entry["series"] is not None:
@@ -387,6 +405,14 @@ def resusp_section(outdir, c, shear_campaign):
         lines += ["", f"Is the gradient-direction bed sheared at gdot (Sh = {sh:g}, N = {N})? Mean vx of the "
                   "mobile spheres in slabs of 2 a above the floor top, over the second half of the dump "
                   "frames, against U = gdot (y - 2 a) at the slab centre: " + text + "."]
+    if bulk:
+        lines += ["", "Is there a gradient to analyse? phi between 3 a above the floor (below: layering at "
+                  "the floor) and 6 a below the interface, mean (range): " + "; ".join(bulk) + ". A "
+                  "steady suspension balance needs phi to fall with height wherever eta_ii(phi) is "
+                  "monotonic; a flat bulk with a sharp top means the profile is still developing (or the "
+                  "normal stress is not a function of phi alone there), even where the mean height has "
+                  "stopped rising, and the eta_ii(phi) of such a profile is mostly its top and floor "
+                  "layers."]
     lines += ["", "Reading the table: the resuspension scenes run with the settings of the reference "
               "implementation's resuspension example (lubrication cutoff 1 mean radius, k_n = 1e6 eta gdot "
               "a), the homogeneous shear with the paper's (cutoff 2, k_n = 1e7); doc/performance.md "
@@ -446,14 +472,17 @@ def write_report(outdir, c, elapsed, skip_resuspension=False):
         _relativize(csvfile)
     point_time = 0.0
     for csvfile in figs.glob("*.csv"):
+        if csvfile.name.startswith("shear_rolling_") and "_N" in csvfile.name:
+            continue   # the report's own per-N extracts of the shear tables
         try:
             point_time += sum(float(r.get("wall_s") or 0.0) for r in sweep.read_results(csvfile))
         except Exception:
             pass
     lines = ["# Validation: the paper's normal viscosities, reproduced on a 2-core machine", "",
              "Generated by `tools/lubrough-validate` (this file, its tables and plots); the LAMMPS runs "
-             f"of its tables took {point_time / 60:.1f} min of process wall time in all (this invocation "
-             f"{elapsed / 60:.1f} min; points ran {c.jobs} at a time; a re-run skips finished points)"
+             f"of its tables took {point_time / 60:.1f} min of wall time summed over the points (points "
+             "that ran at the same time shared the machine's cores; this invocation "
+             f"{elapsed / 60:.1f} min; a re-run skips finished points)"
              f"{' (quick mode: a smoke test, not physics)' if c.quick else ''}.",
              "", "Reference: the 2021 paper's new expressions (lubrough.correlations: `chevremont_eta22`, "
              f"`chevremont_eta33`, `chevremont_lambda3`) with phi_m = {PHIM} for mu = 0.5.", ""]
