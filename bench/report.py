@@ -212,7 +212,7 @@ def section_accuracy(suffix, figdir):
              "the timings carry the load of the moment; the repeated timings of the effects and baseline "
              "sections show the spread).", ""]
     ref_end = {"dtfrac": 0.4, "kappa": 3e7, "theta": 1.0, "cutlub": 2.0, "N": 600, "window": 0.5}
-    _, costrows = read("accuracy" + suffix + "_cost")
+    _, costrows = read("accuracy_cost" + suffix)
     cost = {(c["phi"], c["axis"], c["value"]): c for c in costrows}
     if cost:
         lines += [f"Cost columns: {costrows[0]['repeats']} repeated short runs of every setting "
@@ -292,7 +292,7 @@ def section_recommendation(suffix):
         if not b:
             continue
         b = base[phi] = dict(b[0])
-        _, costrows = read("accuracy" + suffix + "_cost")
+        _, costrows = read("accuracy_cost" + suffix)
         c = [x for x in costrows if x["phi"] == phi and x["axis"] == "dtfrac" and float(x["value"]) == 0.8]
         if c:
             b["s_per_unit_strain"] = c[0]["s_per_unit_strain_min"]

@@ -389,7 +389,7 @@ def bench_accuracy_cost(args):
         out.append([phi, axis, r[2]] + seen[key])
         print(f"phi {phi} {axis}={r[2]}: {mn * 1e9:.0f} ns per particle-step (median {md * 1e9:.0f}), "
               f"{mn * int(p['N']) / dt:.1f} s per unit strain")
-    write_csv(name + "_cost", ["phi", "axis", "value", "N", "dt", "repeats",
+    write_csv("accuracy_cost" + ("_quick" if args.quick else ""), ["phi", "axis", "value", "N", "dt", "repeats",
                                "loop_min_s_per_particle_step", "loop_median_s_per_particle_step",
                                "s_per_unit_strain_min", "s_per_unit_strain_median"], out)
 
