@@ -207,10 +207,8 @@ def section_accuracy(suffix, figdir):
              "1.5, k_n = 1e7 eta gdot a, dt = 0.8 x the printed stable step, theta = 0.55, cutoff 2); "
              "eta_r and eta_22 averaged over the last half of the strain, with block-averaged standard "
              "errors. The deviation is from the converged end of each axis (smallest dt, stiffest k_n, "
-             "theta = 1, cutoff 2, largest N). Cost: LAMMPS loop time of the shear run per unit strain "
-             "and per particle-step (one run per setting, on a machine shared with the validation campaign: "
-             "the timings carry the load of the moment; the repeated timings of the effects and baseline "
-             "sections show the spread).", ""]
+             "theta = 1, cutoff 2, largest N). The last column: pairs with a collapsed gap (u < 0.01 h_c), "
+             "mean over the averaging window.", ""]
     ref_end = {"dtfrac": 0.4, "kappa": 3e7, "theta": 1.0, "cutlub": 2.0, "N": 600, "window": 0.5}
     _, costrows = read("accuracy_cost" + suffix)
     cost = {(c["phi"], c["axis"], c["value"]): c for c in costrows}
@@ -282,7 +280,8 @@ def section_recommendation(suffix):
         return []
     lines = ["## Recommended setting and findings", "",
              "Recommended (the examples' default): dt = 0.8 x the printed stable step, k_n = 1e7 eta "
-             "gdot a, theta = 0.55, lubrication cutoff 2 mean radii. All settings of one phi start from "
+             "gdot a (3e7 from phi = 0.55 on, where 1e7 lets gaps collapse: below), theta = 0.55, "
+             "lubrication cutoff 2 mean radii. All settings of one phi start from "
              "the same packing, so their trajectories are correlated and the deviations between settings "
              "can be smaller than the error bars suggest where the runs stay close.", ""]
     base = {}
@@ -303,6 +302,14 @@ def section_recommendation(suffix):
         lines.append(f"- phi = {phi}: {f(b['s_per_unit_strain'])} s per unit strain at N = {b['N']} "
                      f"({float(b['s_per_particle_step']) * 1e9:.0f} ns per particle-step), eta_r "
                      f"{f(b['eta_r'])} ± {f(b['eta_r_err'], 2)}{dev}.")
+        stiff = [r for r in rows if r["axis"] == "kappa" and float(r["value"]) == 3e7]
+        if stiff and float(b["collapsed_pairs_mean"]) > 1.0:
+            sc_ = [x for x in costrows if x["phi"] == phi and x["axis"] == "kappa" and float(x["value"]) == 3e7]
+            ratio = (f", at {float(sc_[0]['s_per_unit_strain_min']) / float(b['s_per_unit_strain']):.1f} x the cost"
+                     if sc_ else "")
+            lines.append(f"  k_n = 1e7 is not rigid-rough here: {f(b['collapsed_pairs_mean'])} collapsed gaps on "
+                         f"average; k_n = 3e7 has {f(stiff[0]['collapsed_pairs_mean'])}{ratio} (eta_r "
+                         f"{f(stiff[0]['eta_r'])} ± {f(stiff[0]['eta_r_err'], 2)}).")
         soft = [r for r in rows if r["axis"] == "kappa" and float(r["value"]) == 1e6]
         if soft:
             lines.append(f"  k_n = 1e6 eta gdot a (the reference implementation's example): "
