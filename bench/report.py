@@ -52,11 +52,9 @@ def section_effects(suffix, out):
     for r in rows:
         p = float(r["pair_min_s_per_particle_step"])
         lines.append(f"| {r['effects']} | `{r['pair_style']}` | {p * 1e9:.1f} ({float(r['pair_median']) * 1e9:.1f}) | {p / full:.2f} |")
-    off = [r for r in rows if r["effects"].startswith("extras off")]
-    plain = [r for r in rows if r["effects"].startswith("plain kernel")]
-    if off and plain:
-        rmin = float(off[0]["pair_min_s_per_particle_step"]) / float(plain[0]["pair_min_s_per_particle_step"])
-        rmed = float(off[0]["pair_median"]) / float(plain[0]["pair_median"])
+    rmin = off_over_plain(rows, "pair_min_s_per_particle_step")
+    rmed = off_over_plain(rows, "pair_median")
+    if rmin is not None:
         lines += ["", f"Extras off against the plain kernel (`kernel plain`, no code of the other effects, the "
                   f"same forces to the last bit): Pair time ratio {rmin:.3f} (min) and {rmed:.3f} (median). "
                   "The timings of one setting spread by more than the 2 % in question on this shared "
@@ -64,13 +62,21 @@ def section_effects(suffix, out):
     return lines + [""]
 
 
-def all_off_versus_plain(rows, column, what):
-    """The generic kernel with the extras off against the plain kernel (no code of the extras)."""
+def off_over_plain(rows, column):
+    """The generic kernel with the extras off over the plain kernel (no code of the extras), in
+    ``column`` of an effects table; None if either row is missing."""
     off = [r for r in rows if r["effects"].startswith("extras off")]
     plain = [r for r in rows if r["effects"].startswith("plain kernel")]
     if not off or not plain:
+        return None
+    return float(off[0][column]) / float(plain[0][column])
+
+
+def all_off_versus_plain(rows, column, what):
+    """The sentence of the report on off_over_plain."""
+    ratio = off_over_plain(rows, column)
+    if ratio is None:
         return []
-    ratio = float(off[0][column]) / float(plain[0][column])
     verdict = "within" if abs(ratio - 1.0) <= 0.02 else "not within"
     return [f"All effects but normal lubrication and contact off, against the plain kernel that has "
             f"no code of the other effects (`kernel plain`, same forces to the last bit): {what} "
@@ -329,11 +335,10 @@ def section_recommendation(suffix):
                          f"of the cost of cutoff 2, eta_r {f(cut[0]['eta_r'])}.")
     if ir:
         off = [r for r in ir if r["effects"].startswith("extras off")]
-        pl = [r for r in ir if r["effects"].startswith("plain kernel")]
+        ratio = off_over_plain(ir, "pair_instructions_per_particle_step")
         full = float(ir[0]["pair_instructions_per_particle_step"])
-        if off and pl:
-            lines.append(f"- Effects: the generic kernel with the extras off runs "
-                         f"{float(off[0]['pair_instructions_per_particle_step']) / float(pl[0]['pair_instructions_per_particle_step']):.3f} "
+        if ratio is not None:
+            lines.append(f"- Effects: the generic kernel with the extras off runs {ratio:.3f} "
                          "x the instructions of the plain kernel that has no code of them; tangential "
                          f"lubrication off {float([r for r in ir if r['effects'].startswith('tangential')][0]['pair_instructions_per_particle_step']) / full:.2f}, "
                          f"extras off {float(off[0]['pair_instructions_per_particle_step']) / full:.2f} of the full model.")

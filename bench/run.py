@@ -370,8 +370,7 @@ def bench_accuracy_cost(args):
         if axis == "window":
             continue
         p = dict(BASE, phi=phi)
-        if axis != "window":
-            p[axis] = int(val) if axis == "N" else val
+        p[axis] = int(val) if axis == "N" else val
         if args.quick:
             p["N"] = min(int(p["N"]), 250)
         key = tuple(sorted(p.items()))
@@ -413,10 +412,7 @@ def bench_scaling(args):
         times, shares = [], []
         for _ in range(args.repeats):
             with tempfile.TemporaryDirectory() as d:
-                log = run_mpi(nproc, ["-in", str(HERE / "in.bench"), "-var", "data", str(data),
-                                      "-var", "pairstyle", "lubrough 1.0", "-var", "paircoeff", COEFF,
-                                      "-var", "steps", str(steps), "-var", "warm", str(warm),
-                                      "-var", "dt", "1e-5"], d)
+                log = run_mpi(nproc, bench_args(data, "lubrough 1.0", COEFF, steps, warm, 1e-5), d)
             loop, pair, nsteps, natoms = parse_timing(log)
             times.append(loop)
             shares.append(timing_shares(log))

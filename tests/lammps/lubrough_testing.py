@@ -90,6 +90,15 @@ def random_packing(n, phi, seed=1, poly=0.05, tilt=0.0):
     return L, x, r
 
 
+def shear_velocities(x, gdot, noise, seed):
+    """The affine shear field vx = gdot y plus Gaussian noise of standard deviation ``noise``, so that
+    pairs approach and slide."""
+    rng = np.random.default_rng(seed)
+    v = np.zeros_like(x)
+    v[:, 0] = gdot * x[:, 1]
+    return v + noise * rng.standard_normal(v.shape)
+
+
 def write_data(path, L, x, r, v=None, density=1.0, tilt=0.0):
     n = len(r)
     lines = ["LAMMPS data file (random packing for the USER-LUBROUGH tests)", "",

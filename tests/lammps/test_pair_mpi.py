@@ -5,7 +5,7 @@ import re
 import numpy as np
 import pytest
 
-from lubrough_testing import random_packing, read_dump, run_lmp, write_data
+from lubrough_testing import random_packing, read_dump, run_lmp, shear_velocities, write_data
 
 HERE = __import__("pathlib").Path(__file__).resolve().parent
 COLS = ["x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz", "omegax", "omegay", "omegaz", "tqx", "tqy", "tqz"]
@@ -15,12 +15,7 @@ COLS = ["x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz", "omegax", "omegay", "
 def packing(tmp_path_factory):
     d = tmp_path_factory.mktemp("pack")
     L, x, r = random_packing(250, 0.30, seed=7)
-    # the affine shear velocity plus a small random part, so pairs approach and slide
-    rng = np.random.default_rng(3)
-    v = np.zeros_like(x)
-    v[:, 0] = 1.0 * x[:, 1]
-    v += 0.05 * rng.standard_normal(v.shape)
-    write_data(d / "data.pack", L, x, r, v=v)
+    write_data(d / "data.pack", L, x, r, v=shear_velocities(x, 1.0, 0.05, seed=3))
     return d / "data.pack"
 
 
@@ -126,11 +121,7 @@ def test_history_survives_box_flip(tmp_path):
     d = tmp_path / "flip"
     d.mkdir()
     L, x, r = random_packing(250, 0.30, seed=11)
-    rng = np.random.default_rng(5)
-    v = np.zeros_like(x)
-    v[:, 0] = 4.0 * x[:, 1]
-    v += 0.05 * rng.standard_normal(v.shape)
-    write_data(d / "data.flip", L, x, r, v=v, tilt=0.1 * L)
+    write_data(d / "data.flip", L, x, r, v=shear_velocities(x, 4.0, 0.05, seed=5), tilt=0.1 * L)
     src = (HERE / "in.sheared_box").read_text().replace("thermo          10", "thermo          1")
     (d / "in.flip").write_text(src)
     log = run_lmp(d / "in.flip", 1, {"data": d / "data.flip", "gdot": 4.0, "nsteps": 250}, cwd=d)

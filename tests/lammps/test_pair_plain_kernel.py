@@ -7,7 +7,7 @@ test_pair_two_spheres.py."""
 import numpy as np
 import pytest
 
-from lubrough_testing import random_packing, read_dump, run_lmp, write_data
+from lubrough_testing import random_packing, read_dump, run_lmp, shear_velocities, write_data
 
 COLS = ["x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz"]
 EXTRAS_OFF = "friction no tangential no rolling no twisting no"
@@ -43,11 +43,7 @@ def packing(tmp_path_factory):
     d = tmp_path_factory.mktemp("pack")
     # pairs pushed into contact by the shear and a random velocity
     L, x, r = random_packing(200, 0.33, seed=11)
-    rng = np.random.default_rng(5)
-    v = np.zeros_like(x)
-    v[:, 0] = x[:, 1]
-    v += 0.2 * rng.standard_normal(v.shape)
-    write_data(d / "data.pack", L, x, r, v=v)
+    write_data(d / "data.pack", L, x, r, v=shear_velocities(x, 1.0, 0.2, seed=5))
     return d / "data.pack"
 
 

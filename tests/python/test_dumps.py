@@ -307,6 +307,8 @@ def test_velocity_profile_of_a_linear_shear(tmp_path):
     y_last, t_last = allrows[-1]
     sel = (y_last[t_last == 1] < 2.0)
     assert v1[0] == pytest.approx(2.0 * y_last[t_last == 1][sel].mean(), rel=1e-12)
+    _, v2, _ = dumps.velocity_profile(path, nbins=5, types=[1], last_fraction=1.0 / 3.0)
+    assert np.array_equal(v1, v2)
     with pytest.raises(ValueError, match="no column"):
         dumps.velocity_profile(_no_velocity_dump(tmp_path), nbins=2)
 

@@ -375,10 +375,11 @@ def phi_profile_from_dump(path, axis, nbins, lo=None, hi=None, method="exact", f
 
 
 def velocity_profile(path, axis=1, component=0, nbins=10, lo=None, hi=None, types=None,
-                     frames=None):
+                     frames=None, last_fraction=None):
     """Mean velocity component ``component`` (0, 1, 2 = vx, vy, vz) of the atoms in slabs along
     ``axis`` of a LAMMPS text dump with velocity columns, averaged over ``frames`` (a slice of the
-    snapshots, default all) and over the atoms in each slab (atom centres, not volumes).
+    snapshots, default all; or ``last_fraction``, the last such fraction of them, e.g. 0.5 for the
+    second half) and over the atoms in each slab (atom centres, not volumes).
 
     ``types``: keep only these atom types (e.g. the mobile spheres); lo, hi: the slab range
     (default the box). Returns (centres, mean velocity, atoms per slab per frame); slabs without
@@ -388,6 +389,8 @@ def velocity_profile(path, axis=1, component=0, nbins=10, lo=None, hi=None, type
     snaps = list(_iter_text_frames(path))
     if frames is not None:
         snaps = snaps[frames]
+    if last_fraction is not None:
+        snaps = snaps[len(snaps) - int(round(float(last_fraction) * len(snaps))):]
     if not snaps:
         raise ValueError("%s: no snapshots selected" % path)
     step, box, cols, data = snaps[0]

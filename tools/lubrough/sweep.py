@@ -599,16 +599,21 @@ def _varargs(point, results_file):
     return args + ["-var", "results", str(results_file)]
 
 
-def run_python(job, point, workdir):
-    """Run one point with the LAMMPS Python module; returns raw values (see run_point)."""
-    lammps = _import_lammps()
-    workdir = Path(workdir)
+def _prepare_point(job, workdir):
+    """Remove a previous attempt's results and series, write the inputs; (results file, wrapper)."""
     results_file = workdir / "results.txt"
     series_file = workdir / "series.txt"
     for f in (results_file, series_file):
         if f.exists():
             f.unlink()
-    wrapper = write_inputs(job, workdir, results_file, series_file)
+    return results_file, write_inputs(job, workdir, results_file, series_file)
+
+
+def run_python(job, point, workdir):
+    """Run one point with the LAMMPS Python module; returns raw values (see run_point)."""
+    lammps = _import_lammps()
+    workdir = Path(workdir)
+    results_file, wrapper = _prepare_point(job, workdir)
     log = workdir / "log.lammps"
     args = ["-log", str(log), "-screen", "none", "-cite", str(workdir / "log.cite")]
     args += _varargs(point, results_file)
@@ -655,12 +660,7 @@ def run_subprocess(job, point, workdir, nprocs=1, lmp=None, mpiexec=None, mpiexe
                    timeout=None):
     """Run one point as a subprocess of build/lmp (under mpiexec -np K if K > 1)."""
     workdir = Path(workdir)
-    results_file = workdir / "results.txt"
-    series_file = workdir / "series.txt"
-    for f in (results_file, series_file):
-        if f.exists():
-            f.unlink()
-    write_inputs(job, workdir, results_file, series_file)
+    results_file, _ = _prepare_point(job, workdir)
     cmd = subprocess_command(job, point, workdir, nprocs, lmp, mpiexec, mpiexec_args)
     env = dict(os.environ)
     env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")

@@ -110,21 +110,20 @@ def run_part(outdir, c, part):
         raise ValueError(f"unknown part {part!r}; the parts are {', '.join(PARTS)}")
 
 
-def drift(series_file, every_strain=0.05, nblocks=10):
+def drift(series_file, dt, gdot=1.0, nblocks=10):
     """Steady-state check of a resuspension run: the slope d(ycm)/d(strain) of the mean height of the
     mobile spheres over the averaging window (the second half of the run), fitted to nblocks block
-    means (so that the error allows for correlated samples), with its standard error."""
+    means (so that the error allows for correlated samples), with its standard error. The strain of
+    a sample is its time step x dt x gdot."""
     data = np.loadtxt(series_file, comments="#", ndmin=2)
-    ycm = data[:, 1]
-    n = ycm.size
-    half = ycm[n // 2:]
-    nb = min(nblocks, half.size)
+    n = data.shape[0]
+    half = data[n // 2:]
+    nb = min(nblocks, half.shape[0])
     if nb < 3:
         return float("nan"), float("nan"), data
     blocks = np.array_split(half, nb)
-    t = np.array([np.mean(np.arange(len(b)) + sum(len(x) for x in blocks[:k])) for k, b in enumerate(blocks)])
-    t = t * every_strain
-    m = np.array([b.mean() for b in blocks])
+    t = np.array([b[:, 0].mean() for b in blocks]) * dt * gdot
+    m = np.array([b[:, 1].mean() for b in blocks])
     A = np.vstack([t, np.ones_like(t)]).T
     coef, res, *_ = np.linalg.lstsq(A, m, rcond=None)
     resid = m - A @ coef
@@ -168,18 +167,12 @@ def resusp_results(outdir, name, N, strain, shields, comp, out=None, match=None)
         kept = outdir / f"series_{name}_N{N}_{tag}.txt"
         if (wd / "series.txt").exists():
             kept.write_text((wd / "series.txt").read_text())
-        slope, slope_err, series = (drift(kept) if kept.exists()
+        slope, slope_err, series = (drift(kept, float(row["dt"])) if kept.exists()
                                     else (float("nan"), float("nan"), None))
         key = sh if match is None else float(row["Rep"])
         res[key] = {"row": row, "y": y, "phi": phi, "csv": csv, "comp": comp, "slope": slope,
                     "slope_err": slope_err, "series": series, "Sh": sh}
     return res
-
-
-def _col(table, name):
-    if isinstance(table, dict):
-        return np.asarray(table[name], dtype=float)
-    return np.array([float(r[name]) for r in table])
 
 
 def _relativize(path):
@@ -329,10 +322,8 @@ def _bed_velocity(entry, h):
         return "no dump"
     nb = max(1, int(h // 2.0))
     try:
-        nframes = sum(1 for line in open(dump) if line.startswith("ITEM: TIMESTEP"))
         yc, v, n = dumps.velocity_profile(dump, axis=1, component=0, nbins=nb, lo=2.0,
-                                          hi=2.0 + 2.0 * nb, types=[1],
-                                          frames=slice(nframes // 2, None))
+                                          hi=2.0 + 2.0 * nb, types=[1], last_fraction=0.5)
     except ValueError as exc:
         return f"n/a ({exc})"
     return ", ".join(f"{yc[k] - 2.0:.0f} a: {v[k]:.3g}/{yc[k] - 2.0:.0f}" for k in range(nb)
