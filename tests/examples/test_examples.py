@@ -84,3 +84,52 @@ def test_example_matches_reference(name, tmp_path):
         scale = np.maximum(np.max(np.abs(r), axis=0), 1e-300)
         dev = np.abs(g - r) / np.maximum(np.abs(r), 1e-9 * scale)
         assert dev.max() < 1e-6, f"{name}: max relative deviation {dev.max():.3e}"
+
+
+def _first_frame(dump):
+    lines = Path(dump).read_text().splitlines()
+    n = int(lines[3])
+    lo_hi = [tuple(float(v) for v in lines[5 + k].split()[:2]) for k in range(3)]
+    cols = lines[8].split()[2:]
+    data = np.array([[float(v) for v in l.split()] for l in lines[9:9 + n]])
+    return {c: data[:, i] for i, c in enumerate(cols)}, lo_hi
+
+
+@pytest.mark.parametrize("scene", ["gradient", "vorticity"])
+def test_resuspension_starts_from_a_flat_non_overlapping_bed(scene, tmp_path):
+    """The initial bed of the resuspension examples: exactly N mobile spheres, none touching
+    another (across the periodic seams in x and z too) or the floor, all within the nk cell layers
+    that N needs on a lattice of nc x nc cells fitted to the box (nc = ceil(Lxz/3.9), phi0 = 0.5)."""
+    N, Lxz = 200, 14.0
+    lmp = str(Path(os.environ.get("LUBROUGH_LMP", REPO / "build" / "lmp")).resolve())
+    res = subprocess.run([lmp, "-in", str(REPO / "examples" / f"in.resusp.{scene}"), "-log",
+                          "log.lammps", "-screen", "none", "-nocite", "-var", "N", str(N),
+                          "-var", "Lxz", str(Lxz), "-var", "strain", "1e-4"],
+                         cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, (tmp_path / "log.lammps").read_text()[-2000:]
+    atoms, box = _first_frame(tmp_path / f"resusp.{scene}.dump")
+    mobile = atoms["type"] == 1
+    assert mobile.sum() == N
+    x, y, z, r = (atoms[c] for c in ("x", "y", "z", "radius"))
+    # pair distances with the minimum image in the periodic x and z
+    dx = x[:, None] - x[None, :]
+    dz = z[:, None] - z[None, :]
+    dx -= Lxz * np.round(dx / Lxz)
+    dz -= Lxz * np.round(dz / Lxz)
+    d = np.sqrt(dx ** 2 + (y[:, None] - y[None, :]) ** 2 + dz ** 2)
+    np.fill_diagonal(d, np.inf)
+    gap = d - (r[:, None] + r[None, :])
+    assert np.min(gap[mobile]) > 0.0    # every pair with a mobile sphere (the floor ones touch)
+    nc = int(np.ceil(Lxz / 3.9))
+    ay = 4 * 4.0 / 3.0 * np.pi / (0.5 * (Lxz / nc) ** 2)
+    nk = int(np.ceil(N / (4 * nc * nc)))
+    assert y[mobile].min() >= 3.2 - 1e-9 and y[mobile].max() <= 3.2 + nk * ay
+
+
+def test_resuspension_refuses_a_box_too_narrow_for_its_lattice(tmp_path):
+    lmp = str(Path(os.environ.get("LUBROUGH_LMP", REPO / "build" / "lmp")).resolve())
+    res = subprocess.run([lmp, "-in", str(REPO / "examples" / "in.resusp.vorticity"), "-log",
+                          "log.lammps", "-screen", "none", "-nocite", "-var", "Lxz", "5"],
+                         cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    assert res.returncode != 0
+    assert "Lxz = 5 is too small for the initial lattice" in (tmp_path / "log.lammps").read_text()
