@@ -73,6 +73,9 @@ ComputeLubroughStress::ComputeLubroughStress(LAMMPS *lmp, int narg, char **arg) 
 
   array_flag = 1;
   extarray = 0;
+  // the pair tallies its split only on steps where the virial is tallied: ask for it
+  pressflag = 1;
+  timeflag = 1;
   if (binflag) {
     size_array_rows = nbins;
     size_array_cols = 1 + NROWS * 9;
@@ -133,6 +136,12 @@ void ComputeLubroughStress::compute_array()
 {
   invoked_array = update->ntimestep;
 
+  if (pair->split_step != update->ntimestep)
+    error->all(FLERR,
+               "Compute lubrough/stress {}: pair lubrough did not tally its stress split on step "
+               "{} (last on step {}); use the compute from thermo output, fix ave/time or a dump "
+               "on their steps, or run 0 before reading it between runs",
+               id, update->ntimestep, pair->split_step);
   if (peratom && pair->vsplit_step != update->ntimestep)
     error->all(FLERR,
                "Compute lubrough/stress {}: the per-atom split of pair lubrough is from "

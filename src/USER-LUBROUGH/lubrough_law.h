@@ -69,6 +69,16 @@ inline double norm(const Vec3 &a)
 {
   return std::sqrt(dot(a, a));
 }
+inline Vec3 vec(const double *a)
+{
+  return {a[0], a[1], a[2]};
+}
+inline void store(double *a, const Vec3 &v)
+{
+  a[0] = v.x;
+  a[1] = v.y;
+  a[2] = v.z;
+}
 
 /* project v onto the plane normal to the unit vector n, keep its magnitude
    (the tangential history of LAMMPS' linear_history model) */
@@ -93,22 +103,40 @@ inline double squeeze_coeff(double eta, double a)
   return 1.5 * PI * eta * a * a;
 }
 
-// tangential lubrication (Frankel-Acrivos form of the reference implementation), gap u > 0
+// tangential lubrication (Frankel-Acrivos form of the reference implementation), gap u > 0:
+// nu_t = (pi eta / 2) [-2a + (2a + u) ln(1 + 2a/u)]
+LUBROUGH_INLINE double tangential_log_factor(double a, double u)
+{
+  return -2.0 * a + (2.0 * a + u) * std::log1p(2.0 * a / u);
+}
 LUBROUGH_INLINE double tangential_coeff(double eta, double a, double u)
 {
-  return 0.5 * PI * eta * (-2.0 * a + (2.0 * a + u) * std::log1p(2.0 * a / u));
+  return 0.5 * PI * eta * tangential_log_factor(a, u);
 }
 
-// rolling and twisting resistances; zero for u >= a
-LUBROUGH_INLINE double rolling_coeff(double eta, double a, double u)
+// rolling and twisting resistances; zero for u >= a. Both carry ln(a/u): gap_log() computes it
+// once for the two, rot_fac = pi eta
+LUBROUGH_INLINE double gap_log(double a, double u)
+{
+  return (u >= a) ? 0.0 : std::log(a / u);
+}
+LUBROUGH_INLINE double rolling_coeff_log(double rot_fac, double a, double u, double lg)
 {
   if (u >= a) return 0.0;
-  return PI * eta * a * a * (1.5 * a + 0.126 * u) * std::log(a / u);
+  return rot_fac * a * a * (1.5 * a + 0.126 * u) * lg;
+}
+LUBROUGH_INLINE double twisting_coeff_log(double rot_fac, double a, double u, double lg)
+{
+  if (u >= a) return 0.0;
+  return rot_fac * a * a * u * lg;
+}
+LUBROUGH_INLINE double rolling_coeff(double eta, double a, double u)
+{
+  return rolling_coeff_log(PI * eta, a, u, gap_log(a, u));
 }
 LUBROUGH_INLINE double twisting_coeff(double eta, double a, double u)
 {
-  if (u >= a) return 0.0;
-  return PI * eta * a * a * u * std::log(a / u);
+  return twisting_coeff_log(PI * eta, a, u, gap_log(a, u));
 }
 
 /* ----------------------------------------------------------------------

@@ -41,10 +41,7 @@
 using namespace LAMMPS_NS;
 using LubRough::Vec3;
 
-static constexpr double KEEP_DEFLECTED = 0.99;    // keep a pair beyond the range while u < 0.99 u_n
-static constexpr double COLLAPSE_RATIO = 0.01;    // u < 0.01 h_c counts as a collapsed gap
-static constexpr double FIRST_GAP_FLOOR = 0.01;    // a new pair starts at u >= 0.01 h_c
-static constexpr double DT_SAFETY = 0.4;           // Gershgorin bound for 12 contacts, Verlet
+static constexpr double DT_SAFETY = 0.4;    // Gershgorin bound for 12 contacts, Verlet
 static constexpr double BIG = 1.0e300;
 
 static const char cite_pair_lubrough[] =
@@ -58,82 +55,19 @@ static const char cite_pair_lubrough[] =
     " pages = {600--610}\n"
     "}\n\n";
 
-namespace {
-
-// everything a pair's law needs, gathered once per pair
-struct PairOut {
-  double fn_lub, fn_con;    // normal parts on i, positive = repulsive
-  Vec3 ft, ftc;             // tangential force on i and its contact part
-  Vec3 mr;                  // rolling torque on i
-  double tw;                // twisting torque on i along n
-  double u;                 // true gap
-  double r;                 // centre distance
-  Vec3 n;                   // unit normal (x_i - x_j)/r
-  int nsub, fallback, incontact, collapsed, floored;
-};
-
-inline Vec3 vec(const double *a)
-{
-  return {a[0], a[1], a[2]};
-}
-inline void store(double *a, const Vec3 &v)
-{
-  a[0] = v.x;
-  a[1] = v.y;
-  a[2] = v.z;
-}
-
-/* add l (x) f of one part of a pair's force to the split virial w (weight wgt, as ev_tally_xyz
-   does globally) and, when vs is given, half of it to each owned atom's per-atom split */
-
-LUBROUGH_INLINE void tally_split(double (*w)[9], double **vs, int i, int j, bool jown, double wgt,
-                                 const double *l, int part, const Vec3 &fpart)
-{
-  const double fp[3] = {fpart.x, fpart.y, fpart.z};
-  for (int a = 0; a < 3; a++)
-    for (int b = 0; b < 3; b++) w[part][3 * a + b] += wgt * l[a] * fp[b];
-  if (vs) {
-    double *vi = &vs[i][9 * part];
-    for (int a = 0; a < 3; a++)
-      for (int b = 0; b < 3; b++) vi[3 * a + b] += 0.5 * l[a] * fp[b];
-    if (jown) {
-      double *vj = &vs[j][9 * part];
-      for (int a = 0; a < 3; a++)
-        for (int b = 0; b < 3; b++) vj[3 * a + b] += 0.5 * l[a] * fp[b];
-    }
-  }
-}
-
-/* the diagnostic counters of pvector (pairs, contacts, extra sub-steps, fallbacks, collapsed,
-   floored) and the smallest u/h_c */
-
-LUBROUGH_INLINE void count_pair(double *cnt, double &umin, const PairOut &o, double wgt, double hc,
-                                bool lubn)
-{
-  cnt[0] += wgt;
-  if (o.incontact) cnt[1] += wgt;
-  cnt[2] += wgt * (o.nsub > 1 ? o.nsub - 1 : 0);
-  cnt[3] += wgt * o.fallback;
-  if (o.collapsed) cnt[4] += wgt;
-  if (o.floored) cnt[5] += wgt;
-  if (lubn && (umin == 0.0 || o.u / hc < umin)) umin = o.u / hc;
-}
-
-}    // namespace
-
 /* ---------------------------------------------------------------------- */
 
 PairLubrough::PairLubrough(LAMMPS *lmp) :
     Pair(lmp), kn_in(nullptr), kt_in(nullptr), mu_in(nullptr), eps_in(nullptr), kn_mode(nullptr),
     kt_mode(nullptr), kn_side(nullptr), kt_val(nullptr), mu_val(nullptr), eps_side(nullptr),
-    cutsq_pair(nullptr), kn_e(nullptr), kt_ratio(nullptr), onerad(nullptr), maxrad(nullptr),
-    fix_history(nullptr), fix_dummy(nullptr), peratom_split(0), vsplit(nullptr), vsplit_step(-1),
-    nmax_split(0)
+    cutsq_pair(nullptr), kn_e(nullptr), kt_ratio(nullptr), tcoeff(nullptr), onerad(nullptr),
+    maxrad(nullptr), fix_history(nullptr), fix_dummy(nullptr), peratom_split(0), vsplit(nullptr),
+    vsplit_step(-1), nmax_split(0)
 {
   single_enable = 1;
   no_virial_fdotr_compute = 1;
   centroidstressflag = CENTROID_NOTAVAIL;
-  size_history = 1;
+  hlayout.size = 1;
   beyond_contact = 1;
   nondefault_history_transfer = 1;
   single_extra = 6;
@@ -145,16 +79,11 @@ PairLubrough::PairLubrough(LAMMPS *lmp) :
   for (int m = 0; m < nextra; m++) pvector[m] = 0.0;
   std::memset(wsplit, 0, sizeof(wsplit));
 
-  eta = 0.0;
-  cut_lub = 2.0;
-  theta = 0.55;
-  keps_ratio = 1.0;
-  kroll = 1.0;
-  effects = LUBN | CONTACT | FRICTION | LUBT | ROLL | TWIST;
-  exact_radius = 0;
+  law.set_derived();
   plain_kernel = 0;
-  h_u = h_q = h_ft = h_mr = h_tw = -1;
-  history_layout = -1;
+  split_now = 1;
+  split_step = -1;
+  set_history_layout();
   umin_ratio = 0.0;
   ncollapse_run = nfloor_run = 0;
   dt_warned = 0;
@@ -199,6 +128,7 @@ PairLubrough::~PairLubrough()
     memory->destroy(cutsq_pair);
     memory->destroy(kn_e);
     memory->destroy(kt_ratio);
+    delete[] tcoeff;
     delete[] onerad;
     delete[] maxrad;
   }
@@ -223,6 +153,9 @@ static const auto kernel_table =
 void PairLubrough::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
+  // the split and the counters of pvector are read only where energy (compute pair) or the
+  // virial (thermo pressure, compute lubrough/stress) is tallied: other steps skip them
+  split_now = eflag_global || vflag_global || vflag_atom;
   std::memset(wsplit, 0, sizeof(wsplit));
   for (int m = NSTRESS; m < nextra; m++) pvector[m] = 0.0;
 
@@ -252,7 +185,7 @@ void PairLubrough::compute(int eflag, int vflag)
     }
   }
 
-  if (peratom_split) {
+  if (peratom_split && split_now) {
     if (atom->nmax > nmax_split) {
       memory->destroy(vsplit);
       nmax_split = atom->nmax;
@@ -267,11 +200,14 @@ void PairLubrough::compute(int eflag, int vflag)
   if (plain_kernel)
     eval_plain(update->setupflag == 0);
   else
-    (this->*kernel_table[effects])(update->setupflag == 0);
+    (this->*kernel_table[law.effects])(update->setupflag == 0);
 
-  if (peratom_split) {
-    if (force->newton_pair) comm->reverse_comm(this);
-    vsplit_step = update->ntimestep;
+  if (split_now) {
+    split_step = update->ntimestep;
+    if (peratom_split) {
+      if (force->newton_pair) comm->reverse_comm(this);
+      vsplit_step = update->ntimestep;
+    }
   }
 
   double *p = pvector;
@@ -280,244 +216,101 @@ void PairLubrough::compute(int eflag, int vflag)
 }
 
 /* ----------------------------------------------------------------------
-   the law for one pair, templated on the active effects.
-   hist/touch: the pair's history; update = 0 in setup and single():
-   stored states are used as they are, nothing is written.
+   the coefficients of a pair from its types and radii (E per atom, eps per surface)
 ------------------------------------------------------------------------- */
 
 namespace {
 
-struct PairIn {
-  Vec3 del, v, wi, wj;    // x_i - x_j, v_i - v_j, omega_i, omega_j
-  double r, un;           // centre distance |del| and undeformed gap r - r_i - r_j
-  double ri, rj;
-  double kn, kt, mu, hc;
-};
-
-/* the parameters of a pair's normal element (mean-radius or exact two-sphere squeeze term) */
-
-LUBROUGH_INLINE LubRough::NormalParams normal_params(double kn, double hc, double ri, double rj,
-                                                     double eta, double theta, double keps_ratio,
-                                                     bool contact, int exact)
+LUBROUGH_INLINE double coeff_kn(const PairLubrough::TypeCoeff &c, double ri, double rj)
 {
-  LubRough::NormalParams np;
-  np.kn = kn;
-  np.keps = contact ? keps_ratio * kn : 0.0;
-  np.hc = hc;
-  np.theta = theta;
-  np.umin = LubRough::GAP_FLOOR * hc;
-  const double radsum = ri + rj;
-  if (exact) {
-    const double rstar = ri * rj / radsum;
-    np.nu = 6.0 * LubRough::PI * eta * rstar * rstar;
-  } else
-    np.nu = LubRough::squeeze_coeff(eta, 0.5 * radsum);
-  return np;
+  if (c.kn_e) {
+    const double ei = c.kn_i * ri, ej = c.kn_j * rj;
+    return 2.0 * ei * ej / (ei + ej);
+  }
+  return c.kn_i;
 }
 
-/* the normal lubrication element of a pair in range: its state (u, q) from the history at
-   hu, hq (written back when update), the lubrication and contact parts of the normal force and
-   the solver statistics into o; returns the true gap u */
-
-LUBROUGH_INLINE double normal_lub_element(const LubRough::NormalParams &np, double un, double undot,
-                                          double dt, double *hu, double *hq, int touch, int update,
-                                          PairOut &o)
+LUBROUGH_INLINE double coeff_hc(const PairLubrough::TypeCoeff &c, double ri, double rj)
 {
-  LubRough::NormalState s;
-  if (!touch) {
-    if (un > np.hc)
-      s = LubRough::normal_first(np, un, undot);
-    else {
-      // a new pair already closer than h_c: start from the static balance of the springs
-      const double ueq = LubRough::normal_gap_nolub(np, un);
-      s.u = (ueq > FIRST_GAP_FLOOR * np.hc) ? ueq : FIRST_GAP_FLOOR * np.hc;
-      s.q = np.nu * undot;
-    }
-    o.nsub = 1;
-  } else {
-    s.u = *hu;
-    s.q = *hq;
-    if (update) {
-      const auto stats = LubRough::normal_step(np, un, dt, s);
-      o.nsub = stats.nsub;
-      o.fallback = stats.fallback;
-      o.floored = stats.floored;
-    }
-  }
-  if (!touch && un > np.hc) {
-    o.fn_lub = 0.0;    // the first step of a new pair carries no force
-    o.fn_con = 0.0;
-  } else {
-    o.fn_con = LubRough::normal_contact_force(np, s);
-    o.fn_lub = np.kn * (s.u - un) - o.fn_con;    // = -q/u, exact sum k_n (u - u_n)
-  }
-  if (update) {
-    *hu = s.u;
-    *hq = s.q;
-  }
-  return s.u;
+  return c.eps_i * ri + c.eps_j * rj;
 }
 
-/* whether a pair interacts: undeformed gap un below its range, or (normal lubrication) a pair
-   still held deflected, u < 0.99 u_n, beyond it; never at r = 0 */
-
-LUBROUGH_INLINE bool in_range(double r, double un, double range, bool lubn, int touch,
-                              const double *hist, int h_u)
+LUBROUGH_INLINE double coeff_kt(const PairLubrough::TypeCoeff &c, double kn)
 {
-  bool inrange = un < range;
-  if (lubn && !inrange && touch) inrange = hist[h_u] < KEEP_DEFLECTED * un;
-  return inrange && r != 0.0;
+  return c.kt_ratio ? c.kt * kn : c.kt;
 }
 
-/* the law of a pair in range (in_range true; in.r, in.un set) */
+/* add l (x) f of one part of a pair's force to the split virial w (weight wgt, as ev_tally_xyz
+   does globally) and, when vs is given, half of it to each owned atom's per-atom split */
 
-template <int EFF>
-LUBROUGH_INLINE bool pair_law(const PairIn &in, double eta, double cut_lub, double theta,
-                              double keps_ratio, double kroll, int exact, double dt, int h_u,
-                              int h_q, int h_ft, int h_mr, int h_tw, double *hist, int &touch,
-                              int update, PairOut &o)
+LUBROUGH_INLINE void tally_split(double (*w)[9], double **vs, int i, int j, bool jown, double wgt,
+                                 const double *l, int part, const Vec3 &fpart)
 {
-  constexpr bool lubn = EFF & PairLubrough::LUBN;
-  constexpr bool contact = EFF & PairLubrough::CONTACT;
-  constexpr bool fric = (EFF & PairLubrough::FRICTION) && contact;
-  constexpr bool lubt = EFF & PairLubrough::LUBT;
-  constexpr bool roll = EFF & PairLubrough::ROLL;
-  constexpr bool twist = EFF & PairLubrough::TWIST;
-  constexpr bool tangential = fric || lubt;
-
-  const double r = in.r;
-  const double radsum = in.ri + in.rj;
-  const double un = in.un;
-  const double abar = 0.5 * radsum;
-
-  const double rinv = 1.0 / r;
-  const Vec3 n = rinv * in.del;
-  o.r = r;
-  o.n = n;
-  const double undot = dot(n, in.v);
-
-  const LubRough::NormalParams np =
-      normal_params(in.kn, in.hc, in.ri, in.rj, eta, theta, keps_ratio, contact, exact);
-
-  // ---- normal element
-  double u;
-  o.nsub = o.fallback = o.floored = 0;
-  if (lubn) {
-    u = normal_lub_element(np, un, undot, dt, hist + h_u, hist + h_q, touch, update, o);
-  } else {
-    u = LubRough::normal_gap_nolub(np, un);
-    o.fn_lub = 0.0;
-    o.fn_con = np.kn * (u - un);
-  }
-  o.u = u;
-  o.incontact = contact && u < np.hc;
-  o.collapsed = lubn && u < COLLAPSE_RATIO * np.hc;
-
-  // ---- tangential element
-  o.ft = o.ftc = {0.0, 0.0, 0.0};
-  if (tangential) {
-    const bool sliding_friction = fric && o.incontact;
-    if (update) {
-      const Vec3 fprev = touch ? vec(&hist[h_ft]) : Vec3{0.0, 0.0, 0.0};
-      const double li = in.ri + 0.5 * un, lj = in.rj + 0.5 * un;
-      const Vec3 wsum = li * in.wi + lj * in.wj;
-      // relative surface velocity of i with respect to j, translational part scaled to contact
-      const Vec3 vt = (radsum * rinv) * (in.v - undot * n - cross(wsum, n));
-      double nut = 0.0;
-      if (lubt) {
-        nut = LubRough::tangential_coeff(eta, abar, u);
-        if (exact) {
-          const double lam = in.rj / in.ri;
-          const double g2ya = 4.0 * lam * (2.0 + lam + 2.0 * lam * lam) /
-              (15.0 * (1.0 + lam) * (1.0 + lam) * (1.0 + lam));
-          nut *= 6.0 * in.ri * g2ya / abar;
-        }
-      }
-      const Vec3 fp = LubRough::rotate_into_plane(fprev, n);
-      const auto res = LubRough::tangential_step(fp, dt * vt, in.kt, nut, dt, sliding_friction,
-                                                 in.mu * o.fn_con);
-      o.ft = res.f;
-      if (sliding_friction) o.ftc = res.fc;
-      store(&hist[h_ft], o.ft);
-    } else if (touch) {
-      // setup or single(): the stored force as it is, split by the Coulomb criterion
-      o.ft = vec(&hist[h_ft]);
-      if (sliding_friction) {
-        const double cap = in.mu * o.fn_con, fmag = norm(o.ft);
-        o.ftc = (fmag <= cap) ? o.ft : (cap / fmag) * o.ft;
-      }
+  const double fp[3] = {fpart.x, fpart.y, fpart.z};
+  for (int a = 0; a < 3; a++)
+    for (int b = 0; b < 3; b++) w[part][3 * a + b] += wgt * l[a] * fp[b];
+  if (vs) {
+    double *vi = &vs[i][9 * part];
+    for (int a = 0; a < 3; a++)
+      for (int b = 0; b < 3; b++) vi[3 * a + b] += 0.5 * l[a] * fp[b];
+    if (jown) {
+      double *vj = &vs[j][9 * part];
+      for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++) vj[3 * a + b] += 0.5 * l[a] * fp[b];
     }
   }
+}
 
-  // ---- rotational elements
-  o.mr = {0.0, 0.0, 0.0};
-  o.tw = 0.0;
-  if (roll || twist) {
-    const double krot = kroll * in.kt * abar * abar;
-    const Vec3 om = in.wj - in.wi;
-    const double omw = dot(om, n);
-    if (roll) {
-      const Vec3 mprev = touch ? vec(&hist[h_mr]) : Vec3{0.0, 0.0, 0.0};
-      if (update) {
-        const double c = LubRough::rolling_coeff(eta, abar, u);
-        const Vec3 omr = om - omw * n;
-        const Vec3 mp = LubRough::rotate_into_plane(mprev, n);
-        o.mr = LubRough::maxwell_factor(c, krot, dt) * (mp + (krot * dt) * omr);
-        store(&hist[h_mr], o.mr);
-      } else
-        o.mr = mprev;
-    }
-    if (twist) {
-      const double tprev = touch ? hist[h_tw] : 0.0;
-      if (update) {
-        const double c = LubRough::twisting_coeff(eta, abar, u);
-        o.tw = LubRough::maxwell_factor(c, krot, dt) * (tprev + krot * dt * omw);
-        hist[h_tw] = o.tw;
-      } else
-        o.tw = tprev;
-    }
+/* the counters of pvector: pairs, contacts, extra sub-steps, fallbacks (read on tallied steps
+   only), collapsed and floored gaps (summed over the run for finish()), smallest u/h_c */
+
+LUBROUGH_INLINE void count_pair(double *cnt, double &umin, const LubRough::PairForces &o,
+                                double wgt, double hc, bool lubn, bool split)
+{
+  if (split) {
+    cnt[0] += wgt;
+    if (o.incontact) cnt[1] += wgt;
+    cnt[2] += wgt * (o.stats.nsub > 1 ? o.stats.nsub - 1 : 0);
+    cnt[3] += wgt * o.stats.fallback;
   }
+  if (o.collapsed) cnt[4] += wgt;
+  if (o.stats.floored) cnt[5] += wgt;
+  if (lubn && (umin == 0.0 || o.u < umin * hc)) umin = o.u / hc;
+}
 
-  if (update) touch = 1;
-  return true;
+/* forget the state of a pair that left the range */
+
+LUBROUGH_INLINE void drop_pair(int &touch, double *hist, int n)
+{
+  if (touch) {
+    touch = 0;
+    for (int m = 0; m < n; m++) hist[m] = 0.0;
+  }
 }
 
 }    // namespace
 
+void PairLubrough::fill_coeffs(LubRough::PairInput &in, int itype, int jtype) const
+{
+  const TypeCoeff &c = tcoeff[itype * (atom->ntypes + 1) + jtype];
+  in.kn = coeff_kn(c, in.ri, in.rj);
+  in.kt = coeff_kt(c, in.kn);
+  in.mu = c.mu;
+  in.hc = coeff_hc(c, in.ri, in.rj);
+}
+
 /* ----------------------------------------------------------------------
-   the coefficients of a pair from its types and radii (E per atom, eps per surface)
+   the force loop for one set of active effects: the neighbor loop, the law of
+   each pair in range (LubRough::PairLaw), forces and torques, and on tallied
+   steps the split virial and the counters
 ------------------------------------------------------------------------- */
-
-inline double PairLubrough::pair_kn(int itype, int jtype, double ri, double rj) const
-{
-  if (kn_e[itype][jtype]) {
-    const double ei = kn_side[itype][jtype] * ri, ej = kn_side[jtype][itype] * rj;
-    return 2.0 * ei * ej / (ei + ej);
-  }
-  return kn_side[itype][jtype];
-}
-
-inline double PairLubrough::pair_hc(int itype, int jtype, double ri, double rj) const
-{
-  return eps_side[itype][jtype] * ri + eps_side[jtype][itype] * rj;
-}
-
-template <class In> inline void PairLubrough::fill_coeffs(In &in, int itype, int jtype) const
-{
-  in.kn = pair_kn(itype, jtype, in.ri, in.rj);
-  in.kt = kt_ratio[itype][jtype] ? kt_val[itype][jtype] * in.kn : kt_val[itype][jtype];
-  in.mu = mu_val[itype][jtype];
-  in.hc = pair_hc(itype, jtype, in.ri, in.rj);
-}
-
-/* ---------------------------------------------------------------------- */
 
 template <int EFF> void PairLubrough::eval(int history_update)
 {
-  constexpr bool lubn = EFF & LUBN;
-  constexpr bool anylub = EFF & (LUBN | LUBT | ROLL | TWIST);
-  constexpr bool tangential = (EFF & (FRICTION | LUBT)) && ((EFF & CONTACT) || (EFF & LUBT));
-  constexpr bool rot = EFF & (ROLL | TWIST);
+  using Law = LubRough::PairLaw<EFF>;
+  constexpr bool lubn = Law::lubn;
+  constexpr bool tangential = Law::tangential;
+  constexpr bool rot = Law::rot;
 
   double **x = atom->x;
   double **v = atom->v;
@@ -527,8 +320,13 @@ template <int EFF> void PairLubrough::eval(int history_update)
   double *radius = atom->radius;
   int *type = atom->type;
   const int nlocal = atom->nlocal;
+  const int ntp = atom->ntypes + 1;
   const int newton_pair = force->newton_pair;
-  const double dt = update->dt;
+  const LubRough::LawStep step{update->dt, history_update};
+  const LubRough::LawSettings &s = law;
+  const LubRough::HistoryLayout &hl = hlayout;
+  const int nhist = hl.size;
+  const bool split = split_now;
 
   const int inum = list->inum;
   const int *ilist = list->ilist;
@@ -539,13 +337,15 @@ template <int EFF> void PairLubrough::eval(int history_update)
 
   double w[NPART][9];
   std::memset(w, 0, sizeof(w));
-  double **vs = peratom_split ? vsplit : nullptr;
+  double **vs = (split && peratom_split) ? vsplit : nullptr;
   double cnt[NCOUNT] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   double umin = umin_ratio;
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
-    const int itype = type[i];
+    const double xi = x[i][0], yi = x[i][1], zi = x[i][2];
+    const double ri = radius[i];
+    const TypeCoeff *ci = &tcoeff[type[i] * ntp];
     const int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
     int *touch = firsttouch[i];
@@ -553,105 +353,79 @@ template <int EFF> void PairLubrough::eval(int history_update)
 
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
-      const int jtype = type[j];
-      double *hist = &allhistory[size_history * jj];
+      double *hp = &allhistory[nhist * jj];
 
       // cheap rejection before anything else
-      const double l[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
-      const double radsum = radius[i] + radius[j];
-      if (l[0] * l[0] + l[1] * l[1] + l[2] * l[2] >= cutsq_pair[itype][jtype] * radsum * radsum &&
-          !(lubn && touch[jj])) {
-        if (touch[jj]) {
-          touch[jj] = 0;
-          for (int m = 0; m < size_history; m++) hist[m] = 0.0;
-        }
+      const double l[3] = {xi - x[j][0], yi - x[j][1], zi - x[j][2]};
+      const double rj = radius[j];
+      const double radsum = ri + rj;
+      const TypeCoeff &c = ci[type[j]];
+      const double rsq = l[0] * l[0] + l[1] * l[1] + l[2] * l[2];
+      if (rsq >= c.cutsq * radsum * radsum && !(lubn && touch[jj])) {
+        drop_pair(touch[jj], hp, nhist);
         continue;
       }
-      PairIn in;
-      in.ri = radius[i];
-      in.rj = radius[j];
-      in.r = std::sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
+      LubRough::PairInput in;
+      in.ri = ri;
+      in.rj = rj;
+      in.r = std::sqrt(rsq);
       in.un = in.r - radsum;
-      if (!in_range(in.r, in.un,
-                    anylub ? cut_lub * 0.5 * radsum : pair_hc(itype, jtype, in.ri, in.rj), lubn,
-                    touch[jj], hist, h_u)) {
-        if (touch[jj]) {
-          touch[jj] = 0;
-          for (int m = 0; m < size_history; m++) hist[m] = 0.0;
-        }
+      in.hc = coeff_hc(c, ri, rj);
+      if (!Law::interacts(s, hl, in, touch[jj], hp)) {
+        drop_pair(touch[jj], hp, nhist);
         continue;
       }
       in.del = {l[0], l[1], l[2]};
       in.v = {v[i][0] - v[j][0], v[i][1] - v[j][1], v[i][2] - v[j][2]};
       if (tangential || rot) {
-        in.wi = vec(omega[i]);
-        in.wj = vec(omega[j]);
+        in.wi = LubRough::vec(omega[i]);
+        in.wj = LubRough::vec(omega[j]);
       }
       // only what the active effects read: k_t for the tangential and rotational springs, mu
       // for friction
-      in.kn = pair_kn(itype, jtype, in.ri, in.rj);
-      in.hc = pair_hc(itype, jtype, in.ri, in.rj);
-      if (tangential || rot)
-        in.kt = kt_ratio[itype][jtype] ? kt_val[itype][jtype] * in.kn : kt_val[itype][jtype];
-      if (EFF & FRICTION) in.mu = mu_val[itype][jtype];
+      in.kn = coeff_kn(c, ri, rj);
+      if (tangential || rot) in.kt = coeff_kt(c, in.kn);
+      if (EFF & FRICTION) in.mu = c.mu;
 
-      PairOut o;
+      LubRough::PairForces o;
       int t = touch[jj];
-      pair_law<EFF>(in, eta, cut_lub, theta, keps_ratio, kroll, exact_radius, dt, h_u, h_q, h_ft,
-                    h_mr, h_tw, hist, t, history_update, o);
+      Law::evaluate(s, hl, step, in, hp, t, o);
       touch[jj] = t;
 
-      const double r = o.r;
-      const Vec3 &n = o.n;
-      const double fn = o.fn_lub + o.fn_con;
-      Vec3 fi = fn * n;
-      if (tangential) fi = fi + o.ft;
-
-      f[i][0] += fi.x;
-      f[i][1] += fi.y;
-      f[i][2] += fi.z;
-      const double un = r - radsum;
-      Vec3 ti{0.0, 0.0, 0.0}, tj{0.0, 0.0, 0.0};
-      if (tangential) {
-        const Vec3 nxf = cross(n, o.ft);
-        ti = -(in.ri + 0.5 * un) * nxf;
-        tj = -(in.rj + 0.5 * un) * nxf;
-      }
-      if (rot) {
-        const Vec3 mrot = o.mr + o.tw * n;
-        ti = ti + mrot;
-        tj = tj - mrot;
-      }
+      f[i][0] += o.fi.x;
+      f[i][1] += o.fi.y;
+      f[i][2] += o.fi.z;
       if (tangential || rot) {
-        torque[i][0] += ti.x;
-        torque[i][1] += ti.y;
-        torque[i][2] += ti.z;
+        torque[i][0] += o.ti.x;
+        torque[i][1] += o.ti.y;
+        torque[i][2] += o.ti.z;
       }
       const bool jown = newton_pair || j < nlocal;
       if (jown) {
-        f[j][0] -= fi.x;
-        f[j][1] -= fi.y;
-        f[j][2] -= fi.z;
+        f[j][0] -= o.fi.x;
+        f[j][1] -= o.fi.y;
+        f[j][2] -= o.fi.z;
         if (tangential || rot) {
-          torque[j][0] += tj.x;
-          torque[j][1] += tj.y;
-          torque[j][2] += tj.z;
+          torque[j][0] += o.tj.x;
+          torque[j][1] += o.tj.y;
+          torque[j][2] += o.tj.z;
         }
       }
 
       // split virial l (x) f per part, weighted as ev_tally_xyz does globally
       const double wgt = jown ? 1.0 : 0.5;
-      if (EFF & CONTACT) tally_split(w, vs, i, j, jown, wgt, l, CONTACT_NORMAL, o.fn_con * n);
-      if (lubn) tally_split(w, vs, i, j, jown, wgt, l, LUB_NORMAL, o.fn_lub * n);
-      if (tangential) {
-        tally_split(w, vs, i, j, jown, wgt, l, CONTACT_TANGENTIAL, o.ftc);
-        tally_split(w, vs, i, j, jown, wgt, l, LUB_TANGENTIAL, o.ft - o.ftc);
+      if (split) {
+        if (EFF & CONTACT) tally_split(w, vs, i, j, jown, wgt, l, CONTACT_NORMAL, o.fn_con * o.n);
+        if (lubn) tally_split(w, vs, i, j, jown, wgt, l, LUB_NORMAL, o.fn_lub * o.n);
+        if (tangential) {
+          tally_split(w, vs, i, j, jown, wgt, l, CONTACT_TANGENTIAL, o.ftc);
+          tally_split(w, vs, i, j, jown, wgt, l, LUB_TANGENTIAL, o.ft - o.ftc);
+        }
       }
-      count_pair(cnt, umin, o, wgt, in.hc, lubn);
+      count_pair(cnt, umin, o, wgt, in.hc, lubn, split);
 
       if (evflag)
-        ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, fi.x, fi.y, fi.z, in.del.x, in.del.y,
-                     in.del.z);
+        ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, o.fi.x, o.fi.y, o.fi.z, l[0], l[1], l[2]);
     }
   }
 
@@ -685,14 +459,18 @@ void PairLubrough::accumulate(const double (*w)[9], const double *cnt, double um
 
 void PairLubrough::eval_plain(int history_update)
 {
+  using Law = LubRough::PairLaw<LUBN | CONTACT>;
   double **x = atom->x;
   double **v = atom->v;
   double **f = atom->f;
   double *radius = atom->radius;
   int *type = atom->type;
   const int nlocal = atom->nlocal;
+  const int ntp = atom->ntypes + 1;
   const int newton_pair = force->newton_pair;
-  const double dt = update->dt;
+  const LubRough::LawStep step{update->dt, history_update};
+  const int nhist = hlayout.size;
+  const bool split = split_now;
 
   const int inum = list->inum;
   const int *ilist = list->ilist;
@@ -703,13 +481,13 @@ void PairLubrough::eval_plain(int history_update)
 
   double w[NPART][9];
   std::memset(w, 0, sizeof(w));
-  double **vs = peratom_split ? vsplit : nullptr;
+  double **vs = (split && peratom_split) ? vsplit : nullptr;
   double cnt[NCOUNT] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   double umin = umin_ratio;
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
-    const int itype = type[i];
+    const TypeCoeff *ci = &tcoeff[type[i] * ntp];
     const int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
     int *touch = firsttouch[i];
@@ -717,38 +495,36 @@ void PairLubrough::eval_plain(int history_update)
 
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
-      const int jtype = type[j];
-      double *hist = &allhistory[size_history * jj];
+      double *hp = &allhistory[nhist * jj];
+      const TypeCoeff &c = ci[type[j]];
       const double l[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
       const double ri = radius[i], rj = radius[j], radsum = ri + rj;
       const double rsq = l[0] * l[0] + l[1] * l[1] + l[2] * l[2];
-      bool inrange = rsq < cutsq_pair[itype][jtype] * radsum * radsum || touch[jj];
-      double r = 0.0, un = 0.0;
+      bool inrange = rsq < c.cutsq * radsum * radsum || touch[jj];
+      LubRough::PairInput in;
       if (inrange) {
-        r = std::sqrt(rsq);
-        un = r - radsum;
-        inrange = in_range(r, un, cut_lub * 0.5 * radsum, true, touch[jj], hist, h_u);
+        in.r = std::sqrt(rsq);
+        in.un = in.r - radsum;
+        inrange = Law::in_range(in.r, in.un, law.cut_lub * 0.5 * radsum, touch[jj], hp, hlayout);
       }
       if (!inrange) {
-        if (touch[jj]) {
-          touch[jj] = 0;
-          for (int m = 0; m < size_history; m++) hist[m] = 0.0;
-        }
+        drop_pair(touch[jj], hp, nhist);
         continue;
       }
 
-      const Vec3 n = (1.0 / r) * Vec3{l[0], l[1], l[2]};
+      in.ri = ri;
+      in.rj = rj;
+      in.kn = coeff_kn(c, ri, rj);
+      in.hc = coeff_hc(c, ri, rj);
+      const Vec3 n = (1.0 / in.r) * Vec3{l[0], l[1], l[2]};
       const Vec3 dv{v[i][0] - v[j][0], v[i][1] - v[j][1], v[i][2] - v[j][2]};
-      const double hc = pair_hc(itype, jtype, ri, rj);
-      const LubRough::NormalParams np = normal_params(pair_kn(itype, jtype, ri, rj), hc, ri, rj,
-                                                      eta, theta, keps_ratio, true, exact_radius);
-      PairOut o;
-      o.nsub = o.fallback = o.floored = 0;
-      o.u = normal_lub_element(np, un, dot(n, dv), dt, hist + h_u, hist + h_q, touch[jj],
-                               history_update, o);
+      const LubRough::NormalParams np = Law::normal_params(law, in);
+      LubRough::PairForces o;
+      o.stats = {0, 0, 0};
+      o.u = Law::normal_lub_element(np, in.un, dot(n, dv), step, hp, hlayout, touch[jj], o);
       if (history_update) touch[jj] = 1;
-      o.incontact = o.u < hc;
-      o.collapsed = o.u < COLLAPSE_RATIO * hc;
+      o.incontact = o.u < in.hc;
+      o.collapsed = o.u < LubRough::COLLAPSE_RATIO * in.hc;
 
       const Vec3 fi = (o.fn_lub + o.fn_con) * n;
       f[i][0] += fi.x;
@@ -761,9 +537,11 @@ void PairLubrough::eval_plain(int history_update)
         f[j][2] -= fi.z;
       }
       const double wgt = jown ? 1.0 : 0.5;
-      tally_split(w, vs, i, j, jown, wgt, l, CONTACT_NORMAL, o.fn_con * n);
-      tally_split(w, vs, i, j, jown, wgt, l, LUB_NORMAL, o.fn_lub * n);
-      count_pair(cnt, umin, o, wgt, hc, true);
+      if (split) {
+        tally_split(w, vs, i, j, jown, wgt, l, CONTACT_NORMAL, o.fn_con * n);
+        tally_split(w, vs, i, j, jown, wgt, l, LUB_NORMAL, o.fn_lub * n);
+      }
+      count_pair(cnt, umin, o, wgt, in.hc, true, split);
       if (evflag)
         ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, fi.x, fi.y, fi.z, l[0], l[1], l[2]);
     }
@@ -798,6 +576,7 @@ void PairLubrough::allocate()
   memory->create(cutsq_pair, n, n, "pair:cutsq_pair");
   memory->create(kn_e, n, n, "pair:kn_e");
   memory->create(kt_ratio, n, n, "pair:kt_ratio");
+  tcoeff = new TypeCoeff[n * n];
   onerad = new double[n];
   maxrad = new double[n];
 }
@@ -899,18 +678,19 @@ void PairLubrough::settings(int narg, char **arg)
                "'normal yes contact yes') or use 'kernel generic'");
 
   // accepted
-  eta = n_eta;
-  cut_lub = n_cut;
-  theta = n_theta;
-  keps_ratio = n_keps;
-  kroll = n_kroll;
-  effects = n_effects;
-  exact_radius = n_exact;
+  const int old_layout = LubRough::HistoryLayout::key(law.effects);
+  law.eta = n_eta;
+  law.cut_lub = n_cut;
+  law.theta = n_theta;
+  law.keps_ratio = n_keps;
+  law.kroll = n_kroll;
+  law.effects = n_effects;
+  law.exact = n_exact;
+  law.set_derived();
   plain_kernel = n_plain;
 
-  const int old_layout = history_layout;
   set_history_layout();
-  if (fix_history && history_layout != old_layout) {
+  if (fix_history && LubRough::HistoryLayout::key(law.effects) != old_layout) {
     // new effects, new history layout: replace the history fix in place (its position in the fix
     // list must stay before fix deform); the per-pair states start afresh.
     // add_fix() with an existing ID and style replaces that fix in its slot
@@ -919,7 +699,7 @@ void PairLubrough::settings(int narg, char **arg)
                      "Pair style lubrough: the active effects changed the per-pair history "
                      "layout; the stored pair states are reset");
     fix_history = dynamic_cast<FixNeighHistory *>(modify->add_fix(
-        history_id + " all NEIGH_HISTORY/LUBROUGH " + std::to_string(size_history), 1));
+        history_id + " all NEIGH_HISTORY/LUBROUGH " + std::to_string(hlayout.size), 1));
     fix_history->pair = this;
   }
 }
@@ -931,23 +711,8 @@ void PairLubrough::settings(int narg, char **arg)
 
 void PairLubrough::set_history_layout()
 {
-  int next = 0;
-  h_u = h_q = h_ft = h_mr = h_tw = -1;
-  if (effects & LUBN) {
-    h_u = next++;
-    h_q = next++;
-  }
-  if (effects & (FRICTION | LUBT)) {
-    h_ft = next;
-    next += 3;
-  }
-  if (effects & ROLL) {
-    h_mr = next;
-    next += 3;
-  }
-  if (effects & TWIST) h_tw = next++;
-  size_history = next > 0 ? next : 1;
-  history_layout = effects & (LUBN | FRICTION | LUBT | ROLL | TWIST);
+  hlayout = LubRough::HistoryLayout::of(law.effects);
+  hlayout.size = hlayout.size;
 }
 
 /* ----------------------------------------------------------------------
@@ -1043,7 +808,7 @@ void PairLubrough::init_style()
   if (fix_history == nullptr) {
     fix_history = dynamic_cast<FixNeighHistory *>(modify->replace_fix(
         history_id + "_DUMMY",
-        history_id + " all NEIGH_HISTORY/LUBROUGH " + std::to_string(size_history), 1));
+        history_id + " all NEIGH_HISTORY/LUBROUGH " + std::to_string(hlayout.size), 1));
     fix_history->pair = this;
     fix_dummy = nullptr;
   } else {
@@ -1122,16 +887,32 @@ double PairLubrough::init_one(int i, int j)
   mu_val[j][i] = mu_val[i][j];
 
   // interaction range in units of the radius sum: (1 + c_lub/2) with lubrication, (1 + eps) without
-  const bool anylub = effects & (LUBN | LUBT | ROLL | TWIST);
+  const bool anylub = law.effects & (LUBN | LUBT | ROLL | TWIST);
   const double epsmax = MAX(eps_side[i][j], eps_side[j][i]);
   // the asperities (h_c = eps_i r_i + eps_j r_j) must sit inside the lubrication range c_lub a
-  if (anylub && epsmax >= 0.5 * cut_lub)
+  if (anylub && epsmax >= 0.5 * law.cut_lub)
     error->all(FLERR,
                "Pair lubrough roughness eps {} of types {} {} reaches beyond the lubrication "
                "range: eps must be < cutoff/2 = {}",
-               epsmax, i, j, 0.5 * cut_lub);
-  const double factor = anylub ? 1.0 + 0.5 * cut_lub : 1.0 + epsmax;
+               epsmax, i, j, 0.5 * law.cut_lub);
+  const double factor = anylub ? 1.0 + 0.5 * law.cut_lub : 1.0 + epsmax;
   cutsq_pair[i][j] = cutsq_pair[j][i] = factor * factor;
+
+  // the flat per type pair table the force loops read (both orders, sides swapped)
+  const int ntp = atom->ntypes + 1;
+  for (const auto &ab : {std::make_pair(i, j), std::make_pair(j, i)}) {
+    const int a = ab.first, b = ab.second;
+    TypeCoeff &c = tcoeff[a * ntp + b];
+    c.kn_i = kn_side[a][b];
+    c.kn_j = kn_side[b][a];
+    c.kt = kt_val[a][b];
+    c.mu = mu_val[a][b];
+    c.eps_i = eps_side[a][b];
+    c.eps_j = eps_side[b][a];
+    c.cutsq = cutsq_pair[a][b];
+    c.kn_e = kn_e[a][b];
+    c.kt_ratio = kt_ratio[a][b];
+  }
   return factor * (maxrad[i] + maxrad[j]);
 }
 
@@ -1177,8 +958,8 @@ double PairLubrough::stable_timestep(double &kmax, double &mmin)
   double rmax;
   MPI_Allreduce(&rloc, &rmax, 1, MPI_DOUBLE, MPI_MAX, world);
 
-  const bool tangential = effects & (FRICTION | LUBT);
-  const bool rot = effects & (ROLL | TWIST);
+  const bool tangential = law.effects & (FRICTION | LUBT);
+  const bool rot = law.effects & (ROLL | TWIST);
   kmax = 0.0;
   for (int i = 1; i <= atom->ntypes; i++) {
     for (int j = i; j <= atom->ntypes; j++) {
@@ -1189,11 +970,11 @@ double PairLubrough::stable_timestep(double &kmax, double &mmin)
         kn = kn_side[i][j];
       const double kt = kt_ratio[i][j] ? kt_val[i][j] * kn : kt_val[i][j];
       // normal mode k_n; tangential mode at the contact point sees 1/m + r^2/I = 3.5/m;
-      // the rotational springs kroll k_t a^2 act on I = 0.4 m a^2
+      // the rotational springs law.kroll k_t a^2 act on I = 0.4 m a^2
       double k = kn;
       double ktan = 0.0;
       if (tangential) ktan += 3.5 * kt;
-      if (rot) ktan += 2.5 * kroll * kt;
+      if (rot) ktan += 2.5 * law.kroll * kt;
       kmax = MAX(kmax, MAX(k, ktan));
     }
   }
@@ -1210,12 +991,12 @@ void PairLubrough::finish()
   MPI_Allreduce(&nfloor_run, &nfloor, 1, MPI_DOUBLE, MPI_SUM, world);
   double umin = (umin_ratio > 0.0) ? umin_ratio : BIG, uall;
   MPI_Allreduce(&umin, &uall, 1, MPI_DOUBLE, MPI_MIN, world);
-  if (comm->me == 0 && (effects & LUBN) && uall < BIG) {
+  if (comm->me == 0 && (law.effects & LUBN) && uall < BIG) {
     utils::logmesg(lmp,
                    "Pair lubrough: smallest gap u/h_c = {:.6g} this run; {} pair-steps with a "
                    "collapsed gap (u < {} h_c), {} held at the gap floor {} h_c\n",
-                   uall, (bigint) std::lround(nall), COLLAPSE_RATIO, (bigint) std::lround(nfloor),
-                   LubRough::GAP_FLOOR);
+                   uall, (bigint) std::lround(nall), LubRough::COLLAPSE_RATIO,
+                   (bigint) std::lround(nfloor), LubRough::GAP_FLOOR);
   }
   ncollapse_run = nfloor_run = 0;
   umin_ratio = 0.0;
@@ -1227,11 +1008,11 @@ void PairLubrough::finish()
 
 void PairLubrough::transfer_history(double *source, double *target, int, int)
 {
-  for (int m = 0; m < size_history; m++) target[m] = source[m];
-  if (h_ft >= 0)
-    for (int m = 0; m < 3; m++) target[h_ft + m] = -source[h_ft + m];
-  if (h_mr >= 0)
-    for (int m = 0; m < 3; m++) target[h_mr + m] = -source[h_mr + m];
+  for (int m = 0; m < hlayout.size; m++) target[m] = source[m];
+  if (hlayout.ft >= 0)
+    for (int m = 0; m < 3; m++) target[hlayout.ft + m] = -source[hlayout.ft + m];
+  if (hlayout.mr >= 0)
+    for (int m = 0; m < 3; m++) target[hlayout.mr + m] = -source[hlayout.mr + m];
 }
 
 /* ---------------------------------------------------------------------- */
@@ -1285,34 +1066,35 @@ void PairLubrough::read_restart(FILE *fp)
 
 void PairLubrough::write_restart_settings(FILE *fp)
 {
-  fwrite(&eta, sizeof(double), 1, fp);
-  fwrite(&cut_lub, sizeof(double), 1, fp);
-  fwrite(&theta, sizeof(double), 1, fp);
-  fwrite(&keps_ratio, sizeof(double), 1, fp);
-  fwrite(&kroll, sizeof(double), 1, fp);
-  fwrite(&effects, sizeof(int), 1, fp);
-  fwrite(&exact_radius, sizeof(int), 1, fp);
+  fwrite(&law.eta, sizeof(double), 1, fp);
+  fwrite(&law.cut_lub, sizeof(double), 1, fp);
+  fwrite(&law.theta, sizeof(double), 1, fp);
+  fwrite(&law.keps_ratio, sizeof(double), 1, fp);
+  fwrite(&law.kroll, sizeof(double), 1, fp);
+  fwrite(&law.effects, sizeof(int), 1, fp);
+  fwrite(&law.exact, sizeof(int), 1, fp);
 }
 
 void PairLubrough::read_restart_settings(FILE *fp)
 {
   if (comm->me == 0) {
-    utils::sfread(FLERR, &eta, sizeof(double), 1, fp, nullptr, error);
-    utils::sfread(FLERR, &cut_lub, sizeof(double), 1, fp, nullptr, error);
-    utils::sfread(FLERR, &theta, sizeof(double), 1, fp, nullptr, error);
-    utils::sfread(FLERR, &keps_ratio, sizeof(double), 1, fp, nullptr, error);
-    utils::sfread(FLERR, &kroll, sizeof(double), 1, fp, nullptr, error);
-    utils::sfread(FLERR, &effects, sizeof(int), 1, fp, nullptr, error);
-    utils::sfread(FLERR, &exact_radius, sizeof(int), 1, fp, nullptr, error);
+    utils::sfread(FLERR, &law.eta, sizeof(double), 1, fp, nullptr, error);
+    utils::sfread(FLERR, &law.cut_lub, sizeof(double), 1, fp, nullptr, error);
+    utils::sfread(FLERR, &law.theta, sizeof(double), 1, fp, nullptr, error);
+    utils::sfread(FLERR, &law.keps_ratio, sizeof(double), 1, fp, nullptr, error);
+    utils::sfread(FLERR, &law.kroll, sizeof(double), 1, fp, nullptr, error);
+    utils::sfread(FLERR, &law.effects, sizeof(int), 1, fp, nullptr, error);
+    utils::sfread(FLERR, &law.exact, sizeof(int), 1, fp, nullptr, error);
   }
-  MPI_Bcast(&eta, 1, MPI_DOUBLE, 0, world);
-  MPI_Bcast(&cut_lub, 1, MPI_DOUBLE, 0, world);
-  MPI_Bcast(&theta, 1, MPI_DOUBLE, 0, world);
-  MPI_Bcast(&keps_ratio, 1, MPI_DOUBLE, 0, world);
-  MPI_Bcast(&kroll, 1, MPI_DOUBLE, 0, world);
-  MPI_Bcast(&effects, 1, MPI_INT, 0, world);
-  MPI_Bcast(&exact_radius, 1, MPI_INT, 0, world);
+  MPI_Bcast(&law.eta, 1, MPI_DOUBLE, 0, world);
+  MPI_Bcast(&law.cut_lub, 1, MPI_DOUBLE, 0, world);
+  MPI_Bcast(&law.theta, 1, MPI_DOUBLE, 0, world);
+  MPI_Bcast(&law.keps_ratio, 1, MPI_DOUBLE, 0, world);
+  MPI_Bcast(&law.kroll, 1, MPI_DOUBLE, 0, world);
+  MPI_Bcast(&law.effects, 1, MPI_INT, 0, world);
+  MPI_Bcast(&law.exact, 1, MPI_INT, 0, world);
 
+  law.set_derived();
   set_history_layout();
 }
 
@@ -1350,13 +1132,22 @@ void PairLubrough::write_data_all(FILE *fp)
 
 /* ---------------------------------------------------------------------- */
 
-using LawFn = bool (*)(const PairIn &, double, double, double, double, double, int, double, int,
-                       int, int, int, int, double *, int &, int, PairOut &);
+using LawFn = void (*)(const LubRough::LawSettings &, const LubRough::HistoryLayout &,
+                       const LubRough::LawStep &, const LubRough::PairInput &, double *, int &,
+                       LubRough::PairForces &);
+
+using RangeFn = bool (*)(const LubRough::LawSettings &, const LubRough::HistoryLayout &,
+                         const LubRough::PairInput &, int, const double *);
 
 template <int... I>
 static std::array<LawFn, sizeof...(I)> make_laws(std::integer_sequence<int, I...>)
 {
-  return {{&pair_law<I>...}};
+  return {{&LubRough::PairLaw<I>::evaluate...}};
+}
+template <int... I>
+static std::array<RangeFn, sizeof...(I)> make_range_tests(std::integer_sequence<int, I...>)
+{
+  return {{&LubRough::PairLaw<I>::interacts...}};
 }
 
 /* ----------------------------------------------------------------------
@@ -1386,34 +1177,32 @@ double PairLubrough::single(int i, int j, int itype, int jtype, double, double, 
     if ((jlist[jj] & NEIGHMASK) == j) break;
   int touch = 0;
   double *hist = nullptr;
-  std::vector<double> scratch(size_history, 0.0);
+  std::vector<double> scratch(hlayout.size, 0.0);
   if (jj < jnum) {
     touch = fix_history->firstflag[i][jj];
-    hist = &fix_history->firstvalue[i][size_history * jj];
+    hist = &fix_history->firstvalue[i][hlayout.size * jj];
   } else
     hist = scratch.data();
 
-  PairIn in;
+  LubRough::PairInput in;
   in.del = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
   in.v = {v[i][0] - v[j][0], v[i][1] - v[j][1], v[i][2] - v[j][2]};
-  in.wi = vec(omega[i]);
-  in.wj = vec(omega[j]);
+  in.wi = LubRough::vec(omega[i]);
+  in.wj = LubRough::vec(omega[j]);
   in.ri = radius[i];
   in.rj = radius[j];
   fill_coeffs(in, itype, jtype);
 
   static const auto table = make_laws(std::make_integer_sequence<int, 1 << NEFFECTS>{});
+  static const auto tests = make_range_tests(std::make_integer_sequence<int, 1 << NEFFECTS>{});
 
   in.r = norm(in.del);
   in.un = in.r - (in.ri + in.rj);
-  const bool anylub = effects & (LUBN | LUBT | ROLL | TWIST);
-  if (!in_range(in.r, in.un, anylub ? 0.5 * cut_lub * (in.ri + in.rj) : in.hc, effects & LUBN,
-                touch, hist, h_u))
-    return 0.0;
-  PairOut o;
-  table[effects](in, eta, cut_lub, theta, keps_ratio, kroll, exact_radius, update->dt, h_u, h_q,
-                 h_ft, h_mr, h_tw, hist, touch, 0, o);
-  fforce = (o.fn_lub + o.fn_con) / o.r;
+  const int e = law.effects;
+  if (!tests[e](law, hlayout, in, touch, hist)) return 0.0;
+  LubRough::PairForces o;
+  table[e](law, hlayout, LubRough::LawStep{update->dt, 0}, in, hist, touch, o);
+  fforce = (o.fn_lub + o.fn_con) / in.r;
   svector[0] = o.fn_lub;
   svector[1] = o.fn_con;
   svector[2] = o.ft.x;
@@ -1428,9 +1217,9 @@ double PairLubrough::single(int i, int j, int itype, int jtype, double, double, 
 void *PairLubrough::extract(const char *str, int &dim)
 {
   dim = 0;
-  if (strcmp(str, "eta") == 0) return (void *) &eta;
-  if (strcmp(str, "cut_lub") == 0) return (void *) &cut_lub;
-  if (strcmp(str, "effects") == 0) return (void *) &effects;
+  if (strcmp(str, "eta") == 0) return (void *) &law.eta;
+  if (strcmp(str, "cut_lub") == 0) return (void *) &law.cut_lub;
+  if (strcmp(str, "effects") == 0) return (void *) &law.effects;
   dim = 2;
   if (strcmp(str, "wsplit") == 0) return (void *) wsplit;
   return nullptr;

@@ -18,12 +18,22 @@ PairStyle(lubrough,PairLubrough);
 
 #include "pair.h"
 
+#include "lubrough_pair_law.h"
+
 namespace LAMMPS_NS {
 
 class PairLubrough : public Pair {
  public:
-  // effect bits: the compiled kernel is selected from the active set
-  enum { LUBN = 1, CONTACT = 2, FRICTION = 4, LUBT = 8, ROLL = 16, TWIST = 32, NEFFECTS = 6 };
+  // effect bits (lubrough_pair_law.h): the compiled kernel is selected from the active set
+  enum {
+    LUBN = LubRough::LUBN,
+    CONTACT = LubRough::CONTACT,
+    FRICTION = LubRough::FRICTION,
+    LUBT = LubRough::LUBT,
+    ROLL = LubRough::ROLL,
+    TWIST = LubRough::TWIST,
+    NEFFECTS = LubRough::NEFFECTS
+  };
   // layout of pvector (what compute pair lubrough returns)
   enum { NPART = 4, NSTRESS = 36, NCOUNT = 6 };
   enum { CONTACT_NORMAL = 0, CONTACT_TANGENTIAL = 1, LUB_NORMAL = 2, LUB_TANGENTIAL = 3 };
@@ -48,13 +58,17 @@ class PairLubrough : public Pair {
   void *extract(const char *, int &) override;
   double memory_usage() override;
 
-  // per-step split of the pair virial sum(l (x) f), full 3x3 row-major, per part; rank-local,
-  // weighted so that the sum over ranks is the global value (newton on or off)
+  // split of the pair virial sum(l (x) f), full 3x3 row-major, per part; rank-local, weighted
+  // so that the sum over ranks is the global value (newton on or off). Tallied only on steps
+  // where energy or virial is tallied (LAMMPS' eflag/vflag: thermo, compute pair, compute
+  // lubrough/stress and every compute with pressflag schedule them); split_step is the last
+  // step it was tallied
   double wsplit[NPART][9];
+  bigint split_step;
 
-  // per-atom split on request: a consumer sets peratom_split = 1 (in its init()); from the next
-  // force computation on, vsplit[i][9*part + 3*a + b] holds half of l_a f_b of every pair of owned
-  // atom i (ghost parts reverse-communicated); vsplit_step is the step it was last filled
+  // per-atom split on request: a consumer sets peratom_split = 1 (in its init()); on the steps
+  // the split is tallied, vsplit[i][9*part + 3*a + b] holds half of l_a f_b of every pair of
+  // owned atom i (ghost parts reverse-communicated); vsplit_step is the step it was last filled
   int peratom_split;
   double **vsplit;
   bigint vsplit_step;
@@ -66,20 +80,22 @@ class PairLubrough : public Pair {
   void accumulate(const double (*)[9], const double *, double, int);
   using KernelFn = void (PairLubrough::*)(int);
 
- protected:
-  double eta;           // fluid viscosity
-  double cut_lub;       // lubrication range in units of the mean radius
-  double theta;         // theta of the gap integrator
-  double keps_ratio;    // asperity stiffness / k_n
-  double kroll;         // rotational spring of the roll/twist elements: kroll k_t a^2
-  int effects;          // active effect bits
-  int size_history;     // doubles of history per pair
-  int exact_radius;     // 1: exact two-sphere prefactors, 0: mean radius (reference model)
-  int plain_kernel;     // 1: the hand-written normal + contact kernel (benchmark reference)
+  // per type pair coefficients, flat [itype * (ntypes+1) + jtype], derived in init_one();
+  // "i"/"j" fields hold the value of the first/second type's atom
+  struct TypeCoeff {
+    double kn_i, kn_j;      // k_n, or Young's moduli per atom (kn_e)
+    double kt;              // k_t, or k_t/k_n (kt_ratio)
+    double mu;              // friction coefficient
+    double eps_i, eps_j;    // roughness per surface: h_c = eps_i r_i + eps_j r_j
+    double cutsq;           // squared neighbor range in units of the radius sum
+    int kn_e, kt_ratio;
+  };
 
-  // history layout (offsets into a pair's values, -1 if absent)
-  int h_u, h_q, h_ft, h_mr, h_tw;
-  int history_layout;    // the effect bits that decide the history layout
+ protected:
+  LubRough::LawSettings law;          // the settings of pair_style the law reads
+  LubRough::HistoryLayout hlayout;    // the per-pair history of the active effects
+  int plain_kernel;    // 1: the hand-written normal + contact kernel (benchmark reference)
+  int split_now;       // 1: this step tallies the virial split
 
   // per type pair input (as given by pair_coeff; 0 if mixed)
   double **kn_in, **kt_in, **mu_in, **eps_in;
@@ -87,6 +103,7 @@ class PairLubrough : public Pair {
   // per type pair, derived in init_one(); "side" arrays hold the value of the first type's atom
   double **kn_side, **kt_val, **mu_val, **eps_side, **cutsq_pair;
   int **kn_e, **kt_ratio;
+  TypeCoeff *tcoeff;
 
   double *onerad, *maxrad;    // per-type largest radius
   class FixNeighHistory *fix_history;
@@ -101,9 +118,7 @@ class PairLubrough : public Pair {
 
   void allocate();
   void set_history_layout();
-  template <class In> void fill_coeffs(In &, int, int) const;
-  double pair_kn(int, int, double, double) const;
-  double pair_hc(int, int, double, double) const;
+  void fill_coeffs(LubRough::PairInput &, int, int) const;
   double stable_timestep(double &kmax, double &mmin);
   void check_box_width();
 };

@@ -191,4 +191,4 @@ def test_errors_at_init():
     # a per-atom split that is not from the current step
     err = lammps_error(BASE + "\n" + PAIR + "\ncompute s all lubrough/stress bin z 2\n"
                        "run 0\nreset_timestep 5\nvariable a equal c_s[1][2]\nprint ${a}")
-    assert "per-atom split of pair lubrough is from step 0, not the current step 5" in err
+    assert "did not tally its stress split on step 5 (last on step 0)" in err

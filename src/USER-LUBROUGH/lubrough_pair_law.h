@@ -1,0 +1,325 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   LAMMPS - Large-scale Atomic/Molecular Massively Parallel Simulator
+   https://www.lammps.org/, Sandia National Laboratories
+   LAMMPS development team: developers@lammps.org
+
+   This software is distributed under the GNU General Public License.
+   See the README file in the top-level LAMMPS directory.
+------------------------------------------------------------------------- */
+
+/* ----------------------------------------------------------------------
+   Contributing authors: the LubRough developers
+   The law of one pair (normal, tangential, rolling and twisting elements
+   with their history), free of LAMMPS bookkeeping as the GRANULAR
+   package's GranularModel is: settings in one struct, the history layout
+   in one, the pair's state in and its forces out. pair_style lubrough
+   keeps only parsing, the neighbor loop, tallies and restart.
+------------------------------------------------------------------------- */
+
+#ifndef LUBROUGH_PAIR_LAW_H
+#define LUBROUGH_PAIR_LAW_H
+
+#include "lubrough_law.h"
+
+namespace LubRough {
+
+// the effects; one law (and one force loop) is compiled per set of active effects
+enum Effect : int { LUBN = 1, CONTACT = 2, FRICTION = 4, LUBT = 8, ROLL = 16, TWIST = 32 };
+static constexpr int NEFFECTS = 6;
+static constexpr int ALL_EFFECTS = (1 << NEFFECTS) - 1;
+
+static constexpr double KEEP_DEFLECTED = 0.99;    // keep a pair beyond the range while u < 0.99 u_n
+static constexpr double COLLAPSE_RATIO = 0.01;    // u < 0.01 h_c counts as a collapsed gap
+static constexpr double FIRST_GAP_FLOOR = 0.01;    // a new pair starts at u >= 0.01 h_c
+
+/* ----------------------------------------------------------------------
+   the settings of pair_style lubrough that the law reads, and the
+   viscous prefactors derived from them once (set_derived)
+------------------------------------------------------------------------- */
+
+struct LawSettings {
+  double eta = 0.0;           // fluid viscosity
+  double cut_lub = 2.0;       // lubrication range in units of the mean radius
+  double theta = 0.55;        // theta of the gap integrator
+  double keps_ratio = 1.0;    // asperity stiffness / k_n
+  double kroll = 1.0;         // rotational springs kroll k_t a^2
+  int effects = ALL_EFFECTS;
+  int exact = 0;    // 1: exact two-sphere prefactors, 0: mean radius
+
+  // derived: squeeze 3/2 pi eta (exact: 6 pi eta), tangential pi eta / 2, rotational pi eta
+  double nu_fac = 0.0, nut_fac = 0.0, rot_fac = 0.0;
+  void set_derived()
+  {
+    nu_fac = (exact ? 6.0 * PI : 1.5 * PI) * eta;
+    nut_fac = 0.5 * PI * eta;
+    rot_fac = PI * eta;
+  }
+};
+
+/* ----------------------------------------------------------------------
+   the per-pair history: u, q (normal lubrication), F_t (friction or
+   tangential lubrication), M_roll (rolling), T_twist (twisting); -1 if absent
+------------------------------------------------------------------------- */
+
+struct HistoryLayout {
+  int u = -1, q = -1, ft = -1, mr = -1, tw = -1;
+  int size = 1;    // doubles per pair (at least one, as FixNeighHistory needs)
+
+  static HistoryLayout of(int effects)
+  {
+    HistoryLayout h;
+    int next = 0;
+    if (effects & LUBN) {
+      h.u = next++;
+      h.q = next++;
+    }
+    if (effects & (FRICTION | LUBT)) {
+      h.ft = next;
+      next += 3;
+    }
+    if (effects & ROLL) {
+      h.mr = next;
+      next += 3;
+    }
+    if (effects & TWIST) h.tw = next++;
+    h.size = next > 0 ? next : 1;
+    return h;
+  }
+  // the effects that decide the layout (contact alone stores nothing)
+  static int key(int effects) { return effects & (LUBN | FRICTION | LUBT | ROLL | TWIST); }
+};
+
+/* ----------------------------------------------------------------------
+   one pair in, its forces out
+------------------------------------------------------------------------- */
+
+struct PairInput {
+  Vec3 del, v, wi, wj;      // x_i - x_j, v_i - v_j, omega_i, omega_j
+  double r, un;             // centre distance |del| (> 0) and undeformed gap r - r_i - r_j
+  double ri, rj;            // radii
+  double kn, kt, mu, hc;    // stiffnesses, friction coefficient, contact threshold h_c
+};
+
+struct PairForces {
+  Vec3 n;                      // unit normal (x_i - x_j)/r
+  double u;                    // true gap
+  double fn_lub, fn_con;       // normal lubrication and contact parts on i, positive = repulsive
+  Vec3 ft, ftc;                // tangential force on i and its contact (friction) part
+  Vec3 fi, ti, tj;             // total force on i (on j: -fi), torques on i and on j
+  NormalStats stats;           // gap solver: elementary solves, fallbacks, floored
+  int incontact, collapsed;    // u < h_c, u < COLLAPSE_RATIO h_c
+};
+
+// the time step and whether the history advances (0 in setup and single(): the stored states
+// are used as they are and nothing is written)
+struct LawStep {
+  double dt;
+  int update;
+};
+
+template <int EFF> struct PairLaw {
+  static constexpr bool lubn = EFF & LUBN;
+  static constexpr bool contact = EFF & CONTACT;
+  static constexpr bool fric = (EFF & FRICTION) && contact;
+  static constexpr bool lubt = EFF & LUBT;
+  static constexpr bool roll = EFF & ROLL;
+  static constexpr bool twist = EFF & TWIST;
+  static constexpr bool tangential = fric || lubt;
+  static constexpr bool rot = roll || twist;
+  static constexpr bool anylub = EFF & (LUBN | LUBT | ROLL | TWIST);
+
+  /* the interaction range of a pair (undeformed gap), in length units */
+  static LUBROUGH_INLINE double range(const LawSettings &s, double ri, double rj, double hc)
+  {
+    return anylub ? s.cut_lub * 0.5 * (ri + rj) : hc;
+  }
+
+  /* whether a pair interacts: undeformed gap below its range, or (normal lubrication) a pair
+     still held deflected, u < 0.99 u_n, beyond it; never at r = 0 */
+  static LUBROUGH_INLINE bool in_range(double r, double un, double range, int touch,
+                                       const double *hist, const HistoryLayout &h)
+  {
+    bool inrange = un < range;
+    if (lubn && !inrange && touch) inrange = hist[h.u] < KEEP_DEFLECTED * un;
+    return inrange && r != 0.0;
+  }
+
+  /* in_range() for a pair whose r, un, radii and h_c are set */
+  static LUBROUGH_INLINE bool interacts(const LawSettings &s, const HistoryLayout &h,
+                                        const PairInput &in, int touch, const double *hist)
+  {
+    return in_range(in.r, in.un, range(s, in.ri, in.rj, in.hc), touch, hist, h);
+  }
+
+  /* the parameters of a pair's normal element */
+  static LUBROUGH_INLINE NormalParams normal_params(const LawSettings &s, const PairInput &in)
+  {
+    NormalParams np;
+    np.kn = in.kn;
+    np.keps = contact ? s.keps_ratio * in.kn : 0.0;
+    np.hc = in.hc;
+    np.theta = s.theta;
+    np.umin = GAP_FLOOR * in.hc;
+    const double radsum = in.ri + in.rj;
+    if (s.exact) {
+      const double rstar = in.ri * in.rj / radsum;
+      np.nu = s.nu_fac * rstar * rstar;
+    } else {
+      const double a = 0.5 * radsum;
+      np.nu = s.nu_fac * a * a;
+    }
+    return np;
+  }
+
+  /* the normal lubrication element: state (u, q) from the history (written back when the step
+     updates), lubrication and contact parts of the normal force; returns the true gap */
+  static LUBROUGH_INLINE double normal_lub_element(const NormalParams &np, double un, double undot,
+                                                   const LawStep &step, double *hist,
+                                                   const HistoryLayout &h, int touch, PairForces &o)
+  {
+    NormalState st;
+    if (!touch) {
+      if (un > np.hc)
+        st = normal_first(np, un, undot);
+      else {
+        // a new pair already closer than h_c: start from the static balance of the springs
+        const double ueq = normal_gap_nolub(np, un);
+        st.u = (ueq > FIRST_GAP_FLOOR * np.hc) ? ueq : FIRST_GAP_FLOOR * np.hc;
+        st.q = np.nu * undot;
+      }
+      o.stats.nsub = 1;
+    } else {
+      st.u = hist[h.u];
+      st.q = hist[h.q];
+      if (step.update) o.stats = normal_step(np, un, step.dt, st);
+    }
+    if (!touch && un > np.hc) {
+      o.fn_lub = 0.0;    // the first step of a new pair carries no force
+      o.fn_con = 0.0;
+    } else {
+      o.fn_con = normal_contact_force(np, st);
+      o.fn_lub = np.kn * (st.u - un) - o.fn_con;    // = -q/u, exact sum k_n (u - u_n)
+    }
+    if (step.update) {
+      hist[h.u] = st.u;
+      hist[h.q] = st.q;
+    }
+    return st.u;
+  }
+
+  /* the law of a pair in range (in_range() true). touch: the pair's history is set; it is set
+     on return when the step updates */
+  static LUBROUGH_INLINE void evaluate(const LawSettings &s, const HistoryLayout &h,
+                                       const LawStep &step, const PairInput &in, double *hist,
+                                       int &touch, PairForces &o)
+  {
+    const double dt = step.dt;
+    const double r = in.r;
+    const double radsum = in.ri + in.rj;
+    const double un = in.un;
+    const double abar = 0.5 * radsum;
+
+    const double rinv = 1.0 / r;
+    const Vec3 n = rinv * in.del;
+    o.n = n;
+    const double undot = dot(n, in.v);
+
+    const NormalParams np = normal_params(s, in);
+
+    // ---- normal element
+    double u;
+    o.stats = {0, 0, 0};
+    if (lubn) {
+      u = normal_lub_element(np, un, undot, step, hist, h, touch, o);
+    } else {
+      u = normal_gap_nolub(np, un);
+      o.fn_lub = 0.0;
+      o.fn_con = np.kn * (u - un);
+    }
+    o.u = u;
+    o.incontact = contact && u < np.hc;
+    o.collapsed = lubn && u < COLLAPSE_RATIO * np.hc;
+    o.fi = (o.fn_lub + o.fn_con) * n;
+
+    // ---- tangential element
+    if (tangential) {
+      o.ft = o.ftc = {0.0, 0.0, 0.0};
+      const bool sliding_friction = fric && o.incontact;
+      const double li = in.ri + 0.5 * un, lj = in.rj + 0.5 * un;
+      if (step.update) {
+        const Vec3 fprev = touch ? vec(&hist[h.ft]) : Vec3{0.0, 0.0, 0.0};
+        const Vec3 wsum = li * in.wi + lj * in.wj;
+        // relative surface velocity of i with respect to j, translational part scaled to contact
+        const Vec3 vt = (radsum * rinv) * (in.v - undot * n - cross(wsum, n));
+        double nut = 0.0;
+        if (lubt) {
+          nut = s.nut_fac * tangential_log_factor(abar, u);
+          if (s.exact) {
+            const double lam = in.rj / in.ri;
+            const double g2ya = 4.0 * lam * (2.0 + lam + 2.0 * lam * lam) /
+                (15.0 * (1.0 + lam) * (1.0 + lam) * (1.0 + lam));
+            nut *= 6.0 * in.ri * g2ya / abar;
+          }
+        }
+        const Vec3 fp = rotate_into_plane(fprev, n);
+        const auto res =
+            tangential_step(fp, dt * vt, in.kt, nut, dt, sliding_friction, in.mu * o.fn_con);
+        o.ft = res.f;
+        if (sliding_friction) o.ftc = res.fc;
+        store(&hist[h.ft], o.ft);
+      } else if (touch) {
+        // setup or single(): the stored force as it is, split by the Coulomb criterion
+        o.ft = vec(&hist[h.ft]);
+        if (sliding_friction) {
+          const double cap = in.mu * o.fn_con, fmag = norm(o.ft);
+          o.ftc = (fmag <= cap) ? o.ft : (cap / fmag) * o.ft;
+        }
+      }
+      o.fi = o.fi + o.ft;
+      const Vec3 nxf = cross(n, o.ft);
+      o.ti = -li * nxf;
+      o.tj = -lj * nxf;
+    } else {
+      o.ti = o.tj = {0.0, 0.0, 0.0};
+    }
+
+    // ---- rotational elements: the rolling and twisting resistances share ln(a/u)
+    if (rot) {
+      Vec3 mr{0.0, 0.0, 0.0};
+      double tw = 0.0;
+      const double krot = s.kroll * in.kt * abar * abar;
+      const Vec3 om = in.wj - in.wi;
+      const double omw = dot(om, n);
+      const double lg = step.update ? gap_log(abar, u) : 0.0;
+      if (roll) {
+        const Vec3 mprev = touch ? vec(&hist[h.mr]) : Vec3{0.0, 0.0, 0.0};
+        if (step.update) {
+          const double c = rolling_coeff_log(s.rot_fac, abar, u, lg);
+          const Vec3 omr = om - omw * n;
+          const Vec3 mp = rotate_into_plane(mprev, n);
+          mr = maxwell_factor(c, krot, dt) * (mp + (krot * dt) * omr);
+          store(&hist[h.mr], mr);
+        } else
+          mr = mprev;
+      }
+      if (twist) {
+        const double tprev = touch ? hist[h.tw] : 0.0;
+        if (step.update) {
+          const double c = twisting_coeff_log(s.rot_fac, abar, u, lg);
+          tw = maxwell_factor(c, krot, dt) * (tprev + krot * dt * omw);
+          hist[h.tw] = tw;
+        } else
+          tw = tprev;
+      }
+      const Vec3 mrot = mr + tw * n;
+      o.ti = o.ti + mrot;
+      o.tj = o.tj - mrot;
+    }
+
+    if (step.update) touch = 1;
+  }
+};
+
+}    // namespace LubRough
+
+#endif
