@@ -320,6 +320,64 @@ template <int EFF> struct PairLaw {
   }
 };
 
+/* ----------------------------------------------------------------------
+   the stiffness a pair's elements present over one time step dt (for the
+   stable step of the explicit integrator): a spring k in series with a
+   dashpot c, integrated implicitly, acts over a step as k d / (k + d) with
+   d = c / dt (theta dt for the gap element), and as the full spring when
+   the dashpot is stiff or (tangential) the contact sticks. u is the pair's
+   true gap (its stored state, u_n for a pair not tracked yet).
+   Effects are read from s.effects at run time: this is not the force loop.
+------------------------------------------------------------------------- */
+
+struct StepStiffness {
+  double normal;        // along n (force / length)
+  double tangential;    // at the contact point (force / length)
+  double rotational;    // rolling / twisting springs (torque / angle)
+};
+
+inline StepStiffness step_stiffness(const LawSettings &s, const PairInput &in, double u, double dt)
+{
+  const int e = s.effects;
+  const bool incontact = (e & CONTACT) && u < in.hc;
+  const double keps = (e & CONTACT) ? s.keps_ratio * in.kn : 0.0;
+  const double abar = 0.5 * (in.ri + in.rj);
+  StepStiffness k{0.0, 0.0, 0.0};
+  if (e & LUBN) {
+    const double nu =
+        (s.exact ? s.nu_fac * (in.ri * in.rj / (in.ri + in.rj)) * (in.ri * in.rj / (in.ri + in.rj))
+                 : s.nu_fac * abar * abar);
+    const double par = nu / (u * s.theta * dt) + (incontact ? keps : 0.0);
+    k.normal = in.kn * par / (in.kn + par);
+  } else if (incontact)
+    k.normal = in.kn * keps / (in.kn + keps);
+  if ((e & FRICTION) && incontact)
+    k.tangential = in.kt;
+  else if (e & LUBT) {
+    const double d = s.nut_fac * tangential_log_factor(abar, u) / dt;
+    k.tangential = in.kt * d / (in.kt + d);
+  }
+  if (e & (ROLL | TWIST)) {
+    const double krot = s.kroll * in.kt * abar * abar;
+    const double lg = gap_log(abar, u);
+    double c = 0.0;
+    if (e & ROLL) c = rolling_coeff_log(s.rot_fac, abar, u, lg);
+    if (e & TWIST) c = std::fmax(c, twisting_coeff_log(s.rot_fac, abar, u, lg));
+    const double d = c / dt;
+    k.rotational = krot * d / (krot + d);
+  }
+  return k;
+}
+
+/* what one pair adds to the stiffness per unit mass of a sphere of radius r: the normal spring,
+   the tangential one at the contact point (1/m + r^2/I = 3.5/m) and the rotational ones on
+   I = 0.4 m r^2; the sphere's stable step is then about sqrt(m / K), K the sum over its pairs */
+
+inline double sphere_stiffness(const StepStiffness &k, double r)
+{
+  return k.normal + 3.5 * k.tangential + 2.5 * k.rotational / (r * r);
+}
+
 }    // namespace LubRough
 
 #endif

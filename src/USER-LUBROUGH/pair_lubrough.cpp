@@ -41,7 +41,9 @@
 using namespace LAMMPS_NS;
 using LubRough::Vec3;
 
-static constexpr double DT_SAFETY = 0.4;    // Gershgorin bound for 12 contacts, Verlet
+static constexpr double DT_SAFETY = 0.4;            // Gershgorin bound for 12 contacts, Verlet
+static constexpr double DT_SAFETY_ENGAGED = 0.8;    // measured: see engaged_timestep()
+static constexpr double DT_ENGAGED = 1.4142135623730951 * DT_SAFETY_ENGAGED;
 static constexpr double BIG = 1.0e300;
 
 static const char cite_pair_lubrough[] =
@@ -62,7 +64,7 @@ PairLubrough::PairLubrough(LAMMPS *lmp) :
     kt_mode(nullptr), kn_side(nullptr), kt_val(nullptr), mu_val(nullptr), eps_side(nullptr),
     cutsq_pair(nullptr), kn_e(nullptr), kt_ratio(nullptr), tcoeff(nullptr), onerad(nullptr),
     maxrad(nullptr), fix_history(nullptr), fix_dummy(nullptr), peratom_split(0), vsplit(nullptr),
-    vsplit_step(-1), nmax_split(0)
+    vsplit_step(-1), nmax_split(0), kstiff(nullptr), nmax_kstiff(0), comm_mode(0)
 {
   single_enable = 1;
   no_virial_fdotr_compute = 1;
@@ -104,6 +106,7 @@ PairLubrough::~PairLubrough()
   delete[] pvector;
   pvector = nullptr;
   memory->destroy(vsplit);
+  memory->destroy(kstiff);
 
   if (modify->nfix) {
     if (!fix_history)
@@ -165,26 +168,6 @@ void PairLubrough::compute(int eflag, int vflag)
                    "Fix deform shears the box without 'remap v': particles crossing the "
                    "sheared boundary get no Lees-Edwards velocity jump; pair lubrough expects "
                    "'remap v'");
-  if (dt_check) {
-    // once per init: the explicit integrator's stable step, from the stiffest spring and the
-    // lightest sphere (the implicit lubrication elements never limit it)
-    dt_check = 0;
-    double kmax, mmin;
-    const double dtstable = stable_timestep(kmax, mmin);
-    if (comm->me == 0 && dtstable > 0.0) {
-      utils::logmesg(lmp,
-                     "Pair lubrough: estimated stable time step {:.6g} (stiffest spring {:.6g}, "
-                     "lightest sphere mass {:.6g}); time step in use {:.6g}\n",
-                     dtstable, kmax, mmin, update->dt);
-      if (update->dt > dtstable * (1.0 + 1.0e-6) && !dt_warned) {
-        error->warning(FLERR,
-                       "Pair lubrough: the time step {} exceeds the estimated stable step {}",
-                       update->dt, dtstable);
-        dt_warned = 1;
-      }
-    }
-  }
-
   if (peratom_split && split_now) {
     if (atom->nmax > nmax_split) {
       memory->destroy(vsplit);
@@ -201,6 +184,8 @@ void PairLubrough::compute(int eflag, int vflag)
     eval_plain(update->setupflag == 0);
   else
     (this->*kernel_table[law.effects])(update->setupflag == 0);
+
+  if (dt_check) report_timestep();
 
   if (split_now) {
     split_step = update->ntimestep;
@@ -942,10 +927,11 @@ void PairLubrough::check_box_width()
 }
 
 /* ----------------------------------------------------------------------
-   stable time step estimate: Verlet with up to 12 springs per sphere
+   stable time step bound: Verlet with up to 12 fully engaged stiffest springs
+   per sphere (what the pair style printed before the engaged estimate)
 ------------------------------------------------------------------------- */
 
-double PairLubrough::stable_timestep(double &kmax, double &mmin)
+double PairLubrough::bound_timestep(double &kmax, double &mmin)
 {
   double *rmass = atom->rmass;
   double *radius = atom->radius;
@@ -980,6 +966,138 @@ double PairLubrough::stable_timestep(double &kmax, double &mmin)
   }
   if (kmax <= 0.0 || mmin >= BIG) return 0.0;
   return DT_SAFETY * std::sqrt(mmin / kmax);
+}
+
+/* ----------------------------------------------------------------------
+   the stable step from the springs engaged: per sphere, K_i = sum over its
+   pairs in range of the step stiffnesses (normal + 3.5 tangential + 2.5
+   rotational / r_i^2, LubRough::sphere_stiffness), and
+   dt = DT_ENGAGED min_i sqrt(m_i / K_i). DT_ENGAGED: Verlet is stable for
+   omega dt < 2; Gershgorin bounds omega^2 by 2 K_i / m_i, i.e.
+   dt < sqrt(2) sqrt(m/K); the factor below is that bound, measured against
+   the stability limit of sheared packings (bench/run.py dt-limit)
+------------------------------------------------------------------------- */
+
+double PairLubrough::engaged_timestep(double dt, double &kmax, double &mass)
+{
+  kmax = mass = 0.0;
+  if (!list || !fix_history || !fix_history->firstvalue || dt <= 0.0) return 0.0;
+  double **x = atom->x;
+  double *radius = atom->radius;
+  double *rmass = atom->rmass;
+  int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const int ntp = atom->ntypes + 1;
+  const int newton_pair = force->newton_pair;
+  if (atom->nmax > nmax_kstiff) {
+    memory->destroy(kstiff);
+    nmax_kstiff = atom->nmax;
+    memory->create(kstiff, nmax_kstiff, "pair:kstiff");
+  }
+  for (int i = 0; i < nall; i++) kstiff[i] = 0.0;
+
+  const bool lubn = law.effects & LUBN;
+  const bool anylub = law.effects & (LUBN | LUBT | ROLL | TWIST);
+  const int nhist = hlayout.size;
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    const int *jlist = list->firstneigh[i];
+    const int *touch = fix_history->firstflag[i];
+    const double *allhistory = fix_history->firstvalue[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const double *hp = &allhistory[nhist * jj];
+      LubRough::PairInput in;
+      in.ri = radius[i];
+      in.rj = radius[j];
+      in.r = std::sqrt((x[i][0] - x[j][0]) * (x[i][0] - x[j][0]) +
+                       (x[i][1] - x[j][1]) * (x[i][1] - x[j][1]) +
+                       (x[i][2] - x[j][2]) * (x[i][2] - x[j][2]));
+      in.un = in.r - (in.ri + in.rj);
+      fill_coeffs(in, type[i], type[j]);
+      const double range = anylub ? law.cut_lub * 0.5 * (in.ri + in.rj) : in.hc;
+      bool inrange = in.un < range;
+      if (lubn && !inrange && touch[jj]) inrange = hp[hlayout.u] < LubRough::KEEP_DEFLECTED * in.un;
+      if (!inrange || in.r == 0.0) continue;
+      double u = in.un;
+      if (lubn) u = touch[jj] ? hp[hlayout.u] : MAX(in.un, LubRough::FIRST_GAP_FLOOR * in.hc);
+      const LubRough::StepStiffness k = LubRough::step_stiffness(law, in, u, dt);
+      kstiff[i] += LubRough::sphere_stiffness(k, in.ri);
+      if (newton_pair || j < nlocal) kstiff[j] += LubRough::sphere_stiffness(k, in.rj);
+    }
+  }
+  if (newton_pair) {
+    comm_mode = 1;
+    comm->reverse_comm(this, 1);
+    comm_mode = 0;
+  }
+
+  // the sphere with the smallest m/K sets the step
+  double best[2] = {BIG, 0.0};    // m/K, K
+  double mbest = 0.0;
+  for (int i = 0; i < nlocal; i++) {
+    if (kstiff[i] <= 0.0) continue;
+    if (rmass[i] <= 0.0)
+      error->one(FLERR,
+                 "Pair lubrough: atom {} has mass {} but engaged springs; a stable time step "
+                 "needs positive masses (set density or mass)",
+                 atom->tag[i], rmass[i]);
+    const double r = rmass[i] / kstiff[i];
+    if (r < best[0]) {
+      best[0] = r;
+      best[1] = kstiff[i];
+      mbest = rmass[i];
+    }
+  }
+  struct {
+    double v;
+    int rank;
+  } mine{best[0], comm->me}, all;
+  MPI_Allreduce(&mine, &all, 1, MPI_DOUBLE_INT, MPI_MINLOC, world);
+  if (all.v >= BIG) return 0.0;
+  double km[2] = {best[1], mbest};
+  MPI_Bcast(km, 2, MPI_DOUBLE, all.rank, world);
+  kmax = km[0];
+  mass = km[1];
+  return DT_ENGAGED * std::sqrt(all.v);
+}
+
+/* ----------------------------------------------------------------------
+   once per init, after the first force computation: both estimates, and a
+   warning if the time step exceeds the engaged one (the bound without pairs)
+------------------------------------------------------------------------- */
+
+void PairLubrough::report_timestep()
+{
+  dt_check = 0;
+  double kbound, mmin, keng, meng;
+  const double dtbound = bound_timestep(kbound, mmin);
+  const double dteng = engaged_timestep(update->dt, keng, meng);
+  if (comm->me != 0) return;
+  if (dteng > 0.0)
+    utils::logmesg(lmp,
+                   "Pair lubrough: estimated stable time step from the springs engaged: {:.6g} "
+                   "(at time step {:.6g}: stiffest sphere K = {:.6g}, mass {:.6g}); bound for 12 "
+                   "fully engaged springs: {:.6g} (stiffest spring {:.6g}, lightest sphere mass "
+                   "{:.6g})\n",
+                   dteng, update->dt, keng, meng, dtbound, kbound, mmin);
+  else
+    utils::logmesg(lmp,
+                   "Pair lubrough: no pairs engaged yet; bound for 12 fully engaged springs: "
+                   "{:.6g} (stiffest spring {:.6g}, lightest sphere mass {:.6g}); time step in "
+                   "use {:.6g}\n",
+                   dtbound, kbound, mmin, update->dt);
+  const double ref = dteng > 0.0 ? dteng : dtbound;
+  // fix lubrough/timestep resets the step right after this setup force computation
+  const bool resetting = !modify->get_fix_by_style("^lubrough/timestep").empty();
+  if (ref > 0.0 && update->dt > ref * (1.0 + 1.0e-6) && !dt_warned && !resetting) {
+    error->warning(FLERR,
+                   "Pair lubrough: the time step {} exceeds the estimated stable step {} ({}); "
+                   "fix lubrough/timestep sets it from the springs engaged",
+                   update->dt, ref, dteng > 0.0 ? "springs engaged" : "bound, no pairs yet");
+    dt_warned = 1;
+  }
 }
 
 /* ---------------------------------------------------------------------- */
@@ -1230,6 +1348,10 @@ void *PairLubrough::extract(const char *str, int &dim)
 int PairLubrough::pack_reverse_comm(int n, int first, double *buf)
 {
   int m = 0;
+  if (comm_mode == 1) {
+    for (int i = first; i < first + n; i++) buf[m++] = kstiff[i];
+    return m;
+  }
   for (int i = first; i < first + n; i++)
     for (int k = 0; k < NSTRESS; k++) buf[m++] = vsplit[i][k];
   return m;
@@ -1238,6 +1360,10 @@ int PairLubrough::pack_reverse_comm(int n, int first, double *buf)
 void PairLubrough::unpack_reverse_comm(int n, int *list, double *buf)
 {
   int m = 0;
+  if (comm_mode == 1) {
+    for (int i = 0; i < n; i++) kstiff[list[i]] += buf[m++];
+    return;
+  }
   for (int i = 0; i < n; i++) {
     const int j = list[i];
     for (int k = 0; k < NSTRESS; k++) vsplit[j][k] += buf[m++];
@@ -1250,5 +1376,6 @@ double PairLubrough::memory_usage()
 {
   double bytes = Pair::memory_usage();
   bytes += (double) nmax_split * NSTRESS * sizeof(double);
+  bytes += (double) nmax_kstiff * sizeof(double);
   return bytes;
 }

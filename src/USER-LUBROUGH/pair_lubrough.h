@@ -75,6 +75,14 @@ class PairLubrough : public Pair {
   int pack_reverse_comm(int, int, double *) override;
   void unpack_reverse_comm(int, int *, double *) override;
 
+  // the stable time step from the springs engaged at the last force computation (per-sphere
+  // sums of the step stiffnesses of its pairs, LubRough::step_stiffness) at time step dt;
+  // 0 if no sphere has an engaged pair. kmax/mass: the stiffness sum and mass of the sphere
+  // that sets it. Collective.
+  double engaged_timestep(double dt, double &kmax, double &mass);
+  double bound_timestep(double &kmax, double &mmin);
+  void report_timestep();
+
   template <int EFF> void eval(int history_update);
   void eval_plain(int history_update);
   void accumulate(const double (*)[9], const double *, double, int);
@@ -115,11 +123,13 @@ class PairLubrough : public Pair {
   double ncollapse_run, nfloor_run;    // pair-steps, summed with the virial weights
   int dt_warned, dt_check;
   int nmax_split;
+  double *kstiff;    // per-atom stiffness sums of engaged_timestep()
+  int nmax_kstiff;
+  int comm_mode;    // what the reverse communication carries: 0 vsplit, 1 kstiff
 
   void allocate();
   void set_history_layout();
   void fill_coeffs(LubRough::PairInput &, int, int) const;
-  double stable_timestep(double &kmax, double &mmin);
   void check_box_width();
 };
 

@@ -229,9 +229,15 @@ class LmpResult:
 
     # ---- what pair lubrough prints
     def stable_steps(self):
-        """The 'estimated stable time step' of every run setup."""
+        """The state-independent bound of the stable step (12 fully engaged springs) printed at
+        every run setup."""
         return [float(v) for v in re.findall(
-            r"Pair lubrough: estimated stable time step (" + _FLOAT + ")", self.log)]
+            r"bound for 12 fully engaged springs: (" + _FLOAT + ")", self.log)]
+
+    def engaged_steps(self):
+        """The stable step estimated from the springs engaged, printed at every run setup."""
+        return [float(v) for v in re.findall(
+            r"estimated stable time step from the springs engaged: (" + _FLOAT + ")", self.log)]
 
     def gap_reports(self):
         """(smallest u/h_c, collapsed pair-steps, pair-steps at the floor) of every run end."""

@@ -65,7 +65,8 @@ def read_dump(path):
 
 
 def stable_step(logtext):
-    m = re.findall(r"Pair lubrough: estimated stable time step ([0-9.eE+-]+)", logtext)
+    # the state-independent bound (12 fully engaged springs) printed at each run setup
+    m = re.findall(r"bound for 12 fully engaged springs: ([0-9.eE+-]+)", logtext)
     assert m, "pair lubrough printed no stable time step"
     return float(m[-1])
 

@@ -248,26 +248,31 @@ def test_dense_shear_phi055_stokes_1em3_at_stable_step(dense_packing, lmp_tools,
               f"mean {np.mean(shear['Pyy'][len(shear['Pyy']) // 2:]):.4g}")
 
 
-@pytest.mark.parametrize("factor", [1.0, 1.05], ids=["dt_1.00x", "dt_1.05x"])
+@pytest.mark.parametrize("factor", [0.95, 1.05], ids=["dt_0.95x", "dt_1.05x"])
 def test_dense_shear_at_and_above_stable_step(dense_packing, lmp_tools, run_lammps, factor):
-    """Case 6: the dense sheared box (phi = 0.55) at dt = 1.0 and 1.05 x the printed stable step
-    stays stable for 0.3 strain; the time-step warning appears above the printed step only."""
+    """Case 6: the dense sheared box (phi = 0.55) at dt = 0.95 and 1.05 x the stable step
+    estimated from the springs engaged (set by fix lubrough/timestep at the start of the shear)
+    stays stable for 0.3 strain; the time-step warning appears above the estimate only."""
     data, dts, _ = dense_packing
-    dt = factor * dts
-    res = run_lammps(shear_script(data, 1.0e4, dt, 0.3, nrelax=50, thermo_every=100),
-                     name=f"shear{factor}", timeout=300)
+    fixdt = f"fix dts all lubrough/timestep {factor}\nrun 0 post no\nunfix dts"
+    res = run_lammps(shear_script(data, 1.0e4, dts, 0.3, nrelax=50, thermo_every=100,
+                                  extra=fixdt), name=f"shear{factor}", timeout=300)
     check_final_state(lmp_tools, res, fmax=1.0e4, wmax=100.0, natoms=1000)
+    assert "Fix lubrough/timestep: time step" in res.log
+    # the main run: its estimate is printed at the time step the fix set
+    eng = res.engaged_steps()
+    assert len(eng) >= 3 and all(e > 0.0 for e in eng)
     warned = [w for w in res.warnings() if "exceeds the estimated stable step" in w]
     if factor > 1.0:
-        assert warned, "no warning for dt = 1.05 x the printed stable step"
+        assert warned, "no warning for dt = 1.05 x the estimated stable step"
     else:
-        assert not warned, f"warning at dt = the printed stable step: {warned}"
+        assert not warned, f"warning at dt = 0.95 x the estimated stable step: {warned}"
 
 
 def test_time_step_warning_repeats_after_timestep_change(run_lammps):
-    """A `run 0` at a too large time step (0.05: warning), then `timestep` 0.9 x the stable step
-    (no warning), then 1.05 x it: the last run must warn again; a warning given once for an
-    earlier time step must not silence it for a later, different one."""
+    """A `run 0` at a too large time step (5: warning), then 0.9 x the estimated stable step
+    (set by fix lubrough/timestep; no warning), then 1.5 x it: the last run must warn again; a
+    warning given once for an earlier time step must not silence it for a later, different one."""
     script = HEADER + """
 region          box block -8 8 -8 8 -8 8
 create_box      1 box
@@ -278,24 +283,27 @@ set             group all density 1.0
 pair_style      lubrough 1.0
 pair_coeff      1 1 kn 1e4 eps 1e-3 mu 0.5
 fix             integrate all nve/sphere
-timestep        0.05
+timestep        5.0
 run             0
 print           "MARK-A"
-timestep        ${dt1}
+fix             dts all lubrough/timestep 0.9
+run             0 post no
+unfix           dts
 run             10
 print           "MARK-B"
-timestep        ${dt2}
+fix             dts all lubrough/timestep 1.5
+run             0 post no
+unfix           dts
 run             10
 print           "MARK-C"
 """
-    dts = 0.4 * math.sqrt(4.0 / 3.0 * math.pi / 3.0e4)
-    res = run_lammps(script, name="dtwarn", variables={"dt1": repr(0.9 * dts), "dt2": repr(1.05 * dts)})
+    res = run_lammps(script, name="dtwarn")
     log = res.log
     a, b, c = (log.index(f"\nMARK-{k}") for k in "ABC")
     w = "exceeds the estimated stable step"
-    assert w in log[:a], "no warning for the default time step 0.05"
+    assert w in log[:a], "no warning for the time step 5"
     assert w not in log[a:b], "warning for dt = 0.9 x the stable step"
-    assert w in log[b:c], ("no warning for dt = 1.05 x the stable step after an earlier warning "
+    assert w in log[b:c], ("no warning for dt = 1.5 x the stable step after an earlier warning "
                            "(the warning is given only once per pair instance)")
 
 

@@ -1,0 +1,158 @@
+/* ----------------------------------------------------------------------
+   LAMMPS - Large-scale Atomic/Molecular Massively Parallel Simulator
+   https://www.lammps.org/, Sandia National Laboratories
+   LAMMPS development team: developers@lammps.org
+
+   This software is distributed under the GNU General Public License.
+   See the README file in the top-level LAMMPS directory.
+------------------------------------------------------------------------- */
+
+/* ----------------------------------------------------------------------
+   Contributing authors: the LubRough developers
+   Sets the time step at the setup of each run to a fraction of the stable
+   step that pair lubrough estimates from the springs engaged.
+------------------------------------------------------------------------- */
+
+#include "fix_lubrough_timestep.h"
+
+#include "comm.h"
+#include "error.h"
+#include "force.h"
+#include "integrate.h"
+#include "modify.h"
+#include "output.h"
+#include "pair_lubrough.h"
+#include "update.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+static constexpr int MAX_ITER = 20;
+static constexpr double TOL = 1.0e-3;
+
+/* ---------------------------------------------------------------------- */
+
+FixLubroughTimestep::FixLubroughTimestep(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), factor(0.0), dtmax(0.0), reset_flag(1), estimate(0.0), dtprev(0.0),
+    pair(nullptr)
+{
+  if (narg < 4) utils::missing_cmd_args(FLERR, "fix lubrough/timestep", error);
+  factor = utils::numeric(FLERR, arg[3], false, lmp);
+  if (!(factor > 0.0) || factor > 2.0)
+    error->all(FLERR,
+               "Fix lubrough/timestep factor must be in (0,2] (a fraction of the estimated "
+               "stable step), got {}",
+               factor);
+  int iarg = 4;
+  while (iarg < narg) {
+    const std::string kw = arg[iarg];
+    if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix lubrough/timestep " + kw, error);
+    if (kw == "max") {
+      dtmax = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(dtmax > 0.0))
+        error->all(FLERR, "Fix lubrough/timestep max must be > 0, got {}", arg[iarg + 1]);
+    } else if (kw == "reset") {
+      reset_flag = utils::logical(FLERR, arg[iarg + 1], false, lmp);
+    } else
+      error->all(FLERR, "Unknown fix lubrough/timestep keyword '{}' (expected max or reset)", kw);
+    iarg += 2;
+  }
+  if (factor > 1.0 && comm->me == 0)
+    error->warning(FLERR,
+                   "Fix lubrough/timestep factor {} exceeds 1: the time step will be above the "
+                   "estimated stable step",
+                   factor);
+
+  vector_flag = 1;
+  size_vector = 3;
+  global_freq = 1;
+  extvector = 0;
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixLubroughTimestep::setmask()
+{
+  return 0;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixLubroughTimestep::init()
+{
+  pair = dynamic_cast<PairLubrough *>(force->pair_match("^lubrough", 0));
+  if (!pair) error->all(FLERR, "Fix lubrough/timestep requires pair style lubrough");
+  if (utils::strmatch(update->integrate_style, "^respa"))
+    error->all(FLERR, "Fix lubrough/timestep does not support run_style respa");
+}
+
+/* ----------------------------------------------------------------------
+   after the setup forces: the fixed point dt = factor x estimate(dt) (the
+   estimate depends on dt through the dashpots), then the reset
+------------------------------------------------------------------------- */
+
+void FixLubroughTimestep::setup(int)
+{
+  double dt = update->dt, k = 0.0, m = 0.0;
+  estimate = 0.0;
+  for (int it = 0; it < MAX_ITER; it++) {
+    const double est = pair->engaged_timestep(dt, k, m);
+    if (est <= 0.0) break;
+    estimate = est;
+    double next = factor * est;
+    if (dtmax > 0.0 && next > dtmax) next = dtmax;
+    const bool done = std::fabs(next - dt) <= TOL * dt;
+    dt = next;
+    if (done) break;
+  }
+  if (estimate <= 0.0) {
+    if (comm->me == 0)
+      error->warning(FLERR,
+                     "Fix lubrough/timestep: no pair is engaged at step {}, so there is no "
+                     "estimate; the time step stays {}",
+                     update->ntimestep, update->dt);
+    return;
+  }
+  const double old = update->dt;
+  if (!reset_flag || std::fabs(dt - old) <= TOL * old) {
+    if (comm->me == 0)
+      utils::logmesg(lmp,
+                     "Fix lubrough/timestep: estimated stable step {:.6g} from the springs engaged "
+                     "at step {} (stiffest sphere K = {:.6g}, mass {:.6g}); time step {:.6g} {}\n",
+                     estimate, update->ntimestep, k, m, old,
+                     reset_flag ? "kept (within 0.1 %)" : "kept (reset no)");
+    return;
+  }
+
+  // the reset, as fix dt/reset does it; fix deform computed its end state from the old step
+  // in its init(), so it is initialised again (nothing has moved since: this is the setup)
+  dtprev = old;
+  update->update_time();
+  update->dt = dt;
+  update->dt_default = 0;
+  if (force->pair) force->pair->reset_dt();
+  for (auto &ifix : modify->get_fix_list()) {
+    ifix->reset_dt();
+    if (utils::strmatch(ifix->style, "^deform")) ifix->init();
+  }
+  output->reset_dt();
+  if (comm->me == 0)
+    utils::logmesg(lmp,
+                   "Fix lubrough/timestep: time step {:.6g} = {} x the estimated stable step "
+                   "{:.6g} from the springs engaged at step {} (stiffest sphere K = {:.6g}, mass "
+                   "{:.6g}){}; was {:.6g}\n",
+                   dt, factor, estimate, update->ntimestep, k, m,
+                   (dtmax > 0.0 && dt >= dtmax) ? ", capped by max" : "", old);
+}
+
+/* ---------------------------------------------------------------------- */
+
+double FixLubroughTimestep::compute_vector(int n)
+{
+  if (n == 0) return update->dt;
+  if (n == 1) return estimate;
+  return dtprev;
+}

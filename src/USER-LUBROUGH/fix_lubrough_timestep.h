@@ -1,0 +1,43 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   LAMMPS - Large-scale Atomic/Molecular Massively Parallel Simulator
+   https://www.lammps.org/, Sandia National Laboratories
+   LAMMPS development team: developers@lammps.org
+
+   This software is distributed under the GNU General Public License.
+   See the README file in the top-level LAMMPS directory.
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(lubrough/timestep,FixLubroughTimestep);
+// clang-format on
+#else
+
+#ifndef LMP_FIX_LUBROUGH_TIMESTEP_H
+#define LMP_FIX_LUBROUGH_TIMESTEP_H
+
+#include "fix.h"
+
+namespace LAMMPS_NS {
+
+class FixLubroughTimestep : public Fix {
+ public:
+  FixLubroughTimestep(class LAMMPS *, int, char **);
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  double compute_vector(int) override;
+
+ protected:
+  double factor;      // time step = factor x estimated stable step
+  double dtmax;       // upper bound (0: none)
+  int reset_flag;     // 0: only estimate and report
+  double estimate;    // last estimated stable step (0: none)
+  double dtprev;      // time step before the last reset
+  class PairLubrough *pair;
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

@@ -1,0 +1,154 @@
+"""The stable time step pair lubrough estimates from the springs engaged, and fix
+lubrough/timestep that sets it: the estimate for two spheres against an independent evaluation
+of the step stiffnesses (spring k in series with a dashpot c acts over a step as k d/(k+d),
+d = c/dt), the fixed point the fix sets, the imposed strain rate after a reset under fix deform,
+and bad input."""
+
+import math
+import re
+
+import pytest
+
+from lammps import lammps
+
+from conftest import lammps_error
+
+ETA, KN, KTR, MU, EPS, THETA = 1.0, 1e5, 0.5, 0.5, 1e-2, 0.55
+RHO = 0.5
+
+
+def new_lmp(logfile):
+    return lammps(cmdargs=["-log", logfile, "-screen", "none", "-nocite"])
+
+
+def two_spheres(gap, dt, extra=""):
+    return f"""
+units lj
+atom_style sphere
+atom_modify map array
+comm_modify vel yes
+region box block -10 10 -10 10 -10 10
+create_box 1 box
+create_atoms 1 single 0 0 0
+create_atoms 1 single {2.0 + gap} 0 0
+set group all diameter 2.0
+set group all density {RHO}
+pair_style lubrough {ETA} theta {THETA}
+pair_coeff 1 1 kn {KN} ktratio {KTR} mu {MU} eps {EPS}
+neighbor 0.3 bin
+timestep {dt}
+fix integrate all nve/sphere
+{extra}
+"""
+
+
+def logged_estimate(lmp_cmds, logfile):
+    lmp = new_lmp(logfile)
+    for c in lmp_cmds.splitlines():
+        lmp.command(c)
+    lmp.command("run 0 post no")
+    dt = lmp.get_thermo("dt")
+    lmp.close()
+    text = open(logfile).read()
+    m = re.findall(r"from the springs engaged: ([0-9.eE+-]+) \(at time step ([0-9.eE+-]+)", text)
+    return [(float(a), float(b)) for a, b in m], dt, text
+
+
+def independent_estimate(gap, dt):
+    """sqrt(2) x 0.8 x sqrt(m / K), K = k_n' + 3.5 k_t' + 2.5 k_r' / a^2 (reference formulas of
+    model.md: squeeze 3/2 pi eta a^2 / u, tangential pi eta/2 [-2a + (2a+u) ln(1 + 2a/u)],
+    rolling pi eta a^2 (3/2 a + 0.126 u) ln(a/u), twisting pi eta a^2 u ln(a/u))."""
+    a, u = 1.0, gap
+    m = RHO * 4.0 / 3.0 * math.pi * a**3
+    kt = KTR * KN
+    hc = 2 * EPS * a
+    series = lambda k, d: k * d / (k + d)
+    if u < hc:    # asperity contact: k_eps = k_n in parallel with the dashpot; sticking friction
+        kn_eff = series(KN, 1.5 * math.pi * ETA * a * a / (u * THETA * dt) + KN)
+        kt_eff = kt
+    else:
+        kn_eff = series(KN, 1.5 * math.pi * ETA * a * a / (u * THETA * dt))
+        nut = 0.5 * math.pi * ETA * (-2 * a + (2 * a + u) * math.log1p(2 * a / u))
+        kt_eff = series(kt, nut / dt)
+    lg = math.log(a / u) if u < a else 0.0
+    c = max(math.pi * ETA * a * a * (1.5 * a + 0.126 * u) * lg, math.pi * ETA * a * a * u * lg)
+    kr_eff = series(kt * a * a, c / dt) if c > 0 else 0.0
+    K = kn_eff + 3.5 * kt_eff + 2.5 * kr_eff / (a * a)
+    return math.sqrt(2.0) * 0.8 * math.sqrt(m / K)
+
+
+@pytest.mark.parametrize("gap,dt", [(0.5, 1e-3), (0.05, 1e-3), (0.05, 1e-4), (1.5, 1e-3),
+                                    (0.01, 1e-3)])
+def test_estimate_two_spheres(tmp_path, gap, dt):
+    est, _, _ = logged_estimate(two_spheres(gap, dt), str(tmp_path / "log"))
+    assert len(est) == 1 and est[0][1] == pytest.approx(dt)
+    ref = independent_estimate(gap, dt)
+    assert est[0][0] == pytest.approx(ref, rel=1e-5)
+
+
+def test_fix_sets_the_fixed_point(tmp_path):
+    cmds = two_spheres(0.05, 1e-3, "fix dts all lubrough/timestep 0.8")
+    est, dt, text = logged_estimate(cmds, str(tmp_path / "log"))
+    assert "Fix lubrough/timestep: time step" in text and "was 0.001" in text
+    # the step set is 0.8 x the estimate at that very step (fixed point, within the 0.1 %)
+    assert dt == pytest.approx(0.8 * independent_estimate(0.05, dt), rel=2e-3)
+    # a second run from the same state keeps it
+    lmp = new_lmp(str(tmp_path / "log2"))
+    for c in cmds.splitlines():
+        lmp.command(c)
+    lmp.command("run 0 post no")
+    dt1 = lmp.get_thermo("dt")
+    lmp.command("run 0 post no")
+    assert lmp.get_thermo("dt") == dt1
+    assert lmp.extract_fix("dts", 0, 1, 0) == dt1
+    assert lmp.extract_fix("dts", 0, 1, 2) == pytest.approx(1e-3)
+    lmp.close()
+
+
+def test_reset_keeps_the_imposed_strain_rate(tmp_path):
+    """The reset at setup re-initialises fix deform: the tilt after the run is gdot x time."""
+    cmds = two_spheres(0.05, 1e-4, "").replace("region box block -10 10 -10 10 -10 10",
+                                               "region box prism -10 10 -10 10 -10 10 0 0 0")
+    cmds += "fix dts all lubrough/timestep 0.8\nfix shear all deform 1 xy erate 0.5 remap v flip no units box\n"
+    lmp = new_lmp(str(tmp_path / "log"))
+    for c in cmds.splitlines():
+        lmp.command(c)
+    lmp.command("run 200 post no")
+    dt = lmp.get_thermo("dt")
+    assert dt > 2e-4    # it was reset
+    xy, ly, t = lmp.get_thermo("xy"), lmp.get_thermo("ly"), lmp.get_thermo("time")
+    assert t == pytest.approx(200 * dt, rel=1e-12)
+    assert xy / ly == pytest.approx(0.5 * t, rel=1e-9)
+    lmp.close()
+
+
+def test_no_pair_engaged_warns_and_keeps_the_step(tmp_path):
+    est, dt, text = logged_estimate(two_spheres(8.0, 1e-3, "fix dts all lubrough/timestep 0.8"),
+                                    str(tmp_path / "log"))
+    assert est == [] and dt == 1e-3
+    assert "no pair is engaged at step 0" in text
+    assert "Pair lubrough: no pairs engaged yet" in text
+
+
+@pytest.mark.parametrize("args,msg", [
+    ("0", "factor must be in (0,2]"),
+    ("-0.5", "factor must be in (0,2]"),
+    ("3", "factor must be in (0,2]"),
+    ("0.8 max 0", "max must be > 0"),
+    ("0.8 max -1e-3", "max must be > 0"),
+    ("0.8 every 10", "Unknown fix lubrough/timestep keyword 'every'"),
+    ("0.8 reset maybe", "Expected boolean"),
+    ("", "Illegal fix lubrough/timestep command: missing argument"),
+])
+def test_bad_input(args, msg):
+    err = lammps_error(two_spheres(0.5, 1e-3) + f"fix dts all lubrough/timestep {args}")
+    assert msg in err, err
+
+
+def test_requires_pair_lubrough():
+    cmds = two_spheres(0.5, 1e-3).replace(f"pair_style lubrough {ETA} theta {THETA}",
+                                          "pair_style granular").replace(
+        f"pair_coeff 1 1 kn {KN} ktratio {KTR} mu {MU} eps {EPS}",
+        "pair_coeff * * hooke 1000 10 tangential linear_nohistory 1 0.5")
+    err = lammps_error(cmds + "fix dts all lubrough/timestep 0.8\nrun 0")
+    assert "Fix lubrough/timestep requires pair style lubrough" in err, err
