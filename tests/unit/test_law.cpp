@@ -2,6 +2,7 @@
 // §4.1, §4.5) and against conservation/dissipation properties. No LAMMPS involved.
 
 #include "lubrough_law.h"
+#include "lubrough_pair_law.h"
 
 #include <gtest/gtest.h>
 
@@ -270,4 +271,139 @@ TEST(Geometry, RotateIntoPlane)
   EXPECT_NEAR(norm(r), norm(v), 1e-14);
   const Vec3 z = rotate_into_plane(Vec3{0.0, 0.0, 0.0}, n);
   EXPECT_EQ(norm(z), 0.0);
+}
+
+// ---- the law of one pair (lubrough_pair_law.h), without LAMMPS
+
+namespace {
+
+LawSettings pair_settings(int effects)
+{
+  LawSettings s;
+  s.eta = 1.0;
+  s.effects = effects;
+  s.set_derived();
+  return s;
+}
+
+// two unit spheres along z at undeformed gap un, i above j
+PairInput pair_input(double un, const Vec3 &v, const Vec3 &wi, const Vec3 &wj)
+{
+  PairInput in;
+  in.ri = in.rj = 1.0;
+  in.r = 2.0 + un;
+  in.un = un;
+  in.del = {0.0, 0.0, in.r};
+  in.v = v;
+  in.wi = wi;
+  in.wj = wj;
+  in.kn = 1.0e4;
+  in.kt = 0.5e4;
+  in.mu = 0.5;
+  in.hc = 2.0e-3;
+  return in;
+}
+
+}    // namespace
+
+TEST(HistoryLayout, FollowsTheEffects)
+{
+  EXPECT_EQ(HistoryLayout::of(ALL_EFFECTS).size, 9);
+  EXPECT_EQ(HistoryLayout::of(LUBN | CONTACT).size, 2);
+  EXPECT_EQ(HistoryLayout::of(CONTACT).size, 1);    // FixNeighHistory needs at least one
+  const auto h = HistoryLayout::of(LUBN | LUBT | TWIST);
+  EXPECT_EQ(h.u, 0);
+  EXPECT_EQ(h.ft, 2);
+  EXPECT_EQ(h.mr, -1);
+  EXPECT_EQ(h.tw, 5);
+}
+
+// references.md: steady sliding at a fixed gap, the Maxwell element's force tends to the dashpot
+// force nu_t v_t (v_t scaled to the contact point by (r_i + r_j)/r), and the torques on both
+// spheres are -(r + u_n/2) n x F_t
+TEST(PairLaw, SteadySlidingTangentialLubrication)
+{
+  constexpr int EFF = LUBN | LUBT;
+  const LawSettings s = pair_settings(EFF);
+  const HistoryLayout h = HistoryLayout::of(EFF);
+  const double un = 0.05, dt = 1e-4;
+  const PairInput in = pair_input(un, {0.3, 0.0, 0.0}, {0, 0, 0}, {0, 0, 0});
+  std::vector<double> hist(h.size, 0.0);
+  int touch = 0;
+  PairForces o;
+  for (int k = 0; k < 20000; k++) PairLaw<EFF>::evaluate(s, h, {dt, 1}, in, hist.data(), touch, o);
+  const double nut = tangential_coeff(1.0, 1.0, o.u);
+  const double vt = 0.3 * 2.0 / in.r;
+  EXPECT_NEAR(o.ft.x, -nut * vt, 1e-9 * nut * vt);
+  EXPECT_NEAR(o.ft.y, 0.0, 1e-15);
+  EXPECT_NEAR(o.ti.y, -(1.0 + 0.5 * un) * o.ft.x, 1e-12 * std::fabs(o.ft.x));
+  EXPECT_NEAR(o.tj.y, o.ti.y, 1e-15);
+  // no normal motion: the gap stays u_n and the normal force vanishes
+  EXPECT_NEAR(o.u, un, 1e-12);
+  EXPECT_NEAR(o.fn_lub + o.fn_con, 0.0, 1e-9);
+}
+
+// steady relative rotation about the normal: the twisting torque tends to c_tw Omega on i, equal
+// and opposite on j
+TEST(PairLaw, SteadyTwisting)
+{
+  constexpr int EFF = LUBN | TWIST;
+  const LawSettings s = pair_settings(EFF);
+  const HistoryLayout h = HistoryLayout::of(EFF);
+  const double un = 0.01, dt = 1e-4;
+  const PairInput in = pair_input(un, {0, 0, 0}, {0, 0, -0.2}, {0, 0, 0.2});
+  std::vector<double> hist(h.size, 0.0);
+  int touch = 0;
+  PairForces o;
+  for (int k = 0; k < 20000; k++) PairLaw<EFF>::evaluate(s, h, {dt, 1}, in, hist.data(), touch, o);
+  const double ctw = twisting_coeff(1.0, 1.0, un);
+  EXPECT_NEAR(o.ti.z, ctw * 0.4, 1e-9 * ctw);
+  EXPECT_NEAR(o.tj.z, -o.ti.z, 1e-15);
+}
+
+// swapping i and j (del, v and the spins exchanged, the vector histories negated as
+// transfer_history does) gives the opposite force on the other sphere
+TEST(PairLaw, ExchangeSymmetry)
+{
+  const LawSettings s = pair_settings(ALL_EFFECTS);
+  const HistoryLayout h = HistoryLayout::of(ALL_EFFECTS);
+  PairInput a = pair_input(0.0015, {0.2, -0.1, -0.05}, {0.1, 0.3, -0.2}, {-0.4, 0.1, 0.05});
+  PairInput b = a;
+  b.del = -a.del;
+  b.v = -a.v;
+  b.wi = a.wj;
+  b.wj = a.wi;
+  std::vector<double> ha(h.size, 0.0), hb(h.size, 0.0);
+  int ta = 0, tb = 0;
+  PairForces oa, ob;
+  for (int k = 0; k < 50; k++) {
+    PairLaw<ALL_EFFECTS>::evaluate(s, h, {1e-4, 1}, a, ha.data(), ta, oa);
+    PairLaw<ALL_EFFECTS>::evaluate(s, h, {1e-4, 1}, b, hb.data(), tb, ob);
+  }
+  const double scale = norm(oa.fi) + norm(oa.ti);
+  ASSERT_GT(scale, 0.0);
+  EXPECT_NEAR(oa.fi.x, -ob.fi.x, 1e-12 * scale);
+  EXPECT_NEAR(oa.fi.y, -ob.fi.y, 1e-12 * scale);
+  EXPECT_NEAR(oa.fi.z, -ob.fi.z, 1e-12 * scale);
+  EXPECT_NEAR(oa.ti.x, ob.tj.x, 1e-12 * scale);
+  EXPECT_NEAR(oa.ti.y, ob.tj.y, 1e-12 * scale);
+  EXPECT_NEAR(oa.ti.z, ob.tj.z, 1e-12 * scale);
+  EXPECT_EQ(oa.u, ob.u);
+}
+
+// the step stiffness: a sticking contact presents the full k_t; a wider gap a softer normal one
+TEST(StepStiffness, MaxwellElements)
+{
+  const LawSettings s = pair_settings(ALL_EFFECTS);
+  const PairInput in = pair_input(1e-3, {0, 0, 0}, {0, 0, 0}, {0, 0, 0});
+  const double dt = 1e-4;
+  const auto kc = step_stiffness(s, in, 1e-3, dt);
+  EXPECT_EQ(kc.tangential, in.kt);
+  const double d = squeeze_coeff(1.0, 1.0) / (1e-3 * s.theta * dt) + in.kn;
+  EXPECT_NEAR(kc.normal, in.kn * d / (in.kn + d), 1e-12 * in.kn);
+  const auto kw = step_stiffness(s, in, 1.5, dt);
+  const double dw = squeeze_coeff(1.0, 1.0) / (1.5 * s.theta * dt);
+  EXPECT_NEAR(kw.normal, in.kn * dw / (in.kn + dw), 1e-12 * in.kn);
+  EXPECT_LT(kw.normal, kc.normal);
+  EXPECT_EQ(kw.rotational, 0.0);    // no rolling or twisting resistance beyond u = a
 }
