@@ -7,6 +7,7 @@
 import argparse
 import csv
 import math
+import sys
 import os
 from pathlib import Path
 
@@ -103,25 +104,90 @@ def section_effects_ir(suffix):
 
 def section_before_after(suffix):
     """Instruction counts of the pair style before and after this round's kernel changes
-    (effects_ir_before.csv: the same command, bench/run.py effects-ir, at an earlier commit)."""
-    _, before = read("effects_ir_before" + suffix)
+    (effects_ir_kernel_before.csv: bench/run.py effects-ir --tag kernel_before with
+    LUBROUGH_LMP pointing to a build of the previous kernel)."""
+    _, before = read("effects_ir_kernel_before" + suffix)
     _, after = read("effects_ir" + suffix)
     if not before or not after:
         return []
-    old = {r["effects"]: float(r["pair_instructions_per_particle_step"]) for r in before}
-    lines = ["### Bottleneck fixed: the force loop", "",
-             "Callgrind of the force loop showed the laws (gap solver, tangential and rotational elements) "
-             "not fully inlined into the 64 template loops, and every pair's velocities, coefficients and "
-             "parameters gathered, and spilled to the stack, before its fine range test. Now the laws are "
-             "forced inline, the gap solver takes its single theta-step before any recursion, the range "
-             "test comes first and only the coefficients an active effect reads are loaded (results "
-             "bitwise unchanged). Pair-style instructions per particle-step, the previous round's "
-             "kernel (before) and this one's (after), same command and packing:", "",
-             "| effects | before | after | after / before |", "|---|---|---|---|"]
+    col = "pair_inclusive_instructions_per_particle_step"
+    old = {r["effects"]: r for r in before}
+    lines = ["### This round's kernel: before and after", "",
+             "The law of one pair is now `LubRough::PairLaw` (lubrough_pair_law.h); the force loop "
+             "tallies the four 3x3 split virials and the pvector counters only on steps that tally "
+             "energy or virial (LAMMPS' eflag/vflag: thermo, compute pair, compute lubrough/stress), "
+             "rolling and twisting share one ln(a/u), the viscous prefactors and the per type pair "
+             "coefficients are derived once. Trajectories are bitwise those of the previous kernel. "
+             "Instructions per particle-step of the pair style's compute(), libm calls included "
+             "(inclusive), and of the pair style's own functions (exclusive), same command and packing "
+             "(the before build is commit b74b1a0):", "",
+             "| effects | inclusive before | inclusive after | after / before | exclusive before | exclusive after | after / before |",
+             "|---|---|---|---|---|---|---|"]
     for r in after:
-        if r["effects"] in old:
-            a = float(r["pair_instructions_per_particle_step"])
-            lines.append(f"| {r['effects']} | {old[r['effects']]:.0f} | {a:.0f} | {a / old[r['effects']]:.3f} |")
+        o = old.get(r["effects"])
+        if not o or col not in o or not o[col]:
+            continue
+        ib, ia = float(o[col]), float(r[col])
+        eb, ea = float(o["pair_instructions_per_particle_step"]), float(r["pair_instructions_per_particle_step"])
+        lines.append(f"| {r['effects']} | {ib:.0f} | {ia:.0f} | {ia / ib:.3f} | {eb:.0f} | {ea:.0f} | {ea / eb:.3f} |")
+    machine, ab = read("kernel_ab" + suffix)
+    if ab:
+        t = {r["build"]: r for r in ab}
+        b, a = t["before"], t["after"]
+        lines += ["", f"Pair time of the full model, the two builds alternating in one run "
+                  f"(bench/run.py kernel-ab, N = {a['N']}, {a['repeats']} repeats; {machine}; the other "
+                  f"core was busy): before {1e9 * float(b['pair_min_s_per_particle_step']):.0f} ns, after "
+                  f"{1e9 * float(a['pair_min_s_per_particle_step']):.0f} ns per particle-step (min; after/before "
+                  f"{float(a['pair_min_s_per_particle_step']) / float(b['pair_min_s_per_particle_step']):.2f}, "
+                  f"median {float(a['pair_median']) / float(b['pair_median']):.2f})."]
+    return lines + [""]
+
+
+def section_dt_limit(suffix):
+    """The measured stability limit of the time step per phi (bench/run.py dt-limit) against the
+    bound and the engaged-spring estimates."""
+    import run as benchrun
+    table = benchrun.dt_limit_table("dt_limit" + suffix)
+    _, est = read("dt_estimate" + suffix)
+    if not table:
+        return []
+    estm = {float(r["phi"]): r for r in est}
+    lines = ["## The time step the physics allows", "",
+             "Sheared packings (bench/in.pack, N = 300, k_n = 1e7 eta gdot a, k_t/k_n = 0.5, mu 0.5, "
+             "eps 1e-3, cutoff 2, St = Re_p = 3e-3, full model) run 1 strain unit at time steps 2^(k/4) "
+             "times the bound (rung k); a rung passes when its run is finite and its mean sigma_xy and "
+             "sigma_yy over the strain unit and their series over its first half are within 1 % of the "
+             "run at dt/2 (rung k-4). Later in the strain unit the trajectories decorrelate: one "
+             "contact event at a slightly different strain moves the series by a few percent while the "
+             "means agree to 0.1 %. The limit is the largest passing rung. Estimates: the bound (12 "
+             "fully engaged stiffest springs, the former printed step) and the estimate from the "
+             "springs engaged at the start of the shear, at its fixed point dt = estimate(dt) "
+             "(fix lubrough/timestep 1.0 reset no).", "",
+             "| phi | limit dt | limit / bound | first lost rung (dt) | deviations per rung k (vs k-4) | engaged estimate | limit / engaged estimate |",
+             "|---|---|---|---|---|---|---|"]
+    for phi, v in table.items():
+        rows = v["rows"]
+        e = float(estm[phi]["engaged_fixed_point"]) if phi in estm else float("nan")
+        if v["limit"] is None:
+            finite = [k for k, r in rows.items() if r[6] == "True"]
+            if not finite:
+                continue
+            k = max(finite)
+            dtk, bound = float(rows[k][4]), float(rows[k][7])
+            if v["lost"] is None:
+                lines.append(f"| {phi} | campaign cut after rung {k} ({dtk:.3g} finite): resume with "
+                             f"bench/run.py dt-limit | >= {dtk / bound:.2f} | none yet | n/a | {e:.3g} | n/a |")
+                continue
+            lost = f"{v['lost']} ({float(rows[v['lost']][4]):.3g})"
+            lines.append(f"| {phi} | <= {dtk:.3g} (largest finite rung {k}; not resolved: its dt/2 run, "
+                         f"rung {k - 4}, is not in the ladder yet) | <= {dtk / bound:.2f} | {lost} | n/a | "
+                         f"{e:.3g} | <= {dtk / e:.2f} |")
+            continue
+        lim = float(rows[v["limit"]][4])
+        bound = float(rows[v["limit"]][7]) if rows[v["limit"]][7] else float("nan")
+        lost = f"{v['lost']} ({float(rows[v['lost']][4]):.3g})" if v["lost"] is not None else "none"
+        devs = ", ".join(f"{k}: {100 * d:.2g} %" for k, d in sorted(v["devs"].items()))
+        lines.append(f"| {phi} | {lim:.3g} | {lim / bound:.2f} | {lost} | {devs} | {e:.3g} | {lim / e:.2f} |")
     return lines + [""]
 
 
@@ -401,6 +467,7 @@ def main():
     lines += section_effects(suffix, out)
     lines += section_effects_ir(suffix)
     lines += section_before_after(suffix)
+    lines += section_dt_limit(suffix)
     lines += section_baselines(suffix)
     lines += section_scaling(suffix)
     lines += section_hardcase(suffix)

@@ -9,6 +9,9 @@
     bench/run.py accuracy-cost [--quick]             the cost of each accuracy setting, repeated
     bench/run.py scaling [--quick]                   cost per particle-step versus N; 1 vs 2 ranks
     bench/run.py hardcase [--quick]                  cost and gap-solver sub-stepping near phi_m
+    bench/run.py dt-limit [--quick] [--phi-dt ...]   the stability limit of the time step per phi
+    bench/run.py dt-estimate [--quick]               the estimates for the dt-limit packings
+    bench/run.py kernel-ab [--quick]                 full model: another build (LUBROUGH_LMP_BEFORE) vs this
     bench/run.py all [--quick]                       all of them
     bench/report.py                                  writes doc/performance.md from bench/results
 
@@ -182,6 +185,11 @@ def bench_effects_ir(args):
             if res.returncode != 0:
                 sys.exit(f"callgrind run failed: {res.stderr[-2000:]}")
             ann = subprocess.run(["callgrind_annotate", "cg.out"], cwd=d, capture_output=True, text=True).stdout
+            # inclusive: the pair style's compute() with the libm calls it makes
+            inc = subprocess.run(["callgrind_annotate", "--inclusive=yes", "cg.out"], cwd=d,
+                                 capture_output=True, text=True).stdout
+        m = re.search(r"^\s*([0-9,]+)\s+(?:\([^)]*\)\s+)?\S*PairLubrough::compute\(int, int\)", inc, re.M)
+        pair_incl = int(m.group(1).replace(",", "")) if m else 0
         total = int(re.search(r"([0-9,]+)\s+(?:\([^)]*\)\s+)?PROGRAM TOTALS", ann).group(1).replace(",", ""))
         pair = 0
         for line in ann.splitlines():
@@ -189,11 +197,45 @@ def bench_effects_ir(args):
             if m and ("PairLubrough" in m.group(2) or "pair_law" in m.group(2) or "LubRough::" in m.group(2)):
                 pair += int(m.group(1).replace(",", ""))
         per = total / ((steps + warm) * n)
-        rows.append([label, style, n, steps + warm, total, pair, per, pair / ((steps + warm) * n)])
+        rows.append([label, style, n, steps + warm, total, pair, per, pair / ((steps + warm) * n),
+                     pair_incl / ((steps + warm) * n)])
         print(f"{label:45s} {per:10.0f} instructions per particle-step ({pair / ((steps + warm) * n):.0f} in the pair style)")
-    write_csv("effects_ir" + ("_quick" if args.quick else ""),
+    write_csv("effects_ir" + (f"_{args.tag}" if args.tag else "") + ("_quick" if args.quick else ""),
               ["effects", "pair_style", "N", "steps", "instructions_total", "instructions_pair",
-               "instructions_per_particle_step", "pair_instructions_per_particle_step"], rows)
+               "instructions_per_particle_step", "pair_instructions_per_particle_step",
+               "pair_inclusive_instructions_per_particle_step"], rows)
+
+
+def bench_kernel_ab(args):
+    """The full model's pair time per particle-step of another build (LUBROUGH_LMP_BEFORE: its
+    lmp, with its liblammps beside it) against this one, runs alternating in one bench run."""
+    other = os.environ.get("LUBROUGH_LMP_BEFORE")
+    if not other:
+        sys.exit("kernel-ab: set LUBROUGH_LMP_BEFORE to the lmp of the build to compare with")
+    global LMP
+    n, steps, warm = (500, 100, 50) if args.quick else (2000, 1000, 200)
+    data = packing(n, 0.50)
+    mine = LMP
+    times = {"before": [], "after": []}
+    for _ in range(args.repeats):
+        for tag, exe in (("before", Path(other)), ("after", mine)):
+            LMP = exe
+            old = os.environ.get("LD_LIBRARY_PATH")
+            os.environ["LD_LIBRARY_PATH"] = str(exe.parent)
+            try:
+                times[tag] += [b for _, b in time_point(data, "lubrough 1.0", COEFF, steps, warm, 1e-5, 1)]
+            finally:
+                if old is None:
+                    os.environ.pop("LD_LIBRARY_PATH")
+                else:
+                    os.environ["LD_LIBRARY_PATH"] = old
+    LMP = mine
+    rows = [[tag, n, steps, args.repeats, min(t), statistics.median(t)] for tag, t in times.items()]
+    for r in rows:
+        print(f"{r[0]}: pair {r[4] * 1e9:.0f} ns per particle-step (median {r[5] * 1e9:.0f})")
+    print(f"after / before: {rows[1][4] / rows[0][4]:.3f} (min), {rows[1][5] / rows[0][5]:.3f} (median)")
+    write_csv("kernel_ab" + ("_quick" if args.quick else ""),
+              ["build", "N", "steps", "repeats", "pair_min_s_per_particle_step", "pair_median"], rows)
 
 
 def bench_baselines(args):
@@ -394,6 +436,132 @@ def bench_accuracy_cost(args):
 
 
 # ---------------------------------------------------------------------------------------------
+# the stability limit of the time step
+
+DT_PHIS = [0.40, 0.45, 0.50, 0.55, round(0.995 * 0.58, 4)]
+DT_HEADER = ["phi", "N", "kappa", "rung", "dt", "steps", "finite", "estimate_bound", "estimate_engaged",
+             "loop_s"]
+
+
+def dtlimit_point(data, dt, kappa, strain, workdir):
+    """One sheared run of bench/in.dtlimit; (finite, series array, log) where series columns are
+    strain, sigma_xy, sigma_yy, sigma_zz, contacts (block averages over 0.01 strain)."""
+    args = ["-in", str(HERE / "in.dtlimit"), "-var", "data", str(data), "-var", "dt", repr(dt),
+            "-var", "kappa", str(kappa), "-var", "strain", str(strain), "-var", "series", "series.txt"]
+    try:
+        log = run_lmp(args, workdir, fatal=False)
+    except RunFailed as e:
+        return False, None, str(e)
+    series = np.loadtxt(Path(workdir) / "series.txt", comments="#", ndmin=2)
+    finite = bool(np.all(np.isfinite(series)))
+    return finite, series[:, 1:], log
+
+
+def series_deviation(a, b, early=0.5):
+    """How far run a is from run b (the dt/2 run), relative to the mean magnitude of b's series:
+    the largest of (1) the mean sigma_xy and sigma_yy over the whole strain and (2) their series
+    over the first ``early`` of it. Later, trajectories of a sheared suspension decorrelate (a
+    single contact event at a slightly different strain moves the series by a few percent while
+    the means agree to 0.1 %), so the series are compared only where they are still one
+    trajectory; both sampled at the same strains."""
+    n = min(len(a), len(b))
+    ne = max(1, int(round(early * n)))
+    out = 0.0
+    for col in (1, 2):
+        ref = b[:n, col]
+        scale = np.mean(np.abs(ref))
+        out = max(out, abs(np.mean(a[:n, col]) - np.mean(ref)) / scale,
+                  float(np.max(np.abs(a[:ne, col] - ref[:ne]))) / scale)
+    return out
+
+
+def bench_dt_limit(args):
+    """Time steps 2^(k/4) times the bound estimate (k = 0, 1, ...) on sheared packings at each phi,
+    until a run is lost or non-finite; the stability limit is the largest dt whose run is finite
+    with stress series within 1 % of the run at dt/2 (4 rungs lower). Resumable: rows already in
+    bench/results/dt_limit.csv are kept."""
+    n, strain, kappa = (250, 0.05, 1e7) if args.quick else (300, 1.0, 1e7)
+    name = "dt_limit" + ("_quick" if args.quick else "")
+    rows = read_csv_rows(name, DT_HEADER)
+    sdir = RESULTS / (name + "_series")
+    sdir.mkdir(parents=True, exist_ok=True)
+    phis = [0.50] if args.quick else args.phi_dt
+    for phi in phis:
+        data = packing(n, phi)
+        done = {int(r[3]): r for r in rows if float(r[0]) == phi and int(r[1]) == n}
+        if any(r[6] == "False" for r in done.values()):
+            continue
+        base = None
+        for k in range(0, 17):
+            if k in done:
+                base = float(done[k][4]) / 2.0 ** (k / 4.0)
+                continue
+            with tempfile.TemporaryDirectory() as d:
+                if base is None:
+                    # the bound estimate the pair prints, from a run 0 at a nominal step
+                    log = run_lmp(["-in", str(HERE / "in.dtlimit"), "-var", "data", str(data), "-var", "dt",
+                                   "1e-6", "-var", "kappa", str(kappa), "-var", "strain", "0"], d)
+                    base = float(re.search(r"bound for 12 fully engaged springs: ([0-9.eE+-]+)", log).group(1))
+                dt = base * 2.0 ** (k / 4.0)
+                t0 = time.time()
+                finite, series, log = dtlimit_point(data, dt, kappa, strain, d)
+                wall = time.time() - t0
+                est = re.findall(r"bound for 12 fully engaged springs: ([0-9.eE+-]+)", log)
+                eng = re.findall(r"from the springs engaged: ([0-9.eE+-]+)", log)
+                if finite:
+                    np.savetxt(sdir / f"phi{phi}_k{k}.txt", series,
+                               header="strain sigma_xy sigma_yy sigma_zz contacts")
+            row = [phi, n, kappa, k, dt, round(strain / dt), finite, est[0] if est else "",
+                   eng[0] if eng else "", round(wall, 1)]
+            rows.append([str(x) for x in row])
+            write_csv(name, DT_HEADER, rows)
+            print(f"phi {phi} rung {k}: dt {dt:.4g} finite {finite} ({wall:.0f} s)", flush=True)
+            if not finite:
+                break
+
+
+def bench_dt_estimate(args):
+    """The engaged-spring estimate at its fixed point (fix lubrough/timestep 1.0 reset no) and the
+    bound, at the start of the shear of each dt-limit packing."""
+    name = "dt_limit" + ("_quick" if args.quick else "")
+    rows = read_csv_rows(name, DT_HEADER)
+    out = []
+    for phi, n, kappa in sorted({(float(r[0]), int(r[1]), float(r[2])) for r in rows}):
+        with tempfile.TemporaryDirectory() as d:
+            log = run_lmp(["-in", str(HERE / "in.dtlimit"), "-var", "data", str(packing(n, phi)),
+                           "-var", "dt", "1e-6", "-var", "kappa", str(kappa), "-var", "strain", "0",
+                           "-var", "fixdt", "1.0"], d)
+        eng = float(re.search(r"Fix lubrough/timestep: estimated stable step ([0-9.eE+-]+)", log).group(1))
+        bound = float(re.search(r"bound for 12 fully engaged springs: ([0-9.eE+-]+)", log).group(1))
+        out.append([phi, n, kappa, bound, eng])
+        print(f"phi {phi}: bound {bound:.4g}, engaged estimate {eng:.4g}")
+    write_csv("dt_estimate" + ("_quick" if args.quick else ""),
+              ["phi", "N", "kappa", "bound", "engaged_fixed_point"], out)
+
+
+def dt_limit_table(name="dt_limit"):
+    """Per phi: the measured limit (largest finite rung with series within 1 % of its dt/2 rung)
+    and the deviations, from bench/results/<name>.csv and its series."""
+    rows = read_csv_rows(name, DT_HEADER)
+    sdir = RESULTS / (name + "_series")
+    out = {}
+    for phi in sorted({float(r[0]) for r in rows}):
+        rr = {int(r[3]): r for r in rows if float(r[0]) == phi}
+        devs, limit = {}, None
+        for k, r in sorted(rr.items()):
+            if r[6] != "True" or (k - 4) not in rr:
+                continue
+            a = np.loadtxt(sdir / f"phi{phi}_k{k}.txt", ndmin=2)
+            b = np.loadtxt(sdir / f"phi{phi}_k{k - 4}.txt", ndmin=2)
+            devs[k] = series_deviation(a, b)
+            if devs[k] <= 0.01:
+                limit = k
+        lost = [k for k, r in rr.items() if r[6] != "True"]
+        out[phi] = dict(rows=rr, devs=devs, limit=limit, lost=min(lost) if lost else None)
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
 # scaling with N and with ranks
 
 def bench_scaling(args):
@@ -480,9 +648,13 @@ def bench_hardcase(args):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("what", choices=["effects", "effects-ir", "baselines", "accuracy", "accuracy-cost",
-                                     "scaling", "hardcase", "all"])
+                                     "scaling", "hardcase", "dt-limit", "dt-estimate", "kernel-ab", "all"])
+    ap.add_argument("--phi-dt", type=float, nargs="+", default=DT_PHIS,
+                    help="volume fractions of dt-limit (default: 0.40 0.45 0.50 0.55 0.995 phi_m)")
     ap.add_argument("--phi", type=float, nargs="+", default=[0.50, 0.55])
     ap.add_argument("--quick", action="store_true", help="small and short (a smoke test, seconds)")
+    ap.add_argument("--tag", default="", help="suffix of the results file (effects-ir, e.g. 'before' "
+                    "with LUBROUGH_LMP set to another build)")
     ap.add_argument("--repeats", type=int, default=None)
     args = ap.parse_args()
     if args.repeats is None:
@@ -503,6 +675,13 @@ def main():
         bench_accuracy(args)
     if args.what in ("accuracy-cost", "all"):
         bench_accuracy_cost(args)
+    if args.what in ("dt-limit", "all"):
+        bench_dt_limit(args)
+        bench_dt_estimate(args)
+    if args.what == "dt-estimate":
+        bench_dt_estimate(args)
+    if args.what == "kernel-ab":
+        bench_kernel_ab(args)
 
 
 if __name__ == "__main__":

@@ -229,8 +229,10 @@ def test_dense_shear_phi055_stokes_1em3_at_stable_step(dense_packing, lmp_tools,
     res = run_lammps(shear_script(data, 1.0e4, dts, 2.0), name="shear", timeout=400)
     wall = time.monotonic() - t0
     assert res.stable_steps()[-1] == pytest.approx(dts, rel=1e-12)
-    assert not [w for w in res.warnings() if "exceeds the estimated stable step" in w], \
-        "dt = the printed stable step gave a time-step warning"
+    # the warning follows the estimate from the springs engaged (here below the bound: this
+    # dense packing of soft contacts has many sticking contacts per sphere), not the bound
+    warned = bool([w for w in res.warnings() if "exceeds the estimated stable step" in w])
+    assert warned == (dts > res.engaged_steps()[-1] * (1.0 + 1e-6))
     runs, d, pairs, u = check_final_state(lmp_tools, res, fmax=1.0e4, wmax=100.0, natoms=1000)
     shear = runs[-1]
     for c in ["Pxx", "Pyy", "Pzz", "Pxy"]:
