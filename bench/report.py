@@ -135,11 +135,18 @@ def section_before_after(suffix):
         t = {r["build"]: r for r in ab}
         b, a = t["before"], t["after"]
         lines += ["", f"Pair time of the full model, the two builds alternating in one run "
-                  f"(bench/run.py kernel-ab, N = {a['N']}, {a['repeats']} repeats; {machine}; the other "
-                  f"core was busy): before {1e9 * float(b['pair_min_s_per_particle_step']):.0f} ns, after "
+                  f"(bench/run.py kernel-ab, N = {a['N']}, {a['repeats']} repeats; {machine}): before {1e9 * float(b['pair_min_s_per_particle_step']):.0f} ns, after "
                   f"{1e9 * float(a['pair_min_s_per_particle_step']):.0f} ns per particle-step (min; after/before "
                   f"{float(a['pair_min_s_per_particle_step']) / float(b['pair_min_s_per_particle_step']):.2f}, "
                   f"median {float(a['pair_median']) / float(b['pair_median']):.2f})."]
+    _, bit = read("kernel_ab_bitwise" + suffix)
+    if bit:
+        same = [r["effects"] for r in bit if r["identical"] == "True"]
+        lines += ["", f"Final states (x, v, omega, f, torque at 17 digits) of the two builds after 200 sheared "
+                  f"steps, same command: identical for {len(same)} of {len(bit)} effect sets"
+                  + ("" if len(same) == len(bit) else
+                     " (different: " + ", ".join(r["effects"] for r in bit if r["identical"] != "True") + ")")
+                  + "."]
     return lines + [""]
 
 

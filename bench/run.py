@@ -216,20 +216,41 @@ def bench_kernel_ab(args):
     n, steps, warm = (500, 100, 50) if args.quick else (2000, 1000, 200)
     data = packing(n, 0.50)
     mine = LMP
+    builds = (("before", Path(other)), ("after", mine))
+
+    def with_build(exe, fn):
+        global LMP
+        LMP = exe
+        old = os.environ.get("LD_LIBRARY_PATH")
+        os.environ["LD_LIBRARY_PATH"] = str(exe.parent)
+        try:
+            return fn()
+        finally:
+            LMP = mine
+            if old is None:
+                os.environ.pop("LD_LIBRARY_PATH")
+            else:
+                os.environ["LD_LIBRARY_PATH"] = old
+
+    # the same trajectories: final states of every effect set, compared byte for byte
+    same = []
+    small = packing(500, 0.50)
+    for label, style in EFFECTS:
+        with tempfile.TemporaryDirectory() as d:
+            texts = []
+            for tag, exe in builds:
+                args_ = bench_args(small, style, COEFF, 200 if not args.quick else 20, 10, 1e-5)
+                with_build(exe, lambda: run_lmp(args_ + ["-var", "dump", f"{tag}_final"], d))
+                texts.append((Path(d) / f"{tag}_final").read_text())
+            same.append([label, style, texts[0] == texts[1]])
+            print(f"{label:45s} final state {'identical' if texts[0] == texts[1] else 'DIFFERS'}")
+    write_csv("kernel_ab_bitwise" + ("_quick" if args.quick else ""), ["effects", "pair_style", "identical"], same)
+
     times = {"before": [], "after": []}
     for _ in range(args.repeats):
-        for tag, exe in (("before", Path(other)), ("after", mine)):
-            LMP = exe
-            old = os.environ.get("LD_LIBRARY_PATH")
-            os.environ["LD_LIBRARY_PATH"] = str(exe.parent)
-            try:
-                times[tag] += [b for _, b in time_point(data, "lubrough 1.0", COEFF, steps, warm, 1e-5, 1)]
-            finally:
-                if old is None:
-                    os.environ.pop("LD_LIBRARY_PATH")
-                else:
-                    os.environ["LD_LIBRARY_PATH"] = old
-    LMP = mine
+        for tag, exe in builds:
+            times[tag] += [b for _, b in with_build(
+                exe, lambda: time_point(data, "lubrough 1.0", COEFF, steps, warm, 1e-5, 1))]
     rows = [[tag, n, steps, args.repeats, min(t), statistics.median(t)] for tag, t in times.items()]
     for r in rows:
         print(f"{r[0]}: pair {r[4] * 1e9:.0f} ns per particle-step (median {r[5] * 1e9:.0f})")

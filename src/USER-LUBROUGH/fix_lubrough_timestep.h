@@ -27,6 +27,7 @@ class FixLubroughTimestep : public Fix {
   void init() override;
   void setup(int) override;
   double compute_vector(int) override;
+  int resets() const { return reset_flag; }    // 1: sets the step at each run's setup
 
  protected:
   double factor;      // time step = factor x estimated stable step

@@ -57,6 +57,45 @@ struct LawSettings {
 };
 
 /* ----------------------------------------------------------------------
+   the resistances of a pair from the settings: squeeze nu = (3/2) pi eta a^2
+   (exact: 6 pi eta R*^2) and tangential nu_t(u) (exact: times the two-sphere
+   factor 6 r_i g2(Y_A) / a)
+------------------------------------------------------------------------- */
+
+LUBROUGH_INLINE double squeeze_resistance(const LawSettings &s, double ri, double rj)
+{
+  const double radsum = ri + rj;
+  if (s.exact) {
+    const double rstar = ri * rj / radsum;
+    return s.nu_fac * rstar * rstar;
+  }
+  const double a = 0.5 * radsum;
+  return s.nu_fac * a * a;
+}
+
+LUBROUGH_INLINE double tangential_resistance(const LawSettings &s, double ri, double rj, double u)
+{
+  const double abar = 0.5 * (ri + rj);
+  double nut = s.nut_fac * tangential_log_factor(abar, u);
+  if (s.exact) {
+    const double lam = rj / ri;
+    const double g2ya = 4.0 * lam * (2.0 + lam + 2.0 * lam * lam) /
+        (15.0 * (1.0 + lam) * (1.0 + lam) * (1.0 + lam));
+    nut *= 6.0 * ri * g2ya / abar;
+  }
+  return nut;
+}
+
+/* the gap a pair starts from when it comes into range closer than h_c: the static balance of
+   the springs, at least FIRST_GAP_FLOOR h_c */
+
+LUBROUGH_INLINE double first_contact_gap(const NormalParams &np, double un)
+{
+  const double ueq = normal_gap_nolub(np, un);
+  return (ueq > FIRST_GAP_FLOOR * np.hc) ? ueq : FIRST_GAP_FLOOR * np.hc;
+}
+
+/* ----------------------------------------------------------------------
    the per-pair history: u, q (normal lubrication), F_t (friction or
    tangential lubrication), M_roll (rolling), T_twist (twisting); -1 if absent
 ------------------------------------------------------------------------- */
@@ -160,14 +199,7 @@ template <int EFF> struct PairLaw {
     np.hc = in.hc;
     np.theta = s.theta;
     np.umin = GAP_FLOOR * in.hc;
-    const double radsum = in.ri + in.rj;
-    if (s.exact) {
-      const double rstar = in.ri * in.rj / radsum;
-      np.nu = s.nu_fac * rstar * rstar;
-    } else {
-      const double a = 0.5 * radsum;
-      np.nu = s.nu_fac * a * a;
-    }
+    np.nu = squeeze_resistance(s, in.ri, in.rj);
     return np;
   }
 
@@ -183,8 +215,7 @@ template <int EFF> struct PairLaw {
         st = normal_first(np, un, undot);
       else {
         // a new pair already closer than h_c: start from the static balance of the springs
-        const double ueq = normal_gap_nolub(np, un);
-        st.u = (ueq > FIRST_GAP_FLOOR * np.hc) ? ueq : FIRST_GAP_FLOOR * np.hc;
+        st.u = first_contact_gap(np, un);
         st.q = np.nu * undot;
       }
       o.stats.nsub = 1;
@@ -251,16 +282,7 @@ template <int EFF> struct PairLaw {
         const Vec3 wsum = li * in.wi + lj * in.wj;
         // relative surface velocity of i with respect to j, translational part scaled to contact
         const Vec3 vt = (radsum * rinv) * (in.v - undot * n - cross(wsum, n));
-        double nut = 0.0;
-        if (lubt) {
-          nut = s.nut_fac * tangential_log_factor(abar, u);
-          if (s.exact) {
-            const double lam = in.rj / in.ri;
-            const double g2ya = 4.0 * lam * (2.0 + lam + 2.0 * lam * lam) /
-                (15.0 * (1.0 + lam) * (1.0 + lam) * (1.0 + lam));
-            nut *= 6.0 * in.ri * g2ya / abar;
-          }
-        }
+        const double nut = lubt ? tangential_resistance(s, in.ri, in.rj, u) : 0.0;
         const Vec3 fp = rotate_into_plane(fprev, n);
         const auto res =
             tangential_step(fp, dt * vt, in.kt, nut, dt, sliding_friction, in.mu * o.fn_con);
@@ -336,6 +358,19 @@ struct StepStiffness {
   double rotational;    // rolling / twisting springs (torque / angle)
 };
 
+/* the true gap the law would use for a pair in range: its stored state, the first-step gap of a
+   pair not tracked yet, or the algebraic gap without normal lubrication */
+
+inline double pair_gap(const LawSettings &s, const HistoryLayout &h, const PairInput &in, int touch,
+                       const double *hist)
+{
+  NormalParams np{0.0,   in.kn,   (s.effects & CONTACT) ? s.keps_ratio * in.kn : 0.0,
+                  in.hc, s.theta, GAP_FLOOR * in.hc};
+  if (!(s.effects & LUBN)) return normal_gap_nolub(np, in.un);
+  if (touch) return hist[h.u];
+  return (in.un > in.hc) ? in.un : first_contact_gap(np, in.un);
+}
+
 inline StepStiffness step_stiffness(const LawSettings &s, const PairInput &in, double u, double dt)
 {
   const int e = s.effects;
@@ -344,17 +379,15 @@ inline StepStiffness step_stiffness(const LawSettings &s, const PairInput &in, d
   const double abar = 0.5 * (in.ri + in.rj);
   StepStiffness k{0.0, 0.0, 0.0};
   if (e & LUBN) {
-    const double nu =
-        (s.exact ? s.nu_fac * (in.ri * in.rj / (in.ri + in.rj)) * (in.ri * in.rj / (in.ri + in.rj))
-                 : s.nu_fac * abar * abar);
-    const double par = nu / (u * s.theta * dt) + (incontact ? keps : 0.0);
+    const double par =
+        squeeze_resistance(s, in.ri, in.rj) / (u * s.theta * dt) + (incontact ? keps : 0.0);
     k.normal = in.kn * par / (in.kn + par);
   } else if (incontact)
     k.normal = in.kn * keps / (in.kn + keps);
   if ((e & FRICTION) && incontact)
     k.tangential = in.kt;
   else if (e & LUBT) {
-    const double d = s.nut_fac * tangential_log_factor(abar, u) / dt;
+    const double d = tangential_resistance(s, in.ri, in.rj, u) / dt;
     k.tangential = in.kt * d / (in.kt + d);
   }
   if (e & (ROLL | TWIST)) {

@@ -22,6 +22,7 @@
 #include "domain.h"
 #include "error.h"
 #include "fix_dummy.h"
+#include "fix_lubrough_timestep.h"
 #include "fix_neigh_history.h"
 #include "force.h"
 #include "memory.h"
@@ -968,6 +969,33 @@ double PairLubrough::bound_timestep(double &kmax, double &mmin)
   return DT_SAFETY * std::sqrt(mmin / kmax);
 }
 
+/* ---------------------------------------------------------------------- */
+
+using LawFn = void (*)(const LubRough::LawSettings &, const LubRough::HistoryLayout &,
+                       const LubRough::LawStep &, const LubRough::PairInput &, double *, int &,
+                       LubRough::PairForces &);
+
+using RangeFn = bool (*)(const LubRough::LawSettings &, const LubRough::HistoryLayout &,
+                         const LubRough::PairInput &, int, const double *);
+
+template <int... I>
+static std::array<LawFn, sizeof...(I)> make_laws(std::integer_sequence<int, I...>)
+{
+  return {{&LubRough::PairLaw<I>::evaluate...}};
+}
+template <int... I>
+static std::array<RangeFn, sizeof...(I)> make_range_tests(std::integer_sequence<int, I...>)
+{
+  return {{&LubRough::PairLaw<I>::interacts...}};
+}
+
+// the law and the range test of each set of effects, outside the force loops (single(), the
+// stable-step estimate)
+static const auto law_table =
+    make_laws(std::make_integer_sequence<int, 1 << PairLubrough::NEFFECTS>{});
+static const auto range_tests =
+    make_range_tests(std::make_integer_sequence<int, 1 << PairLubrough::NEFFECTS>{});
+
 /* ----------------------------------------------------------------------
    the stable step from the springs engaged: per sphere, K_i = sum over its
    pairs in range of the step stiffnesses (normal + 3.5 tangential + 2.5
@@ -988,7 +1016,6 @@ double PairLubrough::engaged_timestep(double dt, double &kmax, double &mass)
   int *type = atom->type;
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
-  const int ntp = atom->ntypes + 1;
   const int newton_pair = force->newton_pair;
   if (atom->nmax > nmax_kstiff) {
     memory->destroy(kstiff);
@@ -997,8 +1024,6 @@ double PairLubrough::engaged_timestep(double dt, double &kmax, double &mass)
   }
   for (int i = 0; i < nall; i++) kstiff[i] = 0.0;
 
-  const bool lubn = law.effects & LUBN;
-  const bool anylub = law.effects & (LUBN | LUBT | ROLL | TWIST);
   const int nhist = hlayout.size;
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
@@ -1016,12 +1041,8 @@ double PairLubrough::engaged_timestep(double dt, double &kmax, double &mass)
                        (x[i][2] - x[j][2]) * (x[i][2] - x[j][2]));
       in.un = in.r - (in.ri + in.rj);
       fill_coeffs(in, type[i], type[j]);
-      const double range = anylub ? law.cut_lub * 0.5 * (in.ri + in.rj) : in.hc;
-      bool inrange = in.un < range;
-      if (lubn && !inrange && touch[jj]) inrange = hp[hlayout.u] < LubRough::KEEP_DEFLECTED * in.un;
-      if (!inrange || in.r == 0.0) continue;
-      double u = in.un;
-      if (lubn) u = touch[jj] ? hp[hlayout.u] : MAX(in.un, LubRough::FIRST_GAP_FLOOR * in.hc);
+      if (!range_tests[law.effects](law, hlayout, in, touch[jj], hp)) continue;
+      const double u = LubRough::pair_gap(law, hlayout, in, touch[jj], hp);
       const LubRough::StepStiffness k = LubRough::step_stiffness(law, in, u, dt);
       kstiff[i] += LubRough::sphere_stiffness(k, in.ri);
       if (newton_pair || j < nlocal) kstiff[j] += LubRough::sphere_stiffness(k, in.rj);
@@ -1089,8 +1110,13 @@ void PairLubrough::report_timestep()
                    "use {:.6g}\n",
                    dtbound, kbound, mmin, update->dt);
   const double ref = dteng > 0.0 ? dteng : dtbound;
-  // fix lubrough/timestep resets the step right after this setup force computation
-  const bool resetting = !modify->get_fix_by_style("^lubrough/timestep").empty();
+  // a fix lubrough/timestep with reset yes sets the step right after this setup force
+  // computation (and says so): no warning about the step it replaces
+  bool resetting = false;
+  for (auto *ifix : modify->get_fix_by_style("^lubrough/timestep")) {
+    auto *fdt = dynamic_cast<FixLubroughTimestep *>(ifix);
+    if (fdt && fdt->resets()) resetting = true;
+  }
   if (ref > 0.0 && update->dt > ref * (1.0 + 1.0e-6) && !dt_warned && !resetting) {
     error->warning(FLERR,
                    "Pair lubrough: the time step {} exceeds the estimated stable step {} ({}); "
@@ -1250,24 +1276,6 @@ void PairLubrough::write_data_all(FILE *fp)
 
 /* ---------------------------------------------------------------------- */
 
-using LawFn = void (*)(const LubRough::LawSettings &, const LubRough::HistoryLayout &,
-                       const LubRough::LawStep &, const LubRough::PairInput &, double *, int &,
-                       LubRough::PairForces &);
-
-using RangeFn = bool (*)(const LubRough::LawSettings &, const LubRough::HistoryLayout &,
-                         const LubRough::PairInput &, int, const double *);
-
-template <int... I>
-static std::array<LawFn, sizeof...(I)> make_laws(std::integer_sequence<int, I...>)
-{
-  return {{&LubRough::PairLaw<I>::evaluate...}};
-}
-template <int... I>
-static std::array<RangeFn, sizeof...(I)> make_range_tests(std::integer_sequence<int, I...>)
-{
-  return {{&LubRough::PairLaw<I>::interacts...}};
-}
-
 /* ----------------------------------------------------------------------
    single(): the stored state of pair i,j (no history update).
    fforce = total normal force / r; svector = normal lubrication, normal
@@ -1311,15 +1319,12 @@ double PairLubrough::single(int i, int j, int itype, int jtype, double, double, 
   in.rj = radius[j];
   fill_coeffs(in, itype, jtype);
 
-  static const auto table = make_laws(std::make_integer_sequence<int, 1 << NEFFECTS>{});
-  static const auto tests = make_range_tests(std::make_integer_sequence<int, 1 << NEFFECTS>{});
-
   in.r = norm(in.del);
   in.un = in.r - (in.ri + in.rj);
   const int e = law.effects;
-  if (!tests[e](law, hlayout, in, touch, hist)) return 0.0;
+  if (!range_tests[e](law, hlayout, in, touch, hist)) return 0.0;
   LubRough::PairForces o;
-  table[e](law, hlayout, LubRough::LawStep{update->dt, 0}, in, hist, touch, o);
+  law_table[e](law, hlayout, LubRough::LawStep{update->dt, 0}, in, hist, touch, o);
   fforce = (o.fn_lub + o.fn_con) / in.r;
   svector[0] = o.fn_lub;
   svector[1] = o.fn_con;

@@ -58,10 +58,13 @@ def independent_estimate(gap, dt):
     """sqrt(2) x 0.8 x sqrt(m / K), K = k_n' + 3.5 k_t' + 2.5 k_r' / a^2 (reference formulas of
     model.md: squeeze 3/2 pi eta a^2 / u, tangential pi eta/2 [-2a + (2a+u) ln(1 + 2a/u)],
     rolling pi eta a^2 (3/2 a + 0.126 u) ln(a/u), twisting pi eta a^2 u ln(a/u))."""
-    a, u = 1.0, gap
+    a = 1.0
     m = RHO * 4.0 / 3.0 * math.pi * a**3
     kt = KTR * KN
     hc = 2 * EPS * a
+    # a pair not tracked yet: u = u_n, or closer than h_c the static balance of k_n in series with
+    # k_eps = k_n, k_n (u_n - u) = -k_eps (h_c - u), at least 0.01 h_c
+    u = gap if gap > hc else max((KN * gap + KN * hc) / (2.0 * KN), 0.01 * hc)
     series = lambda k, d: k * d / (k + d)
     if u < hc:    # asperity contact: k_eps = k_n in parallel with the dashpot; sticking friction
         kn_eff = series(KN, 1.5 * math.pi * ETA * a * a / (u * THETA * dt) + KN)
@@ -152,3 +155,16 @@ def test_requires_pair_lubrough():
         "pair_coeff * * hooke 1000 10 tangential linear_nohistory 1 0.5")
     err = lammps_error(cmds + "fix dts all lubrough/timestep 0.8\nrun 0")
     assert "Fix lubrough/timestep requires pair style lubrough" in err, err
+
+
+def test_reset_no_keeps_the_step_and_the_warning(tmp_path):
+    """With reset no the fix only reports; the pair still warns about a step above its estimate
+    (only a resetting fix, which replaces the step right away, silences that warning)."""
+    est, dt, text = logged_estimate(two_spheres(0.05, 1e-1, "fix dts all lubrough/timestep 0.8 reset no"),
+                                    str(tmp_path / "log"))
+    assert dt == 1e-1 and est[0][0] < 1e-1
+    assert "kept (reset no)" in text
+    assert "exceeds the estimated stable step" in text
+    _, _, text = logged_estimate(two_spheres(0.05, 1e-1, "fix dts all lubrough/timestep 0.8"),
+                                 str(tmp_path / "log2"))
+    assert "exceeds the estimated stable step" not in text
