@@ -12,6 +12,8 @@
     bench/run.py dt-limit [--quick] [--phi-dt ...]   the stability limit of the time step per phi
     bench/run.py dt-estimate [--quick]               the estimates for the dt-limit packings
     bench/run.py kernel-ab [--quick]                 full model: another build (LUBROUGH_LMP_BEFORE) vs this
+    bench/run.py yade [--quick]                      the race with Yade 2023.02a (installs Debian's yade)
+    bench/run.py inertia [--quick] [--phi-inertia ..] eta_r, eta_22, eta_33 versus St and k~, and the cost
     bench/run.py all [--quick]                       all of them
     bench/report.py                                  writes doc/performance.md from bench/results
 
@@ -22,6 +24,7 @@ median are reported per particle-step. Raw results go to bench/results/<name>.cs
 
 import argparse
 import csv
+import json
 import os
 import platform
 import re
@@ -398,6 +401,70 @@ def bench_accuracy(args):
     write_csv(name, header, kept + rows)
 
 
+# inertia and stiffness: examples/in.shear at its automatic step, St and k~ varied one at a time
+
+INERTIA_BASE = {"N": 1000, "strain": 1.5, "kappa": 1e7, "Rep": 3e-3, "mu": 0.5, "cutlub": 2.0}
+INERTIA_AXES = {"Rep": [3e-2, 1e-2, 3e-3, 1e-3], "kappa": [3e6, 3e7, 1e8]}
+INERTIA_PHIS = [0.50, 0.45, 0.55]
+INERTIA_HEADER = ["phi", "axis", "value", "N", "strain", "Rep", "kappa", "dt", "eta_r", "eta_r_err",
+                  "eta_22", "eta_22_err", "eta_33", "eta_33_err", "loop_s", "s_per_unit_strain",
+                  "s_per_particle_step"]
+
+
+def bench_inertia(args):
+    """eta_r, eta_22, eta_33 against the cost of a unit of strain when the Stokes number St = Re_p
+    and the stiffness k~ = k_n/(eta gdot a) change one at a time around (St 3e-3, k~ 1e7), at
+    examples/in.shear's automatic step (fix lubrough/timestep 0.8), N = 1000, the last half of 1.5
+    strain units averaged (block-averaged errors). Cheapest points first, one phi after the other
+    (phi 0.50, the examples' default, first); resumable: rows already in inertia.csv are kept."""
+    base = dict(INERTIA_BASE)
+    axes, phis = INERTIA_AXES, args.phi_inertia
+    if args.quick:
+        base.update({"N": 250, "strain": 0.02})
+        axes, phis = {"Rep": [1e-2, 3e-3]}, phis[:1]
+    name = "inertia" + ("_quick" if args.quick else "")
+    rows = read_csv_rows(name, INERTIA_HEADER)
+    for phi in phis:
+        points = {}
+        for axis, values in axes.items():
+            for val in values:
+                p = dict(base, phi=phi)
+                p[axis] = val
+                points[(axis, val)] = p
+        # cost per unit strain ~ N sqrt(k~/St): the cheap points first
+        order = sorted(points, key=lambda k: np.sqrt(points[k]["kappa"] / points[k]["Rep"]))
+        for axis, val in order:
+            p = points[(axis, val)]
+            have = [r for r in rows if float(r[0]) == phi and float(r[5]) == p["Rep"]
+                    and float(r[6]) == p["kappa"] and int(r[3]) == p["N"]]
+            if have:
+                if not any(r[1] == axis and float(r[2]) == val for r in have):
+                    rows.append([str(phi), axis, str(val)] + have[0][3:])
+                    write_csv(name, INERTIA_HEADER, rows)
+                continue
+            with tempfile.TemporaryDirectory() as d:
+                _, loop, steps, atoms, log = shear_point(p, d)
+                raw = np.loadtxt(Path(d) / "series.txt", comments="#", ndmin=2)
+            dt = float(re.findall(r"Fix lubrough/timestep: time step ([0-9.eE+-]+)", log)[-1])
+            # columns: step strain sxyC sxyL sxxC sxxL syyC syyL szzC szzL ...
+            series = np.column_stack([raw[:, 1], 1.0 + raw[:, 2] + raw[:, 3], -(raw[:, 6] + raw[:, 7]),
+                                      -(raw[:, 8] + raw[:, 9])])
+            stats = []
+            sel = series[series[:, 0] >= 0.5 * p["strain"]]
+            for col in (1, 2, 3):
+                if len(sel) >= 10:
+                    stats += list(block_average(sel[:, col], 5))
+                else:
+                    stats += [float(np.mean(sel[:, col])), float("nan")]
+            row = [phi, axis, val, p["N"], p["strain"], p["Rep"], p["kappa"], dt] + stats + \
+                  [loop, loop / p["strain"], loop / (steps * atoms)]
+            rows.append([str(x) for x in row])
+            write_csv(name, INERTIA_HEADER, rows)
+            print(f"phi {phi} {axis}={val}: dt {dt:.3g}, eta_r {stats[0]:.4g} +- {stats[1]:.2g}, eta_22 "
+                  f"{stats[2]:.4g} +- {stats[3]:.2g}, eta_33 {stats[4]:.4g} +- {stats[5]:.2g}, "
+                  f"{loop / p['strain']:.0f} s per unit strain", flush=True)
+
+
 def read_csv_rows(name, header):
     """Rows of an earlier results file with the same columns (none if absent or different)."""
     path = RESULTS / f"{name}.csv"
@@ -499,8 +566,10 @@ def series_deviation(a, b, early=0.5):
 def bench_dt_limit(args):
     """Time steps 2^(k/4) times the bound estimate (k = 0, 1, ...) on sheared packings at each phi,
     until a run is lost or non-finite; the stability limit is the largest dt whose run is finite
-    with stress series within 1 % of the run at dt/2 (4 rungs lower). Resumable: rows already in
-    bench/results/dt_limit.csv are kept."""
+    with stress series within 1 % of the run at dt/2 (4 rungs lower). Then, from the largest finite
+    rung down, the dt/2 rungs the comparison needs are run too (negative k where the limit is below
+    twice the bound) until a rung passes. Resumable: rows already in bench/results/dt_limit.csv
+    are kept."""
     n, strain, kappa = (250, 0.05, 1e7) if args.quick else (300, 1.0, 1e7)
     name = "dt_limit" + ("_quick" if args.quick else "")
     rows = read_csv_rows(name, DT_HEADER)
@@ -510,13 +579,12 @@ def bench_dt_limit(args):
     for phi in phis:
         data = packing(n, phi)
         done = {int(r[3]): r for r in rows if float(r[0]) == phi and int(r[1]) == n}
-        if any(r[6] == "False" for r in done.values()):
-            continue
         base = None
-        for k in range(0, 17):
-            if k in done:
-                base = float(done[k][4]) / 2.0 ** (k / 4.0)
-                continue
+        for k, r in done.items():
+            base = float(r[4]) / 2.0 ** (k / 4.0)
+
+        def rung(k):
+            nonlocal base
             with tempfile.TemporaryDirectory() as d:
                 if base is None:
                     # the bound estimate the pair prints, from a run 0 at a nominal step
@@ -532,12 +600,30 @@ def bench_dt_limit(args):
                 if finite:
                     np.savetxt(sdir / f"phi{phi}_k{k}.txt", series,
                                header="strain sigma_xy sigma_yy sigma_zz contacts")
-            row = [phi, n, kappa, k, dt, round(strain / dt), finite, est[0] if est else "",
-                   eng[0] if eng else "", round(wall, 1)]
-            rows.append([str(x) for x in row])
+            row = [str(x) for x in (phi, n, kappa, k, dt, round(strain / dt), finite,
+                                    est[0] if est else "", eng[0] if eng else "", round(wall, 1))]
+            rows.append(row)
+            done[k] = row
             write_csv(name, DT_HEADER, rows)
             print(f"phi {phi} rung {k}: dt {dt:.4g} finite {finite} ({wall:.0f} s)", flush=True)
-            if not finite:
+
+        # up the ladder to the first lost rung
+        k = 0
+        while k <= 16 and not any(r[6] != "True" for kk, r in done.items() if kk <= k):
+            if k not in done:
+                rung(k)
+            k += 1
+        # down from the largest finite rung: each needs its dt/2 rung; stop at the first pass
+        finite_k = sorted((kk for kk, r in done.items() if r[6] == "True"), reverse=True)
+        for k in finite_k:
+            if k - 4 not in done:
+                rung(k - 4)
+            if done[k - 4][6] != "True":
+                continue
+            a = np.loadtxt(sdir / f"phi{phi}_k{k}.txt", ndmin=2)
+            b = np.loadtxt(sdir / f"phi{phi}_k{k - 4}.txt", ndmin=2)
+            if series_deviation(a, b) <= 0.01:
+                print(f"phi {phi}: limit at rung {k} (dt {float(done[k][4]):.4g})", flush=True)
                 break
 
 
@@ -640,6 +726,134 @@ def timing_shares(log):
 
 
 # ---------------------------------------------------------------------------------------------
+# the race with Yade 2023.02a (Debian's yade; installed here only when this subcommand runs)
+
+YADE_HEADER = ["code", "ranks", "phi", "N", "dt_source", "dt", "pairs_in_range", "repeats",
+               "min_s_per_particle_step", "median_s_per_particle_step", "min_s_per_strain", "sxy", "syy"]
+RACE = dict(E=1e7, ktratio=0.5, mu=0.5, eps=1e-3, cutlub=2.0, theta=0.55)
+# the factor of fix lubrough/timestep the examples use
+DT_FACTOR = 1.0
+
+
+def ensure_yade():
+    """Debian's yade (2023.02a on Debian 12), installed with apt-get if it is missing."""
+    if shutil.which("yade"):
+        return "yade"
+    sudo = [] if os.geteuid() == 0 else ["sudo"]
+    print("bench yade: installing Debian's yade (apt-get install yade)", flush=True)
+    env = dict(os.environ, DEBIAN_FRONTEND="noninteractive")
+    for cmd in (sudo + ["apt-get", "update", "-qq"],
+                sudo + ["apt-get", "install", "-y", "-qq", "--no-install-recommends", "yade"]):
+        if subprocess.run(cmd, env=env).returncode != 0:
+            sys.exit(f"bench yade: {' '.join(cmd)} failed")
+    return "yade"
+
+
+def read_spheres(data):
+    """Box lengths (orthogonal box) and (x, y, z, r) of a LAMMPS sphere data file."""
+    lines = Path(data).read_text().splitlines()
+    box, atoms = [], []
+    for i, line in enumerate(lines):
+        w = line.split()
+        if len(w) == 4 and w[2] in ("xlo", "ylo", "zlo"):
+            box.append(float(w[1]) - float(w[0]))
+        if w and w[0] == "Atoms":
+            j = i + 2
+            while j < len(lines) and lines[j].strip():
+                a = lines[j].split()
+                atoms.append([float(a[4]), float(a[5]), float(a[6]), 0.5 * float(a[2])])
+                j += 1
+            break
+    return np.array(box), np.array(atoms)
+
+
+def pairs_in_range(data, cutoff):
+    """The geometric count of pairs with u_n < cutoff * (r_i + r_j)/2 (periodic, orthogonal box)."""
+    from scipy.spatial import cKDTree
+    box, a = read_spheres(data)
+    x, r = np.mod(a[:, :3], box), a[:, 3]
+    pairs = cKDTree(x, boxsize=box).query_pairs(r.max() * (2.0 + cutoff), output_type="ndarray")
+    d = x[pairs[:, 0]] - x[pairs[:, 1]]
+    d -= box * np.round(d / box)
+    ri, rj = r[pairs[:, 0]], r[pairs[:, 1]]
+    return int(np.sum(np.linalg.norm(d, axis=1) - ri - rj < 0.5 * cutoff * (ri + rj)))
+
+
+def race_ours(data, nproc, dt, warm, steps, fixdt=0.0):
+    """(s per particle-step of the timed run, dt, sxy, syy) of bench/in.race."""
+    args = ["-in", str(HERE / "in.race"), "-var", "data", str(data), "-var", "dt", repr(dt),
+            "-var", "warm", str(warm), "-var", "steps", str(steps), "-var", "fixdt", str(fixdt)]
+    for k, v in RACE.items():
+        args += ["-var", k, str(v)]
+    with tempfile.TemporaryDirectory() as d:
+        log = run_mpi(nproc, args, d)
+    loop, _, nsteps, natoms = parse_timing(log)
+    m = re.search(r"^RACE_RESULT dt (\S+) sxy (\S+) syy (\S+)", log, re.M)
+    return loop / (nsteps * natoms), float(m.group(1)), float(m.group(2)), float(m.group(3))
+
+
+def race_yade(yade, data, dt, warm, steps, mode):
+    cmd = [yade, "-j1", "-n", "-x", str(HERE / "yade_shear.py"), str(data)] + \
+          [str(RACE[k]) for k in ("E", "ktratio", "mu", "eps", "cutlub", "theta")] + \
+          [repr(dt), str(warm), str(steps), mode]
+    with tempfile.TemporaryDirectory() as d:
+        res = subprocess.run(cmd, cwd=d, env=dict(os.environ, OMP_NUM_THREADS="1"),
+                             capture_output=True, text=True)
+    m = re.search(r"^YADE_RESULT (.*)$", res.stdout, re.M)
+    if res.returncode != 0 or not m:
+        sys.exit(f"bench yade: {' '.join(cmd)} failed:\n{res.stdout[-2000:]}{res.stderr[-2000:]}")
+    return json.loads(m.group(1))
+
+
+def bench_yade(args):
+    """The same packing and the same physics in pair lubrough and in Yade 2023.02a, one core each
+    (and ours on 2 MPI ranks), timed alternately in one run: per particle-step at one common step
+    (ours from fix lubrough/timestep at DT_FACTOR), and per unit strain with each code at its own
+    automatic step (Yade: GlobalStiffnessTimeStepper, safety 0.8). Before timing anything, Yade's
+    interaction count in a fresh scene must equal the geometric count of pairs in range."""
+    yade = ensure_yade()
+    # (N, phi, with Yade): Yade on the N = 1000 packings; ours alone at N = 10^4
+    cases = [(300, 0.50, True)] if args.quick else [(1000, 0.45, True), (1000, 0.50, True),
+                                                     (10000, 0.50, False)]
+    warm, steps = (20, 100) if args.quick else (200, 2000)
+    rows = []
+    for n, phi, with_yade in cases:
+        data = packing(n, phi)
+        geo = pairs_in_range(data, RACE["cutlub"])
+        _, dt, _, _ = race_ours(data, 1, 1e-6, warm, 1, fixdt=DT_FACTOR)
+        if with_yade:
+            check = race_yade(yade, data, dt, 0, 0, "fixed")
+            if check["pairs_at_start"] != geo:
+                sys.exit(f"bench yade: the Yade scene has {check['pairs_at_start']} interactions, the "
+                         f"packing {geo} pairs in range (N {n}, phi {phi}): Yade's collider missed "
+                         "pairs; not timing")
+        res = {k: [] for k in ("ours1", "ours2", "yade", "yade_gsts")}
+        for _ in range(args.repeats):
+            res["ours1"].append(race_ours(data, 1, dt, warm, steps))
+            res["ours2"].append(race_ours(data, 2, dt, warm, steps))
+            if not with_yade:
+                continue
+            y = race_yade(yade, data, dt, warm, steps, "fixed")
+            res["yade"].append((y["wall"] / (y["steps"] * y["atoms"]), y["dt"], y["sxy"], y["syy"]))
+            y = race_yade(yade, data, dt, warm, steps, "gsts")
+            res["yade_gsts"].append((y["wall"] / (y["steps"] * y["atoms"]), y["dt"], y["sxy"], y["syy"]))
+        for key, code, ranks, src in (("ours1", "pair lubrough", 1, f"fix lubrough/timestep {DT_FACTOR}"),
+                                      ("ours2", "pair lubrough", 2, f"fix lubrough/timestep {DT_FACTOR}"),
+                                      ("yade", "Yade 2023.02a", 1, "the same as ours"),
+                                      ("yade_gsts", "Yade 2023.02a", 1, "GlobalStiffnessTimeStepper 0.8")):
+            t = [r[0] for r in res[key]]
+            if not t:
+                continue
+            dtk = res[key][0][1]
+            rows.append([code, ranks, phi, n, src, dtk, geo, len(t), min(t), statistics.median(t),
+                         min(t) * n / dtk, res[key][0][2], res[key][0][3]])
+            print(f"N {n} phi {phi} {code} {ranks} rank(s), dt {dtk:.4g} ({src}): "
+                  f"{min(t) * 1e9:.0f} ns per particle-step, {min(t) * n / dtk:.0f} s per unit strain",
+                  flush=True)
+    write_csv("yade" + ("_quick" if args.quick else ""), YADE_HEADER, rows)
+
+
+# ---------------------------------------------------------------------------------------------
 # hard cases: near phi_m
 
 def bench_hardcase(args):
@@ -669,10 +883,12 @@ def bench_hardcase(args):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("what", choices=["effects", "effects-ir", "baselines", "accuracy", "accuracy-cost",
-                                     "scaling", "hardcase", "dt-limit", "dt-estimate", "kernel-ab", "all"])
+                                     "scaling", "hardcase", "dt-limit", "dt-estimate", "kernel-ab", "yade", "inertia", "all"])
     ap.add_argument("--phi-dt", type=float, nargs="+", default=DT_PHIS,
                     help="volume fractions of dt-limit (default: 0.40 0.45 0.50 0.55 0.995 phi_m)")
     ap.add_argument("--phi", type=float, nargs="+", default=[0.50, 0.55])
+    ap.add_argument("--phi-inertia", type=float, nargs="+", default=INERTIA_PHIS,
+                    help="volume fractions of inertia (default: 0.50 0.45 0.55)")
     ap.add_argument("--quick", action="store_true", help="small and short (a smoke test, seconds)")
     ap.add_argument("--tag", default="", help="suffix of the results file (effects-ir, e.g. 'before' "
                     "with LUBROUGH_LMP set to another build)")
@@ -703,6 +919,10 @@ def main():
         bench_dt_estimate(args)
     if args.what == "kernel-ab":
         bench_kernel_ab(args)
+    if args.what == "yade":
+        bench_yade(args)
+    if args.what == "inertia":
+        bench_inertia(args)
 
 
 if __name__ == "__main__":
