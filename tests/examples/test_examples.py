@@ -22,6 +22,7 @@ REFS = Path(__file__).resolve().parent / "references"
 # example -> variables of its short run
 CASES = {
     "in.shear": {"N": 200, "strain": 0.02},
+    "in.shear.stress": {"N": 200, "strain": 0.02},
     "in.resusp.gradient": {"N": 200, "strain": 0.01},
     "in.resusp.vorticity": {"N": 200, "strain": 0.01},
     "in.resusp.vorticity-inertia": {"N": 200, "strain": 0.01, "A": 0.1, "Rep": 2e-2},

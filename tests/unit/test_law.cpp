@@ -3,6 +3,7 @@
 
 #include "lubrough_law.h"
 #include "lubrough_pair_law.h"
+#include "lubrough_shear_control.h"
 
 #include <gtest/gtest.h>
 
@@ -406,4 +407,66 @@ TEST(StepStiffness, MaxwellElements)
   EXPECT_NEAR(kw.normal, in.kn * dw / (in.kn + dw), 1e-12 * in.kn);
   EXPECT_LT(kw.normal, kc.normal);
   EXPECT_EQ(kw.rotational, 0.0);    // no rolling or twisting resistance beyond u = a
+}
+
+// ---------------------------------------------------------------------------------------------
+// the feedback of fix lubrough/shearstress
+
+// a response that follows the rate at once (sigma = eta_app gdot): near the target ln(gdot)
+// relaxes as exp(-t/tau); the discrete step is exp(e dt/tau), so after t = tau the deviation is
+// e^-1 of the initial one to O(dt/tau + y0)
+TEST(ShearControl, LinearResponseRelaxesWithTau)
+{
+  ShearStressControl c;
+  c.target = 50.0;
+  c.tau = 0.1;
+  const double eta_app = 40.0, dt = 1.0e-5;
+  const double rate_star = c.target / eta_app;
+  double rate = rate_star * std::exp(0.01);    // y0 = 0.01
+  const int n = static_cast<int>(std::lround(c.tau / dt));
+  for (int i = 0; i < n; i++) rate = c.next_rate(rate, eta_app * rate, dt);
+  EXPECT_NEAR(std::log(rate / rate_star), 0.01 * std::exp(-1.0), 0.01 * 0.01);
+  for (int i = 0; i < 20 * n; i++) rate = c.next_rate(rate, eta_app * rate, dt);
+  EXPECT_NEAR(rate / rate_star, 1.0, 1e-8);
+}
+
+// the clipped relative error: a stress spike changes the rate by at most e^(dt/tau); the rate
+// keeps the sign of a negative target; NaN stays NaN (the fix refuses it)
+TEST(ShearControl, ClippingSignAndNaN)
+{
+  ShearStressControl c;
+  c.target = 2.0;
+  c.tau = 0.5;
+  EXPECT_DOUBLE_EQ(c.error(1e30), -1.0);
+  EXPECT_DOUBLE_EQ(c.error(-1e30), 1.0);
+  EXPECT_DOUBLE_EQ(c.error(1.0), 0.5);
+  EXPECT_DOUBLE_EQ(c.next_rate(3.0, 1e30, 0.01), 3.0 * std::exp(-0.01 / 0.5));
+  EXPECT_DOUBLE_EQ(c.next_rate(3.0, -1e30, 0.01), 3.0 * std::exp(0.01 / 0.5));
+  EXPECT_TRUE(std::isnan(c.next_rate(3.0, std::nan(""), 0.01)));
+  ShearStressControl neg;
+  neg.target = -2.0;
+  neg.tau = 0.5;
+  // a stress more negative than the target is too much: the rate's magnitude falls
+  const double r = neg.next_rate(-1.0, -3.0, 0.01);
+  EXPECT_LT(r, 0.0);
+  EXPECT_LT(std::fabs(r), 1.0);
+  EXPECT_DOUBLE_EQ(r, -std::exp(-0.5 * 0.01 / 0.5));
+}
+
+// jammed: a stress the contacts carry at any rate, above the target: the rate decays as
+// exp(-t/tau) and the strain, the integral of the rate, stays below rate0 tau
+TEST(ShearControl, JammedStrainIsBounded)
+{
+  ShearStressControl c;
+  c.target = 1.0;
+  c.tau = 0.05;
+  const double dt = 1e-4, rate0 = 0.2;
+  double rate = rate0, strain = 0.0;
+  for (int i = 0; i < 100000; i++) {
+    strain += rate * dt;
+    rate = c.next_rate(rate, 5.0 + 30.0 * rate, dt);
+  }
+  EXPECT_LT(rate, rate0 * 1e-80);
+  EXPECT_LT(strain, rate0 * c.tau * 1.01);
+  EXPECT_GT(strain, rate0 * c.tau * 0.99);
 }
