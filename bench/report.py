@@ -152,7 +152,7 @@ def section_before_after(suffix):
 
 def section_dt_limit(suffix):
     """The measured stability limit of the time step per phi (bench/run.py dt-limit) against the
-    bound and the engaged-spring estimates."""
+    bound and the engaged-spring estimates, by two criteria."""
     import run as benchrun
     table = benchrun.dt_limit_table("dt_limit" + suffix)
     _, est = read("dt_estimate" + suffix)
@@ -162,39 +162,54 @@ def section_dt_limit(suffix):
     lines = ["## The time step the physics allows", "",
              "Sheared packings (bench/in.pack, N = 300, k_n = 1e7 eta gdot a, k_t/k_n = 0.5, mu 0.5, "
              "eps 1e-3, cutoff 2, St = Re_p = 3e-3, full model) run 1 strain unit at time steps 2^(k/4) "
-             "times the bound (rung k); a rung passes when its run is finite and its mean sigma_xy and "
-             "sigma_yy over the strain unit and their series over its first half are within 1 % of the "
-             "run at dt/2 (rung k-4). Later in the strain unit the trajectories decorrelate: one "
-             "contact event at a slightly different strain moves the series by a few percent while the "
-             "means agree to 0.1 %. The limit is the largest passing rung. Estimates: the bound (12 "
-             "fully engaged stiffest springs, the former printed step) and the estimate from the "
-             "springs engaged at the start of the shear, at its fixed point dt = estimate(dt) "
-             "(fix lubrough/timestep 1.0 reset no).", "",
-             "| phi | limit dt | limit / bound | first lost rung (dt) | deviations per rung k (vs k-4) | engaged estimate | limit / engaged estimate |",
-             "|---|---|---|---|---|---|---|"]
+             "times the bound (rung k), each compared with the run at dt/2 (rung k-4; the ladder goes "
+             "below rung 0 where that is needed). Two criteria: (A) the issue's: finite, and the mean "
+             "sigma_xy and sigma_yy over the strain unit and their series over its first half within "
+             "1 % of the dt/2 run; (B) statistical: finite, the series over the first 0.1 strain "
+             "within 1 % (there the two runs are still one trajectory, so the difference is the "
+             "integration error) and the means over the strain unit within 3 combined block-average "
+             "standard errors. Later the trajectories decorrelate: one contact event at a slightly "
+             "different strain moves the series by a few percent, and at phi >= 0.55 the means of a "
+             "run and its dt/2 run differ by 2-14 % even at the smallest steps (rung 0 against -4), "
+             "so criterion A cannot be met there by any step; it measures chaos, not the step. The "
+             "limit is the largest passing rung. Estimates: the bound (12 fully engaged stiffest "
+             "springs, the former printed step) and the estimate from the springs engaged at the "
+             "start of the shear, at its fixed point dt = estimate(dt) (fix lubrough/timestep 1.0 "
+             "reset no).", "",
+             "| phi | limit (A) | limit (B) | limit (B) / bound | first lost rung (dt) | A: deviation per rung k | B: early deviation, means in std. errors, per rung k | engaged estimate | limit (B) / estimate |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for phi, v in table.items():
         rows = v["rows"]
         e = float(estm[phi]["engaged_fixed_point"]) if phi in estm else float("nan")
-        if v["limit"] is None:
-            finite = [k for k, r in rows.items() if r[6] == "True"]
-            if not finite:
-                continue
-            k = max(finite)
-            dtk, bound = float(rows[k][4]), float(rows[k][7])
-            if v["lost"] is None:
-                lines.append(f"| {phi} | campaign cut after rung {k} ({dtk:.3g} finite): resume with "
-                             f"bench/run.py dt-limit | >= {dtk / bound:.2f} | none yet | n/a | {e:.3g} | n/a |")
-                continue
-            lost = f"{v['lost']} ({float(rows[v['lost']][4]):.3g})"
-            lines.append(f"| {phi} | <= {dtk:.3g} (largest finite rung {k}; not resolved: its dt/2 run, "
-                         f"rung {k - 4}, is not in the ladder yet) | <= {dtk / bound:.2f} | {lost} | n/a | "
-                         f"{e:.3g} | <= {dtk / e:.2f} |")
-            continue
-        lim = float(rows[v["limit"]][4])
-        bound = float(rows[v["limit"]][7]) if rows[v["limit"]][7] else float("nan")
-        lost = f"{v['lost']} ({float(rows[v['lost']][4]):.3g})" if v["lost"] is not None else "none"
+        dt_of = {k: float(r[4]) for k, r in rows.items()}
+        bound = next((float(r[7]) for r in rows.values() if r[7]), float("nan"))
+        la = f"{dt_of[v['limit']]:.3g} (rung {v['limit']})" if v["limit"] is not None else "none"
+        lb = f"{dt_of[v['limit_stat']]:.3g} (rung {v['limit_stat']})" if v["limit_stat"] is not None else "none"
+        lost = f"{v['lost']} ({dt_of[v['lost']]:.3g})" if v["lost"] is not None else "none yet"
         devs = ", ".join(f"{k}: {100 * d:.2g} %" for k, d in sorted(v["devs"].items()))
-        lines.append(f"| {phi} | {lim:.3g} | {lim / bound:.2f} | {lost} | {devs} | {e:.3g} | {lim / e:.2f} |")
+        stat = ", ".join(f"{k}: {100 * d:.2g} %, {z:.1f}" for k, (z, d) in sorted(v["stat"].items()))
+        if v["limit_stat"] is not None:
+            lim = dt_of[v["limit_stat"]]
+            ratio_b, ratio_e = f"{lim / bound:.2f}", f"{lim / e:.2f}"
+        else:
+            ratio_b = ratio_e = "n/a"
+        lines.append(f"| {phi} | {la} | {lb} | {ratio_b} | {lost} | {devs or 'n/a'} | {stat or 'n/a'} | "
+                     f"{e:.3g} | {ratio_e} |")
+    ratios = [dt_of_k / float(estm[phi]["engaged_fixed_point"])
+              for phi, v in table.items() if v["limit_stat"] is not None and phi in estm
+              for dt_of_k in [float(v["rows"][v["limit_stat"]][4])]]
+    if ratios:
+        lost = {phi: float(v["rows"][v["lost"]][4]) for phi, v in table.items() if v["lost"] is not None}
+        lost_txt = ", ".join(f"{phi}: {d:.3g}" for phi, d in lost.items())
+        spread = max(ratios) / min(ratios)
+        lines += ["", f"By criterion B the limit is {min(ratios):.2f} to {max(ratios):.2f} times the "
+                  "engaged estimate: the estimate is on the safe side at every phi measured, but "
+                  f"the ratio spreads by {spread:.2f}x, more than one factor can absorb within 1.25x "
+                  f"(1.25^2 = 1.56): the limit does not follow phi monotonically (first lost step per "
+                  f"phi: {lost_txt}), it is set by rare events of one packing. examples/in.shear uses "
+                  f"fix lubrough/timestep 0.8, i.e. {0.8 / max(ratios):.2f} to {0.8 / min(ratios):.2f} "
+                  "of the limit B; the margin also covers the fall of the estimate as gaps close under "
+                  "shear (it is taken at the start of the shear)."]
     return lines + [""]
 
 

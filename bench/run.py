@@ -25,6 +25,7 @@ median are reported per particle-step. Raw results go to bench/results/<name>.cs
 import argparse
 import csv
 import json
+import math
 import os
 import platform
 import re
@@ -646,25 +647,50 @@ def bench_dt_estimate(args):
               ["phi", "N", "kappa", "bound", "engaged_fixed_point"], out)
 
 
+def statistical_deviation(a, b, early=0.1, nblocks=5):
+    """The statistical criterion of the dt-limit: (largest |mean_a - mean_b| over the combined
+    block-average error of sigma_xy and sigma_yy over the whole strain, largest deviation of
+    their series over its first ``early``, relative to b's mean magnitude). Within its first
+    0.1 strain unit a run is still one trajectory with its dt/2 run, so the early series measure
+    the integration error; the means are compared within their statistical errors, since later
+    the trajectories decorrelate (at phi >= 0.55 and N = 300 the means of two runs then differ
+    by a few percent whatever the step)."""
+    n = min(len(a), len(b))
+    ne = max(1, int(round(early * n)))
+    z = dev = 0.0
+    for col in (1, 2):
+        ma, ea = block_average(a[:n, col], nblocks)
+        mb, eb = block_average(b[:n, col], nblocks)
+        z = max(z, abs(ma - mb) / max(math.hypot(ea, eb), 1e-300))
+        dev = max(dev, float(np.max(np.abs(a[:ne, col] - b[:ne, col]))) / np.mean(np.abs(b[:n, col])))
+    return z, dev
+
+
 def dt_limit_table(name="dt_limit"):
-    """Per phi: the measured limit (largest finite rung with series within 1 % of its dt/2 rung)
-    and the deviations, from bench/results/<name>.csv and its series."""
+    """Per phi, from bench/results/<name>.csv and its series: the limit by the issue's criterion
+    (largest finite rung whose series are within 1 % of its dt/2 rung, series_deviation) and by
+    the statistical one (statistical_deviation: means within 3 combined standard errors, the
+    first 0.1 strain within 1 %), with the deviations."""
     rows = read_csv_rows(name, DT_HEADER)
     sdir = RESULTS / (name + "_series")
     out = {}
     for phi in sorted({float(r[0]) for r in rows}):
         rr = {int(r[3]): r for r in rows if float(r[0]) == phi}
-        devs, limit = {}, None
+        devs, stat, limit, limit_stat = {}, {}, None, None
         for k, r in sorted(rr.items()):
-            if r[6] != "True" or (k - 4) not in rr:
+            if r[6] != "True" or (k - 4) not in rr or rr[k - 4][6] != "True":
                 continue
             a = np.loadtxt(sdir / f"phi{phi}_k{k}.txt", ndmin=2)
             b = np.loadtxt(sdir / f"phi{phi}_k{k - 4}.txt", ndmin=2)
             devs[k] = series_deviation(a, b)
+            stat[k] = statistical_deviation(a, b)
             if devs[k] <= 0.01:
                 limit = k
+            if stat[k][0] < 3.0 and stat[k][1] <= 0.01:
+                limit_stat = k
         lost = [k for k, r in rr.items() if r[6] != "True"]
-        out[phi] = dict(rows=rr, devs=devs, limit=limit, lost=min(lost) if lost else None)
+        out[phi] = dict(rows=rr, devs=devs, stat=stat, limit=limit, limit_stat=limit_stat,
+                        lost=min(lost) if lost else None)
     return out
 
 
