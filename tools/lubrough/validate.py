@@ -8,6 +8,9 @@
 2. Viscous resuspension in the gradient and vorticity directions (examples/in.resusp.*) at one
    Shields number each: the phi(y) profile, eta_22 and eta_33 from it by the suspension balance
    (lubrough.sbm.eta_from_profile), h/h0 and the Acrivos number.
+3. Stress-controlled shear (examples/in.shear.stress, fix lubrough/shearstress) at the stresses the
+   rate-controlled runs of part 1 measured (so the rate should come out 1), and a packing above
+   phi_m under a small stress (the rate must vanish): eta_r both ways, phi_m from both.
 Writes <out>/validation.md, the plots under <out>/validation/ and the raw tables (CSV) there;
 the sweeps resume (a re-run skips finished points). Prints the time it took.
 """
@@ -27,7 +30,8 @@ REPO = Path(__file__).resolve().parents[2]
 PHIM = 0.58   # the paper's jamming fraction for mu = 0.5
 
 
-PARTS = ("shear-rolling-yes", "shear-rolling-no", "resusp-gradient", "resusp-vorticity", "inertia")
+PARTS = ("shear-rolling-yes", "shear-rolling-no", "shear-stress", "resusp-gradient", "resusp-vorticity",
+         "inertia")
 
 
 class Campaign:
@@ -98,8 +102,51 @@ def inertia_points(c):
              "kappa": 1e6, "Lxz": round(c.lxz(c.inertia_N), 6)} for rep in c.inertia_rep]
 
 
+#: stress control: the rate and the stress of fix lubrough/shearstress, sampled during the averaging
+STRESS_SERIES = {"rate": "f_ctl[3]", "sxy": "f_ctl[4]"}
+STRESS_OUTPUTS = {"rate_window": "f_avg[1]", "sxy_window": "f_avg[2]", "strain_end": "v_strainnow",
+                  "rate_end": "v_gdotnow"}
+#: the packing above phi_m (mu = 0.5: phi_m ~ 0.58) and the small stress it gets
+JAMMED = {"phi": 0.60, "sigma": 100.0, "rate0": 0.1, "tau": 0.05, "tmax": 1.5}
+#: stresses of the stress-controlled points when the rate-controlled table lacks the phi
+STRESS_DEFAULT = {0.45: 30.5, 0.50: 83.2, 0.55: 648.0}
+
+
+def stress_file(outdir):
+    return outdir / "shear_stress.csv"
+
+
+def stress_points(outdir, c):
+    """At each phi of the rate-controlled campaign (rolling on, N = c.N): the particle shear stress
+    it measured at gdot = 1, sigma = eta_r - 1, so that the rate should come out 1; then the jammed
+    packing."""
+    rows = [r for r in sweep.read_results(shear_file(outdir, "yes"), numeric=True)
+            if int(r["N"]) == c.N and float(r["strain"]) == c.strain and float(r["mu"]) == 0.5]
+    sig = {round(float(r["phi"]), 4): float(r["etar"]) - 1.0 for r in rows}
+    phis = [0.45] if c.quick else [0.45, 0.50, 0.55]
+    pts = []
+    for phi in phis:
+        sigma = sig.get(phi, STRESS_DEFAULT.get(phi, 50.0))
+        pts.append({"phi": phi, "sigma": round(sigma, 4), "N": c.N, "strain": c.strain, "tau": 0.1,
+                    "rate0": 1.0, "tmax": 10.0 * c.strain})
+    j = dict(JAMMED)
+    if c.quick:
+        j["tmax"] = 0.01
+    # (a box of N = 150 at phi 0.60 is narrower than twice the neighbor cutoff)
+    pts.append(dict(j, N=max(c.N, 300), strain=c.strain))
+    return pts
+
+
+def run_stress(outdir, c):
+    sweep.run_points(REPO / "examples" / "in.shear.stress", stress_points(outdir, c), stress_file(outdir),
+                     outputs=STRESS_OUTPUTS, series=STRESS_SERIES, series_every="100", files=(),
+                     progress=False, jobs=c.jobs)
+
+
 def run_part(outdir, c, part):
-    if part.startswith("shear-rolling-"):
+    if part == "shear-stress":
+        run_stress(outdir, c)
+    elif part.startswith("shear-rolling-"):
         run_shear(outdir, c, part.rsplit("-", 1)[1])
     elif part.startswith("resusp-"):
         name = part.split("-", 1)[1]
@@ -457,6 +504,75 @@ def resusp_section(outdir, c, shear_campaign):
     return lines
 
 
+def _phim_fit(phi, eta):
+    """phi_m of Maron-Pierce eta_r = (1 - phi/phi_m)^-2 fitted to eta_r(phi): 1/sqrt(eta_r) is
+    linear in phi and vanishes at phi_m (least squares). None with fewer than 2 points."""
+    phi, eta = np.asarray(phi, float), np.asarray(eta, float)
+    ok = np.isfinite(eta) & (eta > 1.0)
+    if ok.sum() < 2:
+        return None
+    slope, icpt = np.polyfit(phi[ok], 1.0 / np.sqrt(eta[ok]), 1)
+    return -icpt / slope if slope < 0 else None
+
+
+def stress_section(outdir, c):
+    figs = outdir / "validation"
+    rows = sweep.read_results(stress_file(figs), numeric=True)
+    if not rows:
+        return []
+    rate_rows = {round(float(r["phi"]), 4): r for r in sweep.read_results(shear_file(figs, "yes"), numeric=True)
+                 if int(r["N"]) == c.N and float(r["strain"]) == c.strain and float(r["mu"]) == 0.5}
+    lines = ["## Stress-controlled shear", "",
+             "examples/in.shear.stress (fix lubrough/shearstress, tau = 0.1, the settings of the "
+             "homogeneous shear above): the particle shear stress is imposed, the rate measured; "
+             "means over the series of the second half of the strain (MSER cut, block-averaged "
+             "errors), eta_r = 1 + <sigma_xy>/<gdot>. Each stress is the one the rate-controlled run "
+             f"(N = {c.N}, rolling on) measured at gdot = 1, so the rate should come out 1 and both "
+             "eta_r agree.", "",
+             "| phi | N | imposed sigma_xy | mean sigma_xy | mean rate | eta_r (stress control) | eta_r (rate control) | ratio | strain reached |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    st_phi, st_eta = [], []
+    jammed = []
+    for r in sorted(rows, key=lambda r: float(r["phi"])):
+        phi, n = float(r["phi"]), int(r["N"])
+        rate, drate = float(r["rate"]), float(r.get("rate_err") or "nan")
+        sxy, dsxy = float(r["sxy"]), float(r.get("sxy_err") or "nan")
+        # (outputs read after the run carry the prefix window_ in the series mode)
+        strain_end, rate_end = float(r["window_strain_end"]), float(r["window_rate_end"])
+        reached = strain_end >= 0.999 * float(r["strain"])
+        if not reached:
+            stopped = rate_end < 1e-3 * abs(float(r["rate0"]))
+            if stopped:
+                jammed.append(r)
+            lines.append(f"| {phi} | {n} | {float(r['sigma']):.4g} | {sxy:.4g} | rate at the end "
+                         f"{rate_end:.2g} | {'jammed (the rate vanished)' if stopped else 'time limit'} "
+                         f"| — | — | {strain_end:.3g} of {float(r['strain']):g} |")
+            continue
+        eta = 1.0 + sxy / rate
+        deta = (eta - 1.0) * math.hypot(dsxy / sxy, drate / rate)
+        st_phi.append(phi)
+        st_eta.append(eta)
+        rr = rate_rows.get(round(phi, 4))
+        ref = f"{float(rr['etar']):.4g} ± {float(rr['etar_err']):.2g}" if rr else "—"
+        ratio = f"{eta / float(rr['etar']):.3f}" if rr else "—"
+        lines.append(f"| {phi} | {n} | {float(r['sigma']):.4g} | {sxy:.4g} ± {dsxy:.2g} | {rate:.4g} ± "
+                     f"{drate:.2g} | {eta:.4g} ± {deta:.2g} | {ref} | {ratio} | {strain_end:.3g} |")
+    fit_s = _phim_fit(st_phi, st_eta)
+    rphi = sorted(rate_rows)
+    fit_r = _phim_fit(rphi, [float(rate_rows[p]["etar"]) for p in rphi])
+    lines.append("")
+    txt = "phi_m from Maron-Pierce fits, eta_r = (1 - phi/phi_m)^-2: "
+    txt += f"stress control {fit_s:.3f}" if fit_s else "stress control: too few points"
+    txt += f", rate control {fit_r:.3f} (its phi = {', '.join(str(p) for p in rphi)})" if fit_r else ""
+    for r in jammed:
+        txt += (f". At phi = {float(r['phi'])} under sigma_xy = {float(r['sigma']):g} the rate fell from "
+                f"{float(r['rate0']):g} to {float(r['window_rate_end']):.2g} within t = "
+                f"{float(r['tmax']):g} (strain {float(r['window_strain_end']):.3g}): the packing is "
+                f"jammed, phi_m < {float(r['phi'])}")
+    lines += [txt + ".", ""]
+    return lines
+
+
 def write_report(outdir, c, elapsed, skip_resuspension=False):
     figs = outdir / "validation"
     for csvfile in figs.glob("*.csv"):
@@ -479,6 +595,7 @@ def write_report(outdir, c, elapsed, skip_resuspension=False):
              f"`chevremont_eta33`, `chevremont_lambda3`) with phi_m = {PHIM} for mu = 0.5.", ""]
     shear_lines, campaign = shear_section(outdir, c)
     lines += shear_lines
+    lines += stress_section(outdir, c)
     if not skip_resuspension:
         lines += resusp_section(outdir, c, campaign)
     (outdir / "validation.md").write_text("\n".join(lines) + "\n")
