@@ -213,6 +213,66 @@ def section_dt_limit(suffix):
     return lines + [""]
 
 
+def section_inertia(suffix):
+    """Inertia and stiffness (bench/run.py inertia): eta_r, eta_22, eta_33 against the cost of a
+    unit of strain, St and k~ varied one at a time; the cheapest value of each within the
+    statistical error of that axis' converged end (smallest St, stiffest k~)."""
+    machine, rows = read("inertia" + suffix)
+    if not rows:
+        return []
+    lines = ["## Inertia and stiffness: what they cost and what they change", "",
+             f"Machine and date: {machine}. `bench/run.py inertia`: examples/in.shear at its automatic "
+             f"step (fix lubrough/timestep 0.8), N = {rows[0]['N']}, mu 0.5, cutoff 2, full model, "
+             f"{rows[0]['strain']} strain units with the last half averaged (5 block averages), the "
+             "Stokes number St = Re_p and the stiffness k~ = k_n/(eta gdot a) varied one at a time "
+             "around (3e-3, 1e7). The cost of a unit of strain scales as N/dt and dt as "
+             "sqrt(St/k~); 'relative cost' is dt(3e-3, 1e7)/dt from the steps the runs took, the "
+             "wall time per unit strain is the single run's (the other core was busy, so it is noisy). "
+             "A value is 'within' when eta_r, eta_22 and eta_33 are all within 2 combined standard "
+             "errors of the axis' converged end (St 1e-3, k~ 1e8).", "",
+             "| phi | varied | St | k~ | dt | eta_r | eta_22 | eta_33 | relative cost | s per unit strain | within |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    ends = {"Rep": min, "kappa": max}
+    summary = []
+    for phi in sorted({float(r["phi"]) for r in rows}):
+        sel = [r for r in rows if float(r["phi"]) == phi]
+        base = [r for r in sel if float(r["Rep"]) == 3e-3 and float(r["kappa"]) == 1e7]
+        dt0 = float(base[0]["dt"]) if base else float("nan")
+        for axis in ("Rep", "kappa"):
+            # the base point (St 3e-3, k~ 1e7) belongs to both axes; it was run once
+            ax = [r for r in sel if r["axis"] == axis]
+            if base and not any(float(r["Rep"]) == 3e-3 and float(r["kappa"]) == 1e7 for r in ax):
+                ax.append(dict(base[0], axis=axis, value=base[0][axis]))
+            ax = sorted(ax, key=lambda r: float(r["value"]))
+            if not ax:
+                continue
+            endv = ends[axis](float(r["value"]) for r in ax)
+            end = next(r for r in ax if float(r["value"]) == endv)
+            converged = endv == (1e-3 if axis == "Rep" else 1e8)
+            cheapest = None
+            for r in ax:
+                ok = all(abs(float(r[q]) - float(end[q])) <= 2.0 * math.hypot(float(r[q + "_err"]), float(end[q + "_err"]))
+                         for q in ("eta_r", "eta_22", "eta_33"))
+                rel = dt0 / float(r["dt"])
+                if ok and (cheapest is None or rel < cheapest[1]):
+                    cheapest = (float(r["value"]), rel)
+                lines.append(f"| {phi} | {'St' if axis == 'Rep' else 'k~'} | {float(r['Rep']):g} | {float(r['kappa']):g} | "
+                             f"{float(r['dt']):.3g} | {float(r['eta_r']):.4g} ± {float(r['eta_r_err']):.2g} | "
+                             f"{float(r['eta_22']):.4g} ± {float(r['eta_22_err']):.2g} | "
+                             f"{float(r['eta_33']):.4g} ± {float(r['eta_33_err']):.2g} | {rel:.2f} | "
+                             f"{float(r['s_per_unit_strain']):.0f} | {'end' if r is end else ('yes' if ok else 'no')} |")
+            name = "St" if axis == "Rep" else "k~"
+            if not converged:
+                summary.append(f"phi {phi}, {name}: the converged end ({'1e-3' if axis == 'Rep' else '1e8'}) "
+                               f"is not run yet (campaign cut; resume with bench/run.py inertia)")
+            elif cheapest:
+                summary.append(f"phi {phi}, {name}: the cheapest value within the errors of {name} = "
+                               f"{endv:g} is {cheapest[0]:g} (relative cost {cheapest[1]:.2f})")
+    lines.append("")
+    lines += [f"- {t}." for t in summary]
+    return lines + [""]
+
+
 def section_yade(suffix):
     """The race with Yade 2023.02a (bench/run.py yade) and what a unit of strain costs."""
     machine, rows = read("yade" + suffix)
@@ -543,6 +603,7 @@ def main():
     lines += section_effects_ir(suffix)
     lines += section_before_after(suffix)
     lines += section_dt_limit(suffix)
+    lines += section_inertia(suffix)
     lines += section_baselines(suffix)
     lines += section_scaling(suffix)
     lines += section_hardcase(suffix)

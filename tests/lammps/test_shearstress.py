@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from conftest import cvec, fvec, garray, lammps_error, new_lmp, run_input
+from conftest import fvec, garray, lammps_error, new_lmp, run_input
 
 import sys
 from pathlib import Path
@@ -74,6 +74,19 @@ variable tiltrate equal f_ctl[2]
 fix shear all deform 1 xy variable v_dtilt v_tiltrate remap v flip yes units box
 """
 
+
+# the shear's time step from the springs engaged at its start (as the examples do)
+AUTO_DT = """
+fix dts all lubrough/timestep 0.8
+run 0 post no
+unfix dts
+"""
+# the fix's strain, rate and stress as variables
+SERIES_VARS = """
+variable strain equal f_ctl[6]
+variable rate equal f_ctl[3]
+variable sxy equal f_ctl[4]
+"""
 
 DATA = {}
 
@@ -235,15 +248,8 @@ def test_imposed_rate_at_the_measured_rate_gives_the_target_stress(tmp_path):
     n, phi, kn, target = 150, 0.40, 1e6, 10.0
     (tmp_path / "pack.data").write_text(data_file(n, phi, kn=kn))
     base = read_packing(kn=kn)
-    common = """
-fix dts all lubrough/timestep 0.8
-run 0 post no
-unfix dts
-"""
-    stress = base + controlled(target, 0.05, 1.0) + common + """
-variable strain equal f_ctl[6]
-variable rate equal f_ctl[3]
-variable sxy equal f_ctl[4]
+    common = AUTO_DT
+    stress = base + controlled(target, 0.05, 1.0) + common + SERIES_VARS + """
 fix out all ave/time 10 10 100 v_strain v_rate v_sxy file series.txt
 fix halt all halt 100 v_strain >= 2.5 error continue
 run 100000000
@@ -279,13 +285,7 @@ run $(round(2.5/({rate}*dt)))
 @pytest.mark.parametrize("tau", [0.01, 1.0])
 def test_feedback_stable_for_relaxation_times_from_001_to_1_strain(tau, tmp_path):
     n, phi, kn, target = 150, 0.45, 1e6, 20.0
-    text = read_packing(kn=kn) + controlled(target, tau, 1.0) + """
-fix dts all lubrough/timestep 0.8
-run 0 post no
-unfix dts
-variable strain equal f_ctl[6]
-variable rate equal f_ctl[3]
-variable sxy equal f_ctl[4]
+    text = read_packing(kn=kn) + controlled(target, tau, 1.0) + AUTO_DT + SERIES_VARS + """
 fix out all ave/time 10 10 100 v_strain v_rate v_sxy file series.txt
 fix halt all halt 100 v_strain >= 1.5 error continue
 run $(round(15.0/dt))
@@ -307,13 +307,7 @@ run $(round(15.0/dt))
 def test_jammed_packing_under_a_small_stress_stops(tmp_path):
     n, phi, kn = 150, 0.63, 1e6
     tau = 0.02
-    text = read_packing(kn=kn) + controlled(0.5, tau, 0.01) + f"""
-fix dts all lubrough/timestep 0.8
-run 0 post no
-unfix dts
-variable strain equal f_ctl[6]
-variable rate equal f_ctl[3]
-variable sxy equal f_ctl[4]
+    text = read_packing(kn=kn) + controlled(0.5, tau, 0.01) + AUTO_DT + SERIES_VARS + f"""
 fix out all ave/time 50 1 50 v_strain v_rate v_sxy file series.txt
 thermo 5000
 thermo_style custom step atoms v_rate v_sxy
