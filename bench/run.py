@@ -14,7 +14,7 @@
     bench/run.py kernel-ab [--quick]                 full model: another build (LUBROUGH_LMP_BEFORE) vs this
     bench/run.py yade [--quick]                      the race with Yade 2023.02a (installs Debian's yade)
     bench/run.py inertia [--quick] [--phi-inertia ..] eta_r, eta_22, eta_33 versus St and k~, and the cost
-    bench/run.py all [--quick]                       all of them
+    bench/run.py all [--quick]                       all of them but kernel-ab and yade
     bench/report.py                                  writes doc/performance.md from bench/results
 
 Every point runs build/lmp on one core (OMP_NUM_THREADS=1) on the same dense sheared packing, R
@@ -947,7 +947,7 @@ def main():
         bench_kernel_ab(args)
     if args.what == "yade":
         bench_yade(args)
-    if args.what == "inertia":
+    if args.what in ("inertia", "all"):
         bench_inertia(args)
 
 
