@@ -270,6 +270,15 @@ def section_inertia(suffix):
                                f"{endv:g} is {cheapest[0]:g} (relative cost {cheapest[1]:.2f})")
     lines.append("")
     lines += [f"- {t}." for t in summary]
+    errs = [float(r[q + "_err"]) / float(r[q]) for r in rows for q in ("eta_r", "eta_22", "eta_33")
+            if float(r[q]) > 0]
+    if errs:
+        lines += ["", f"One run per setting: the relative errors are {100 * min(errs):.0f} to "
+                  f"{100 * max(errs):.0f} %, so 'within' is a statement at that resolution (where an "
+                  "axis is not monotonic, e.g. a middle value outside and a cheaper one inside, the "
+                  "noise decides). The examples keep St = 3e-3 (the paper's criterion Re_p < 5e-3) and "
+                  "k~ = 1e7 (rigid-rough at phi 0.5): a cheaper default would need differences "
+                  "resolved below these errors, i.e. longer windows or several packings per setting."]
     return lines + [""]
 
 

@@ -432,8 +432,11 @@ def bench_inertia(args):
                 p = dict(base, phi=phi)
                 p[axis] = val
                 points[(axis, val)] = p
-        # cost per unit strain ~ N sqrt(k~/St): the cheap points first
+        # cost per unit strain ~ N sqrt(k~/St): the cheap points first (or only those asked for)
         order = sorted(points, key=lambda k: np.sqrt(points[k]["kappa"] / points[k]["Rep"]))
+        if args.inertia_only:
+            wanted = {(a, float(v)) for a, v in (w.split("=") for w in args.inertia_only)}
+            order = [k for k in order if (k[0], float(k[1])) in wanted]
         for axis, val in order:
             p = points[(axis, val)]
             have = [r for r in rows if float(r[0]) == phi and float(r[5]) == p["Rep"]
@@ -915,6 +918,8 @@ def main():
     ap.add_argument("--phi", type=float, nargs="+", default=[0.50, 0.55])
     ap.add_argument("--phi-inertia", type=float, nargs="+", default=INERTIA_PHIS,
                     help="volume fractions of inertia (default: 0.50 0.45 0.55)")
+    ap.add_argument("--inertia-only", nargs="+", default=None, metavar="AXIS=VALUE",
+                    help="run only these points of inertia, e.g. kappa=1e8 Rep=1e-3")
     ap.add_argument("--quick", action="store_true", help="small and short (a smoke test, seconds)")
     ap.add_argument("--tag", default="", help="suffix of the results file (effects-ir, e.g. 'before' "
                     "with LUBROUGH_LMP set to another build)")
