@@ -662,10 +662,13 @@ def statistical_deviation(a, b, early=0.1, nblocks=5):
     ne = max(1, int(round(early * n)))
     z = dev = 0.0
     for col in (1, 2):
+        dev = max(dev, float(np.max(np.abs(a[:ne, col] - b[:ne, col]))) / np.mean(np.abs(b[:n, col])))
+        if n < 2 * nblocks:    # too short for error bars (quick mode): the means are not compared
+            z = float("nan")
+            continue
         ma, ea = block_average(a[:n, col], nblocks)
         mb, eb = block_average(b[:n, col], nblocks)
         z = max(z, abs(ma - mb) / max(math.hypot(ea, eb), 1e-300))
-        dev = max(dev, float(np.max(np.abs(a[:ne, col] - b[:ne, col]))) / np.mean(np.abs(b[:n, col])))
     return z, dev
 
 
