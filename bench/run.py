@@ -764,7 +764,7 @@ YADE_HEADER = ["code", "ranks", "phi", "N", "dt_source", "dt", "pairs_in_range",
                "min_s_per_particle_step", "median_s_per_particle_step", "min_s_per_strain", "sxy", "syy"]
 RACE = dict(E=1e7, ktratio=0.5, mu=0.5, eps=1e-3, cutlub=2.0, theta=0.55)
 # the factor of fix lubrough/timestep the examples use
-DT_FACTOR = 1.0
+DT_FACTOR = 0.8
 
 
 def ensure_yade():
