@@ -207,7 +207,8 @@ def section_dt_limit(suffix):
                   f"the ratio spreads by {spread:.2f}x, more than one factor can absorb within 1.25x "
                   f"(1.25^2 = 1.56): the limit does not follow phi monotonically (first lost step per "
                   f"phi: {lost_txt}), it is set by rare events of one packing. examples/in.shear uses "
-                  f"fix lubrough/timestep 0.8, i.e. {0.8 / max(ratios):.2f} to {0.8 / min(ratios):.2f} "
+                  f"fix lubrough/timestep {benchrun.DT_FACTOR:g}, i.e. {benchrun.DT_FACTOR / max(ratios):.2f} to "
+                  f"{benchrun.DT_FACTOR / min(ratios):.2f} "
                   "of the limit B; the margin also covers the fall of the estimate as gaps close under "
                   "shear (it is taken at the start of the shear)."]
     return lines + [""]
@@ -217,12 +218,13 @@ def section_inertia(suffix):
     """Inertia and stiffness (bench/run.py inertia): eta_r, eta_22, eta_33 against the cost of a
     unit of strain, St and k~ varied one at a time; the cheapest value of each within the
     statistical error of that axis' converged end (smallest St, stiffest k~)."""
+    import run as benchrun
     machine, rows = read("inertia" + suffix)
     if not rows:
         return []
     lines = ["## Inertia and stiffness: what they cost and what they change", "",
              f"Machine and date: {machine}. `bench/run.py inertia`: examples/in.shear at its automatic "
-             f"step (fix lubrough/timestep 0.8), N = {rows[0]['N']}, mu 0.5, cutoff 2, full model, "
+             f"step (fix lubrough/timestep {benchrun.DT_FACTOR:g}), N = {rows[0]['N']}, mu 0.5, cutoff 2, full model, "
              f"{rows[0]['strain']} strain units with the last half averaged (5 block averages), the "
              "Stokes number St = Re_p and the stiffness k~ = k_n/(eta gdot a) varied one at a time "
              "around (3e-3, 1e7). The cost of a unit of strain scales as N/dt and dt as "

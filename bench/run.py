@@ -612,11 +612,11 @@ def bench_dt_limit(args):
             print(f"phi {phi} rung {k}: dt {dt:.4g} finite {finite} ({wall:.0f} s)", flush=True)
 
         # up the ladder to the first lost rung
-        k = 0
-        while k <= 16 and not any(r[6] != "True" for kk, r in done.items() if kk <= k):
+        for k in range(0, 17):
             if k not in done:
                 rung(k)
-            k += 1
+            if done[k][6] != "True":
+                break
         # down from the largest finite rung: each needs its dt/2 rung; stop at the first pass
         finite_k = sorted((kk for kk, r in done.items() if r[6] == "True"), reverse=True)
         for k in finite_k:
@@ -763,8 +763,9 @@ def timing_shares(log):
 YADE_HEADER = ["code", "ranks", "phi", "N", "dt_source", "dt", "pairs_in_range", "repeats",
                "min_s_per_particle_step", "median_s_per_particle_step", "min_s_per_strain", "sxy", "syy"]
 RACE = dict(E=1e7, ktratio=0.5, mu=0.5, eps=1e-3, cutlub=2.0, theta=0.55)
-# the factor of fix lubrough/timestep the examples use
-DT_FACTOR = 0.8
+# the factor of fix lubrough/timestep the examples use: examples/in.shear's default dtfactor
+DT_FACTOR = float(re.search(r"^variable\s+dtfactor\s+index\s+(\S+)",
+                            (REPO / "examples" / "in.shear").read_text(), re.M).group(1))
 
 
 def ensure_yade():

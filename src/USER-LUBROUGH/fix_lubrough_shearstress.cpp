@@ -42,8 +42,8 @@ static const char *const STYLE = "Fix lubrough/shearstress";
 
 FixLubroughShearstress::FixLubroughShearstress(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), tilt(5), flow(0), grad(1), kinetic(1), solvent(0), rate(0.0),
-    rate_used(0.0), tiltrate(0.0), dtilt(0.0), tilt0(0.0), sigma(0.0), strain(0.0), eta(0.0),
-    pair(nullptr), field(new LubroughAffine)
+    tiltrate(0.0), dtilt(0.0), tilt0(0.0), sigma(0.0), strain(0.0), eta(0.0), pair(nullptr),
+    field(new LubroughAffine)
 {
   if (narg < 7) utils::missing_cmd_args(FLERR, "fix lubrough/shearstress", error);
   const std::string t = arg[3];
@@ -201,7 +201,7 @@ void FixLubroughShearstress::schedule_virial()
    (velocities relative to the affine field), solvent part
 ------------------------------------------------------------------------- */
 
-double FixLubroughShearstress::measure()
+double FixLubroughShearstress::measure(double rate_step)
 {
   if (pair->split_step != update->ntimestep)
     error->all(FLERR,
@@ -232,7 +232,7 @@ double FixLubroughShearstress::measure()
   double vol = domain->xprd * domain->yprd;
   if (domain->dimension == 3) vol *= domain->zprd;
   double s = -force->nktv2p * global[0] / vol - force->mvv2e * force->nktv2p * global[1] / vol;
-  if (solvent) s += eta * rate_used;
+  if (solvent) s += eta * rate_step;
   return s;
 }
 
@@ -261,16 +261,16 @@ void FixLubroughShearstress::end_of_step()
                "must take its tilt change from f_{}[1]",
                STYLE, domain->h[tilt], tilt0 + dtilt, id);
 
-  rate_used = rate;
-  sigma = measure();
+  const double rate_step = rate;    // the rate of the step just done
+  sigma = measure(rate_step);
   if (!std::isfinite(sigma))
     error->all(FLERR, "{}: the measured shear stress is {} on step {}", STYLE, sigma,
                update->ntimestep);
 
   const double dt = update->dt;
   dtilt += tiltrate * dt;
-  strain += rate_used * dt;
-  rate = control.next_rate(rate_used, sigma, dt);
+  strain += rate_step * dt;
+  rate = control.next_rate(rate_step, sigma, dt);
   tiltrate = rate * domain->h[grad];
   schedule_virial();
 }

@@ -42,7 +42,6 @@ class FixLubroughShearstress : public Fix {
   int flow, grad;          // flow and gradient dimensions of that tilt
   int kinetic, solvent;    // parts added to the pair stress
   double rate;             // shear rate of the coming step
-  double rate_used;        // shear rate of the step just done
   double tiltrate;         // d(tilt)/dt given to fix deform (rate x gradient length)
   double dtilt;            // tilt change since the setup of this run
   double tilt0;            // tilt at that setup
@@ -53,7 +52,7 @@ class FixLubroughShearstress : public Fix {
   class PairLubrough *pair;
   class LubroughAffine *field;
 
-  double measure();
+  double measure(double rate_step);
   void schedule_virial();
 };
 

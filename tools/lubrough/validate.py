@@ -108,8 +108,6 @@ STRESS_OUTPUTS = {"rate_window": "f_avg[1]", "sxy_window": "f_avg[2]", "strain_e
                   "rate_end": "v_gdotnow"}
 #: the packing above phi_m (mu = 0.5: phi_m ~ 0.58) and the small stress it gets
 JAMMED = {"phi": 0.60, "sigma": 100.0, "rate0": 0.1, "tau": 0.05, "tmax": 1.5}
-#: stresses of the stress-controlled points when the rate-controlled table lacks the phi
-STRESS_DEFAULT = {0.45: 30.5, 0.50: 83.2, 0.55: 648.0}
 
 
 def stress_file(outdir):
@@ -126,7 +124,8 @@ def stress_points(outdir, c):
     phis = [0.45] if c.quick else [0.45, 0.50, 0.55]
     pts = []
     for phi in phis:
-        sigma = sig.get(phi, STRESS_DEFAULT.get(phi, 50.0))
+        # without a rate-controlled run at this phi: Maron-Pierce's eta_r - 1 at phi_m = PHIM
+        sigma = sig.get(phi, float(corr.maron_pierce(phi, PHIM)) - 1.0)
         pts.append({"phi": phi, "sigma": round(sigma, 4), "N": c.N, "strain": c.strain, "tau": 0.1,
                     "rate0": 1.0, "tmax": 10.0 * c.strain})
     j = dict(JAMMED)
