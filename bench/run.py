@@ -13,6 +13,7 @@
     bench/run.py dt-estimate [--quick]               the estimates for the dt-limit packings
     bench/run.py kernel-ab [--quick]                 full model: another build (LUBROUGH_LMP_BEFORE) vs this
     bench/run.py yade [--quick]                      the race with Yade 2023.02a (installs Debian's yade)
+    bench/run.py yade-series [--phi ..]             stress series of both codes on one packing (validation)
     bench/run.py inertia [--quick] [--phi-inertia ..] eta_r, eta_22, eta_33 versus St and k~, and the cost
     bench/run.py all [--quick]                       all of them but kernel-ab and yade
     bench/report.py                                  writes doc/performance.md from bench/results
@@ -886,6 +887,85 @@ def bench_yade(args):
     write_csv("yade" + ("_quick" if args.quick else ""), YADE_HEADER, rows)
 
 
+# the cross-check with Yade: both codes' stress series from one packing (tools/lubrough-validate)
+
+SERIES_PARTS = ("NC", "SC", "NL", "SL")
+SERIES_COLUMNS = ["strain"] + [f"{p}_{c}" for p in SERIES_PARTS for c in ("xx", "yy", "zz", "xy")]
+
+
+def series_complete(path, strain):
+    """Is the series file there and does it reach the strain (within one sample)?"""
+    if not Path(path).exists():
+        return False
+    try:
+        data = np.loadtxt(path, comments="#", ndmin=2)
+    except ValueError:
+        return False
+    if data.shape[0] < 2:
+        return False
+    col = 1 if data.shape[1] == len(SERIES_COLUMNS) + 1 else 0   # ours: a step column first
+    step = data[-1, col] - data[-2, col]
+    return data[-1, col] >= strain - 1.5 * step
+
+
+def bench_yade_series(args):
+    """The stress series of pair lubrough and of Yade 2023.02a on one packing, at one time step
+    (ours from fix lubrough/timestep at DT_FACTOR), the two runs side by side on one core each;
+    files yade_series_<N>_<phi>_{ours,yade}.txt in --series-dir (a finished file is kept: a rerun
+    resumes with what is missing). The Yade scene's interaction count is asserted first."""
+    yade = ensure_yade()
+    outdir = Path(args.series_dir or RESULTS)
+    outdir.mkdir(parents=True, exist_ok=True)
+    n = 300 if args.quick else args.series_n
+    strain = 0.002 if args.quick else args.series_strain
+    for phi in args.phi:
+        data = packing(n, phi)
+        geo = pairs_in_range(data, RACE["cutlub"])
+        _, dt, _, _ = race_ours(data, 1, 1e-6, 1, 1, fixdt=DT_FACTOR)
+        steps = int(round(strain / dt))
+        every = max(1, int(round(0.01 / dt))) if not args.quick else 10
+        ours = outdir / f"yade_series_{n}_{phi:.3f}_ours.txt"
+        theirs = outdir / f"yade_series_{n}_{phi:.3f}_yade.txt"
+        meta = outdir / f"yade_series_{n}_{phi:.3f}.json"
+        procs, t0 = [], time.time()
+        if not series_complete(theirs, strain):
+            check = race_yade(yade, data, dt, 0, 0, "fixed")
+            if check["pairs_at_start"] != geo:
+                sys.exit(f"bench yade-series: the Yade scene has {check['pairs_at_start']} interactions, "
+                         f"the packing {geo} pairs in range (N {n}, phi {phi}): not running")
+            cmd = [yade, "-j1", "-n", "-x", str(HERE / "yade_shear.py"), str(data)] + \
+                  [str(RACE[k]) for k in ("E", "ktratio", "mu", "eps", "cutlub", "theta")] + \
+                  [repr(dt), "0", str(steps), f"series:{theirs}.part:{every}"]
+            procs.append(("yade", theirs, subprocess.Popen(
+                cmd, cwd=outdir, env=dict(os.environ, OMP_NUM_THREADS="1"),
+                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)))
+        if not series_complete(ours, strain):
+            cargs = ["-in", str(HERE / "in.race"), "-var", "data", str(data), "-var", "dt", repr(dt),
+                     "-var", "warm", "0", "-var", "steps", str(steps), "-var", "series",
+                     f"{ours}.part", "-var", "every", str(every)]
+            for k, v in RACE.items():
+                cargs += ["-var", k, str(v)]
+            wd = Path(tempfile.mkdtemp(prefix="race_series_"))
+            procs.append(("ours", ours, subprocess.Popen(
+                [str(LMP), "-log", str(wd / "log.lammps"), "-screen", "none", "-nocite"] + cargs,
+                cwd=wd, env=dict(os.environ, OMP_NUM_THREADS="1"), stdout=subprocess.PIPE,
+                stderr=subprocess.STDOUT, text=True)))
+        walls = {}
+        for code, path, proc in procs:
+            out, _ = proc.communicate()
+            if proc.returncode != 0:
+                sys.exit(f"bench yade-series: {code} failed:\n{out[-3000:]}")
+            Path(f"{path}.part").replace(path)
+            walls[code] = round(time.time() - t0, 1)
+        old = json.loads(meta.read_text()) if meta.exists() else {}
+        old.update(dict(N=n, phi=phi, dt=dt, steps=steps, every=every, strain=strain,
+                        pairs_in_range=geo, parameters=RACE))
+        old.update({f"wall_s_{k}": v for k, v in walls.items()})
+        meta.write_text(json.dumps(old, indent=1) + "\n")
+        print(f"bench yade-series: N {n} phi {phi}: dt {dt:.4g}, {steps} steps; wall {walls} s",
+              flush=True)
+
+
 # ---------------------------------------------------------------------------------------------
 # hard cases: near phi_m
 
@@ -916,7 +996,7 @@ def bench_hardcase(args):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("what", choices=["effects", "effects-ir", "baselines", "accuracy", "accuracy-cost",
-                                     "scaling", "hardcase", "dt-limit", "dt-estimate", "kernel-ab", "yade", "inertia", "all"])
+                                     "scaling", "hardcase", "dt-limit", "dt-estimate", "kernel-ab", "yade", "yade-series", "inertia", "all"])
     ap.add_argument("--phi-dt", type=float, nargs="+", default=DT_PHIS,
                     help="volume fractions of dt-limit (default: 0.40 0.45 0.50 0.55 0.995 phi_m)")
     ap.add_argument("--phi", type=float, nargs="+", default=[0.50, 0.55])
@@ -924,6 +1004,10 @@ def main():
                     help="volume fractions of inertia (default: 0.50 0.45 0.55)")
     ap.add_argument("--inertia-only", nargs="+", default=None, metavar="AXIS=VALUE",
                     help="run only these points of inertia, e.g. kappa=1e8 Rep=1e-3")
+    ap.add_argument("--series-n", type=int, default=1000, help="N of yade-series (default 1000)")
+    ap.add_argument("--series-strain", type=float, default=3.0,
+                    help="strain of yade-series (default 3)")
+    ap.add_argument("--series-dir", default=None, help="where yade-series writes (default bench/results)")
     ap.add_argument("--quick", action="store_true", help="small and short (a smoke test, seconds)")
     ap.add_argument("--tag", default="", help="suffix of the results file (effects-ir, e.g. 'before' "
                     "with LUBROUGH_LMP set to another build)")
@@ -956,6 +1040,8 @@ def main():
         bench_kernel_ab(args)
     if args.what == "yade":
         bench_yade(args)
+    if args.what == "yade-series":
+        bench_yade_series(args)
     if args.what in ("inertia", "all"):
         bench_inertia(args)
 

@@ -4,7 +4,10 @@
 #     yade -j1 -n -x bench/yade_shear.py DATA E KTRATIO MU EPS CUTOFF THETA DT WARM STEPS MODE
 # MODE "fixed": time STEPS steps at DT after WARM steps; MODE "gsts": let Yade's
 # GlobalStiffnessTimeStepper (safety 0.8) choose the step during WARM steps, then time STEPS steps
-# at that step. Prints one line "YADE_RESULT {json}". Not run by the tests and not needed by the
+# at that step. MODE "series:PATH:EVERY": run STEPS steps at DT (after WARM) and write to PATH, every
+# EVERY steps and at the start, the strain and the xx, yy, zz, xy components of the four stress parts
+# (normal contact, shear contact, normal lubrication, shear lubrication: getTotalStresses()).
+# Prints one line "YADE_RESULT {json}". Not run by the tests and not needed by the
 # README's commands: the bench installs Debian's yade only when asked for.
 import json
 import math
@@ -90,7 +93,27 @@ def main():
         O.engines = [e for e in O.engines if not isinstance(e, GlobalStiffnessTimeStepper)]
         O.dt = dt_used
     t0 = time.time()
-    if steps > 0:
+    if mode.startswith("series:"):
+        _, path, every = mode.split(":")
+        every = int(every)
+        with open(path, "w") as out:
+            out.write("# strain" + "".join(f" {p}_{c}" for p in ("NC", "SC", "NL", "SL")
+                                           for c in ("xx", "yy", "zz", "xy")) + "\n")
+            done = 0
+            while True:
+                s = law.getTotalStresses()
+                vals = []
+                for k in range(4):
+                    m = s[k]
+                    vals += [m[0, 0], m[1, 1], m[2, 2], 0.5 * (m[0, 1] + m[1, 0])]
+                out.write(f"{O.time:.10g} " + " ".join(f"{v:.12g}" for v in vals) + "\n")
+                out.flush()
+                if done >= steps:
+                    break
+                n = min(every, steps - done)
+                O.run(n, True)
+                done += n
+    elif steps > 0:
         O.run(steps, True)
     wall = time.time() - t0
     stresses = law.getTotalStresses()

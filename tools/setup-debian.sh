@@ -7,7 +7,7 @@ set -euo pipefail
 PKGS=(g++ make cmake ccache pkg-config xz-utils ca-certificates
       libopenmpi-dev openmpi-bin libeigen3-dev googletest libgtest-dev libgmock-dev libyaml-dev
       python3 python3-numpy python3-scipy python3-matplotlib python3-mdanalysis python3-pytest
-      python3-yaml python3-tqdm)
+      python3-yaml python3-tqdm python3-pymbar)
 
 missing=()
 for p in "${PKGS[@]}"; do

@@ -216,8 +216,8 @@ def test_subprocess_command_uses_mpiexec_for_np_above_1(tmp_path):
 # Imports
 # ---------------------------------------------------------------------------------------------
 
-ALLOWED = {"numpy", "scipy", "matplotlib", "MDAnalysis", "tqdm", "lammps", "lubrough"}
-SOURCES = [REPO / "tools" / "lubrough" / f for f in ("sweep.py", "dumps.py", "plots.py")] + [
+ALLOWED = {"numpy", "scipy", "matplotlib", "MDAnalysis", "tqdm", "lammps", "lubrough", "pymbar"}
+SOURCES = [REPO / "tools" / "lubrough" / f for f in ("sweep.py", "dumps.py", "plots.py", "paper.py")] + [
     REPO / "tools" / "lubrough-sweep", REPO / "tools" / "lubrough-plot"]
 
 
@@ -234,18 +234,18 @@ def test_imports_are_available_to_usr_bin_python3():
                 continue
             for name in names:
                 assert name in stdlib or name in ALLOWED, "%s imports %s" % (src.name, name)
-    for script in SOURCES[3:]:
+    for script in SOURCES[4:]:
         assert script.read_text().splitlines()[0] == "#!/usr/bin/python3", script
         assert os.access(script, os.X_OK), script
     code = ("import sys, lubrough.sweep, lubrough.dumps, lubrough.plots, lubrough.correlations;"
-            "import tqdm, MDAnalysis, matplotlib;"
+            "import tqdm, MDAnalysis, matplotlib, pymbar.timeseries, lubrough.paper;"
             "mods = {m.split('.')[0] for m in sys.modules};"
             "print(sorted(mods - set(sys.stdlib_module_names)))")
     env = dict(os.environ, PYTHONPATH=os.pathsep.join([_TOOLS, str(REPO / "build" / "python")]))
     proc = subprocess.run(["/usr/bin/python3", "-c", code], capture_output=True, text=True,
                           env=env, timeout=120)
     assert proc.returncode == 0, proc.stderr
-    for script in SOURCES[3:]:
+    for script in SOURCES[4:]:
         p = subprocess.run([str(script), "--help"], capture_output=True, text=True, timeout=120)
         assert p.returncode == 0, p.stderr
 

@@ -2,6 +2,7 @@
 every scene and writes the report with its tables and plots. The physics of the tiny runs is not
 meaningful; what is checked is that the pipeline (sweeps, profile analysis, plots, report) works."""
 
+import csv
 import subprocess
 import sys
 from pathlib import Path
@@ -15,8 +16,22 @@ def test_quick_validation_writes_report(tmp_path):
     assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]
     text = (tmp_path / "validation.md").read_text()
     assert "## Homogeneous simple shear" in text and "## Viscous resuspension" in text
-    rows = [l for l in text.splitlines() if l.startswith("| yes |") or l.startswith("| no |")]
+    shear = text.split("## Homogeneous simple shear")[1].split("\n## ")[0]
+    rows = [l for l in shear.splitlines() if l.startswith("| yes |") or l.startswith("| no |")]
     assert len(rows) == 4
+    # the paper-scale part: one checkpointed point per rolling convention, its row in the table
+    paper = text.split("## Homogeneous shear at the paper's settings")[1].split("\n## ")[0]
+    prow = [l for l in paper.splitlines() if l.startswith(("| yes | 150 |", "| no | 150 |"))]
+    assert len(prow) == 2, paper
+    assert "core-hours" in paper
+    for rolling in ("yes", "no"):
+        rows = list(csv.DictReader(open(tmp_path / "validation" / f"paper_shear_rolling_{rolling}.csv")))
+        assert len(rows) == 1 and float(rows[0]["resumes"]) == 0
+        assert float(rows[0]["etar_err_si"]) > 0.0 and float(rows[0]["etar_g"]) >= 1.0 - 1e-9
+        wd = Path(rows[0]["workdir"])
+        wd = wd if wd.is_absolute() else REPO / wd
+        assert len(list(wd.glob("ckpt.*.restart"))) == 1    # the newest checkpoint is kept
+    assert "## Cross-check with Yade" in text               # opt-in part: the section says so
     for png in ("viscosities_rolling_yes.png", "ratios_rolling_no.png", "profiles.png",
                 "height.png", "height_series.png", "resusp_vs_shear_22.png",
                 "resusp_vs_shear_33.png"):

@@ -64,7 +64,11 @@ Averaging modes
        applied to all quantities of a point is the largest over the ``steady`` quantities (default:
        all of them), never more than half of the samples;
     3. the mean of each quantity over the retained samples and its standard error by block averaging
-       (:func:`lubrough.sbm.block_average`, 10 blocks, fewer if there are fewer than 20 samples).
+       (:func:`lubrough.sbm.block_average`, 10 blocks, fewer if there are fewer than 20 samples);
+    4. next to it, the error from the statistical inefficiency g of the retained samples (pymbar's
+       ``timeseries.statisticalInefficiency``, Debian ``python3-pymbar``): ``NAME_err_si`` =
+       sqrt(var g / n), ``NAME_g``; and ``t0_pymbar``, the largest equilibration time (in samples)
+       that pymbar's ``detectEquilibration`` finds in the steady quantities, to compare with MSER's.
 
     The row then holds the series means under the plain names, ``NAME_err`` for their errors, the
     window values as ``window_NAME``, and ``n_samples``, ``n_discarded``, ``steady_step`` (first
@@ -80,6 +84,12 @@ points whose key is already in the file are skipped. A point that fails is not w
 results (so a re-run retries it); its error is appended to ``<out>.errors.jsonl``. A CSV keeps the
 columns of its first row: appending a row with other columns (e.g. window and series modes mixed)
 raises :class:`SweepError`; use another file or JSON lines.
+
+Points longer than a job may run: with ``checkpoint`` (``--checkpoint S``; series mode, an input
+with ``checkpoint``/``resume`` variables such as examples/in.shear) each point writes a restart file
+every S strain units into its work directory, and a rerun of the sweep continues every unfinished
+point from its newest restart file, its series cut back to the samples up to that step (see
+:func:`run_points`).
 
 Command line: ``tools/lubrough-sweep`` (see :func:`main`)::
 
@@ -366,6 +376,39 @@ def _block_stats(x, nblocks):
     return sbm.block_average(x, nb)
 
 
+def _timeseries():
+    try:
+        from pymbar import timeseries
+    except ImportError as exc:
+        raise SweepError("pymbar's timeseries module is missing (Debian: apt-get install "
+                         "python3-pymbar; tools/setup-debian.sh installs it): %s" % exc)
+    return timeseries
+
+
+def inefficiency_stats(x, whole=None):
+    """Standard error of the mean of a correlated series from its statistical inefficiency.
+
+    g = 1 + 2 sum_t (1 - t/n) C(t)/C(0) (pymbar.timeseries.statisticalInefficiency: the sum runs
+    until the autocorrelation first goes negative), err = sqrt(var(x) g / n). With ``whole`` (the
+    series before any truncation) also pymbar's own equilibration time (detectEquilibration: the
+    start that maximises the number of uncorrelated samples) in samples, else None. Returns
+    (g, err, t0); NaN for fewer than 4 samples or a constant series (g = 1, err = 0)."""
+    x = np.asarray(x, dtype=float)
+    if x.size < 4:
+        return float("nan"), float("nan"), None
+    if np.ptp(x) == 0.0:
+        return 1.0, 0.0, 0
+    ts = _timeseries()
+    g = float(ts.statisticalInefficiency(x))
+    err = math.sqrt(x.var(ddof=1) * g / x.size)
+    t_eq = None
+    if whole is not None:
+        w = np.asarray(whole, dtype=float)
+        if w.size >= 4 and np.ptp(w) > 0.0:
+            t_eq = int(ts.detectEquilibration(w)[0])
+    return g, err, t_eq
+
+
 def series_statistics(table, derive=None, steady=None, nblocks=10, batch=5):
     """Steady-state means and standard errors of a time series table.
 
@@ -387,10 +430,17 @@ def series_statistics(table, derive=None, steady=None, nblocks=10, batch=5):
     cut = max([mser_truncation(series[k], batch) for k in names] or [0])
     cut = min(cut, n // 2)
     out = {}
+    t0 = []
     for k, v in series.items():
         mean, err = _block_stats(v[cut:], nblocks)
         out[k] = mean
         out[k + "_err"] = err
+        g, err_si, t_eq = inefficiency_stats(v[cut:], v)
+        out[k + "_g"] = g
+        out[k + "_err_si"] = err_si
+        if k in names and t_eq is not None:
+            t0.append(t_eq)
+    out["t0_pymbar"] = max(t0) if t0 else float("nan")
     out["n_samples"] = n
     out["n_discarded"] = cut
     if "step" in table and n > 0:
@@ -454,8 +504,10 @@ def _check_outputs(outputs):
             raise SweepError("output name %r must be a plain identifier" % name)
 
 
-def write_inputs(job, workdir, results_file, series_file):
-    """Write the wrapper input (and, in series mode, the instrumented copy); return the wrapper."""
+def write_inputs(job, workdir, results_file, series_file, resume_step=None):
+    """Write the wrapper input (and, in series mode, the instrumented copy); return the wrapper.
+    ``resume_step``: a point resumed from the restart file of that step appends its samples to
+    ``series_file`` (:func:`drop_repeated_samples` then removes its sample of that step)."""
     workdir = Path(workdir)
     src = Path(job["input"]).resolve()
     target = src
@@ -470,8 +522,10 @@ def write_inputs(job, workdir, results_file, series_file):
             else:   # any other expression becomes an equal-style variable of its own
                 inserted.append("variable _sweep_%s equal %s" % (n, expr))
                 refs.append("v__sweep_%s" % n)
-        inserted.append('fix _sweep_ts all ave/time {e} 1 {e} {vals} file {f} format " %.17g"'
-                        .format(e=job["series_every"], vals=" ".join(refs), f=series_file))
+        mode = "file" if resume_step is None else "append"
+        inserted.append('fix _sweep_ts all ave/time {e} 1 {e} {vals} {mode} {f} format " %.17g"'
+                        .format(e=job["series_every"], vals=" ".join(refs), f=series_file,
+                                mode=mode))
         text = inject_before_last_run(src.read_text(), inserted)
         target = workdir / "in.example"
         target.write_text(text)
@@ -599,21 +653,27 @@ def _varargs(point, results_file):
     return args + ["-var", "results", str(results_file)]
 
 
-def _prepare_point(job, workdir):
-    """Remove a previous attempt's results and series, write the inputs; (results file, wrapper)."""
+def _prepare_point(job, workdir, resume_step=None):
+    """Remove a previous attempt's results and series, write the inputs; (results file, wrapper).
+    A point resumed from the restart file of step ``resume_step`` keeps the samples of its series
+    up to that step (the resumed run appends the later ones)."""
     results_file = workdir / "results.txt"
     series_file = workdir / "series.txt"
-    for f in (results_file, series_file):
-        if f.exists():
-            f.unlink()
-    return results_file, write_inputs(job, workdir, results_file, series_file)
+    if results_file.exists():
+        results_file.unlink()
+    if resume_step is None:
+        if series_file.exists():
+            series_file.unlink()
+    else:
+        truncate_series(series_file, resume_step + 1)
+    return results_file, write_inputs(job, workdir, results_file, series_file, resume_step)
 
 
-def run_python(job, point, workdir):
+def run_python(job, point, workdir, resume_step=None):
     """Run one point with the LAMMPS Python module; returns raw values (see run_point)."""
     lammps = _import_lammps()
     workdir = Path(workdir)
-    results_file, wrapper = _prepare_point(job, workdir)
+    results_file, wrapper = _prepare_point(job, workdir, resume_step)
     log = workdir / "log.lammps"
     args = ["-log", str(log), "-screen", "none", "-cite", str(workdir / "log.cite")]
     args += _varargs(point, results_file)
@@ -657,10 +717,10 @@ def subprocess_command(job, point, workdir, nprocs=1, lmp=None, mpiexec=None, mp
 
 
 def run_subprocess(job, point, workdir, nprocs=1, lmp=None, mpiexec=None, mpiexec_args=(),
-                   timeout=None):
+                   timeout=None, resume_step=None):
     """Run one point as a subprocess of build/lmp (under mpiexec -np K if K > 1)."""
     workdir = Path(workdir)
-    results_file, _ = _prepare_point(job, workdir)
+    results_file, _ = _prepare_point(job, workdir, resume_step)
     cmd = subprocess_command(job, point, workdir, nprocs, lmp, mpiexec, mpiexec_args)
     env = dict(os.environ)
     env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
@@ -682,11 +742,80 @@ def run_subprocess(job, point, workdir, nprocs=1, lmp=None, mpiexec=None, mpiexe
 
 
 # ================================================================================================
+# Checkpoints: points longer than a job may run
+# ================================================================================================
+
+#: restart files an input writes when it gets ``-var checkpoint S`` (examples/in.shear: one every
+#: S strain units, named by their time step) and continues from with ``-var resume FILE``
+CHECKPOINT_GLOB = "ckpt.*.restart"
+_CKPT_STEP = re.compile(r"^ckpt\.(\d+)\.restart$")
+
+
+def checkpoints(workdir):
+    """The restart files of a point's work directory as (step, path), oldest first."""
+    found = []
+    for f in Path(workdir).glob(CHECKPOINT_GLOB):
+        m = _CKPT_STEP.match(f.name)
+        if m:
+            found.append((int(m.group(1)), f))
+    return sorted(found)
+
+
+def truncate_series(path, step):
+    """Keep the comment lines and the complete samples before time step ``step`` of a series
+    file (a line cut by a kill goes too)."""
+    path = Path(path)
+    if not path.exists():
+        return
+    kept = []
+    for line in path.read_text().splitlines(keepends=True):
+        w = line.split()
+        if not w or line.startswith("#"):
+            kept.append(line)
+            continue
+        try:
+            s = int(float(w[0]))
+        except ValueError:
+            continue        # a line cut by the kill
+        if s < step and line.endswith("\n"):
+            kept.append(line)
+    path.write_text("".join(kept))
+
+
+def drop_repeated_samples(path):
+    """Keep the first sample of every time step of a series file. A resumed run records the step
+    of its restart file again at its setup, and that sample is not one of the dynamics: the force
+    computation of a run's setup uses the full-step velocities of the restart file, not the
+    half-step ones a running velocity-Verlet step has (in a dense suspension at St = 3e-3 its
+    lubrication stress is several times the running one); the cut run's sample stays."""
+    path = Path(path)
+    seen, kept = set(), []
+    for line in path.read_text().splitlines(keepends=True):
+        w = line.split()
+        if w and not line.startswith("#"):
+            if w[0] in seen:
+                continue
+            seen.add(w[0])
+        kept.append(line)
+    path.write_text("".join(kept))
+
+
+def _restart_unreadable(workdir):
+    """Did the last run of a point stop while reading its restart file (one cut while it was
+    written)? LAMMPS logs 'Reading restart file' when it starts and 'read_restart CPU' when done."""
+    try:
+        text = (Path(workdir) / "log.lammps").read_text(errors="replace")
+    except OSError:
+        return False
+    return "Reading restart file" in text and "read_restart CPU" not in text
+
+
+# ================================================================================================
 # One point, a sweep
 # ================================================================================================
 
 def make_job(input, outputs, series=None, series_every=None, derive=None, steady=None, nblocks=10,
-             files=()):
+             files=(), checkpoint=None):
     """The description of what to run for every point (a plain dict)."""
     input = Path(input)
     if not input.is_file():
@@ -700,9 +829,20 @@ def make_job(input, outputs, series=None, series_every=None, derive=None, steady
         _check_outputs(series)
         if not series_every:
             raise SweepError("series mode needs series_every (a LAMMPS expression, in steps)")
+    if checkpoint is not None:
+        checkpoint = float(checkpoint)
+        if not checkpoint > 0.0:
+            raise SweepError("checkpoint must be a positive interval (strain units), got %r"
+                             % (checkpoint,))
+        if not series:
+            raise SweepError("checkpoint needs the series mode: a resumed run's own window covers "
+                             "only what it ran, the statistics come from the series across cuts")
+        if "resume" not in Path(input).read_text():
+            raise SweepError("%s has no 'resume' variable: it cannot continue from a restart file "
+                             "(examples/in.shear can)" % input)
     return {"input": input.resolve(), "outputs": outputs, "series": series or None,
             "series_every": series_every, "derive": derive, "steady": steady,
-            "nblocks": nblocks, "files": list(files or ())}
+            "nblocks": nblocks, "files": list(files or ()), "checkpoint": checkpoint}
 
 
 def run_point(job, point, workdir, runner="python", nprocs=1, lmp=None, mpiexec=None,
@@ -712,15 +852,45 @@ def run_point(job, point, workdir, runner="python", nprocs=1, lmp=None, mpiexec=
     workdir.mkdir(parents=True, exist_ok=True)
     _stage_files(job, workdir)
     t0 = time.time()
-    if runner == "python":
-        if int(nprocs) > 1:
-            raise SweepError("the python runner runs one process; use runner='subprocess' for "
-                             "nprocs > 1")
-        values = run_python(job, point, workdir)
-    elif runner == "subprocess":
-        values = run_subprocess(job, point, workdir, nprocs, lmp, mpiexec, mpiexec_args, timeout)
-    else:
+    if runner not in ("python", "subprocess"):
         raise SweepError("unknown runner %r" % (runner,))
+    if runner == "python" and int(nprocs) > 1:
+        raise SweepError("the python runner runs one process; use runner='subprocess' for "
+                         "nprocs > 1")
+    ckpt = job.get("checkpoint")
+    if ckpt is not None:
+        for name in ("checkpoint", "resume"):
+            if name in point:
+                raise SweepError("a point of a checkpointed sweep must not set %r itself" % name)
+    resumes_file = workdir / "resumes.txt"
+    if ckpt is not None and not checkpoints(workdir) and resumes_file.exists():
+        resumes_file.unlink()           # a fresh start: no earlier cuts count
+    while True:
+        found = checkpoints(workdir) if ckpt is not None else []
+        step, restart = found[-1] if found else (None, None)
+        run_vars = dict(point)
+        if ckpt is not None:
+            run_vars["checkpoint"] = ckpt
+            if restart is not None:
+                run_vars["resume"] = restart
+        try:
+            if runner == "python":
+                values = run_python(job, run_vars, workdir, step)
+            else:
+                values = run_subprocess(job, run_vars, workdir, nprocs, lmp, mpiexec, mpiexec_args,
+                                        timeout, step)
+        except PointError as exc:
+            if restart is not None and _restart_unreadable(workdir):
+                # cut while it was being written: set it aside, continue from the one before
+                restart.rename(restart.with_name(restart.name + ".unreadable"))
+                continue
+            raise
+        break
+    if restart is not None:
+        with open(resumes_file, "a") as fh:
+            fh.write("%d\n" % step)
+        if job["series"]:
+            drop_repeated_samples(workdir / "series.txt")
     row = {}
     if job["series"]:
         table = read_ave_time(workdir / "series.txt", list(job["series"]))
@@ -732,6 +902,10 @@ def run_point(job, point, workdir, runner="python", nprocs=1, lmp=None, mpiexec=
         for name in job["outputs"]:
             row[name] = values[name]
     row["dt"] = values.get("dt")
+    if ckpt is not None:
+        row["resumes"] = len(resumes_file.read_text().split()) if resumes_file.exists() else 0
+        for _, f in checkpoints(workdir)[:-1]:     # the newest stays: a longer run can go on from it
+            f.unlink()
     row["wall_s"] = round(time.time() - t0, 3)
     row["workdir"] = str(workdir)
     return row
@@ -759,7 +933,8 @@ def _default_workdir(out):
 
 def run_points(input, points, out, outputs=None, series=None, series_every=None, derive=None,
                steady=None, nblocks=10, files=(), workdir=None, resume=True, nprocs=1, jobs=1,
-               runner=None, lmp=None, mpiexec=None, mpiexec_args=(), timeout=None, progress=True):
+               runner=None, lmp=None, mpiexec=None, mpiexec_args=(), timeout=None, progress=True,
+               checkpoint=None):
     """Run a list of points of a LAMMPS input and append one result row per point to ``out``.
 
     Parameters
@@ -780,6 +955,13 @@ def run_points(input, points, out, outputs=None, series=None, series_every=None,
     lmp, mpiexec, mpiexec_args, timeout : the subprocess runner's executable, launcher, extra
         launcher arguments and per-point time limit (s).
     progress : show a tqdm progress bar on stderr.
+    checkpoint : (series mode, an input with ``checkpoint``/``resume`` variables such as
+        examples/in.shear) a restart file every ``checkpoint`` strain units in the point's work
+        directory; a point cut before its end (a killed job, a reboot, a wall-time limit) continues
+        from its newest restart file when the sweep is run again, its series keeping the samples
+        up to that step. A restart file cut while it was written is set aside
+        (``.unreadable``) and the one before it used. The row counts the cuts (``resumes``); the
+        newest restart file is kept.
 
     Returns a :class:`SweepResult`. Failed points are reported there and in ``<out>.errors.jsonl``
     and are not written to ``out``.
@@ -794,7 +976,8 @@ def run_points(input, points, out, outputs=None, series=None, series_every=None,
         job = None
         input_name = str(input)
     else:
-        job = make_job(input, outputs, series, series_every, derive, steady, nblocks, files)
+        job = make_job(input, outputs, series, series_every, derive, steady, nblocks, files,
+                       checkpoint)
         input_name = str(job["input"])
         if runner is None:
             runner = "subprocess" if int(nprocs) > 1 or int(jobs) > 1 else "python"
@@ -966,6 +1149,9 @@ def _common_args(p):
     p.add_argument("--file", action="append", default=[],
                    help="auxiliary file the input reads, linked into every point directory")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--checkpoint", type=float, metavar="STRAIN",
+                   help="(series mode) a restart file every STRAIN strain units per point; a "
+                        "rerun with --resume continues a cut point from its newest one")
 
 
 def build_parser():
@@ -1011,7 +1197,7 @@ def build_parser():
 def _runner_kwargs(args):
     return dict(nprocs=args.np, jobs=args.jobs, runner=args.runner, workdir=args.workdir,
                 lmp=args.lmp, mpiexec=args.mpiexec, timeout=args.timeout, files=args.file,
-                progress=not args.no_progress)
+                progress=not args.no_progress, checkpoint=args.checkpoint)
 
 
 def main(argv=None):

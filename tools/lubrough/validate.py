@@ -11,6 +11,11 @@
 3. Stress-controlled shear (examples/in.shear.stress, fix lubrough/shearstress) at the stresses the
    rate-controlled runs of part 1 measured (so the rate should come out 1), and a packing above
    phi_m under a small stress (the rate must vanish): eta_r both ways, phi_m from both.
+4. The paper at its scale (lubrough.paper): homogeneous shear at the paper's settings, N = 1000
+   (3 packings), 4000 and 10^4 (2 MPI ranks), rolling on and off, checkpointed points that resume
+   where a cut left them, the extrapolation in 1/N (parts paper-shear-rolling-yes/-no); and the
+   stress series of pair lubrough and Yade 2023.02a on one packing side by side (part
+   yade-crosscheck: installs Debian's yade, so it runs only when named in --parts).
 Writes <out>/validation.md, the plots under <out>/validation/ and the raw tables (CSV) there;
 the sweeps resume (a re-run skips finished points). Prints the time it took.
 """
@@ -24,21 +29,24 @@ from pathlib import Path
 import numpy as np
 
 from . import correlations as corr
-from . import dumps, plots, sbm, sweep
+from . import dumps, paper, plots, sbm, sweep
 
 REPO = Path(__file__).resolve().parents[2]
 PHIM = 0.58   # the paper's jamming fraction for mu = 0.5
 
 
 PARTS = ("shear-rolling-yes", "shear-rolling-no", "shear-stress", "resusp-gradient", "resusp-vorticity",
-         "inertia")
+         "inertia", "paper-shear-rolling-yes", "paper-shear-rolling-no", "yade-crosscheck")
+#: parts that run only when named (they install Debian's yade)
+OPT_IN = ("yade-crosscheck",)
 
 
 class Campaign:
     """The sizes of one campaign (full or quick) and what each part runs."""
 
     def __init__(self, quick=False, N=1000, strain=2.0, strain_norolling=1.5, resusp_N=1000,
-                 resusp_strain=16.0, shields=(0.5, 1.0), shields_gradient=(0.5,), jobs=1):
+                 resusp_strain=16.0, shields=(0.5, 1.0), shields_gradient=(0.5,), jobs=1,
+                 paper_sizes=paper.SIZES, paper_phis=paper.PHIS, paper_seeds=len(paper.SEEDS)):
         self.quick = quick
         if quick:
             N, strain, strain_norolling = 150, 0.05, 0.05
@@ -53,6 +61,12 @@ class Campaign:
         self.inertia_strain = 0.02 if quick else 12.0
         self.inertia_rep = (3e-3, 2e-2) if quick else (3e-3, 2e-2, 5e-2)
         self.jobs = int(jobs)
+        # the paper-scale campaign (lubrough.paper); quick: one tiny checkpointed point
+        self.paper_sizes = (150,) if quick else tuple(int(n) for n in paper_sizes)
+        self.paper_phis = (0.45,) if quick else tuple(float(p) for p in paper_phis)
+        self.paper_seeds = paper.SEEDS[:1] if quick else paper.SEEDS[:int(paper_seeds)]
+        self.paper_strain = 0.06 if quick else paper.STRAIN
+        self.paper_checkpoint = 0.02 if quick else paper.CHECKPOINT
 
     @staticmethod
     def lxz(N):
@@ -150,6 +164,12 @@ def run_part(outdir, c, part):
     elif part.startswith("resusp-"):
         name = part.split("-", 1)[1]
         run_resusp(outdir, name, resusp_points(c, name), resusp_file(outdir, name, c.resusp_N), c.jobs)
+    elif part.startswith("paper-shear-rolling-"):
+        paper.run(outdir, part.rsplit("-", 1)[1], c.paper_sizes, c.paper_phis, c.paper_seeds,
+                  c.paper_strain, c.paper_checkpoint, c.jobs)
+    elif part == "yade-crosscheck":
+        paper.run_yade(outdir, strain=0.002 if c.quick else paper.YADE_STRAIN,
+                       N=300 if c.quick else 1000)
     elif part == "inertia":
         run_resusp(outdir, "vorticity", inertia_points(c), outdir / "inertia_vorticity.csv", c.jobs)
     else:
@@ -595,6 +615,8 @@ def write_report(outdir, c, elapsed, skip_resuspension=False):
     shear_lines, campaign = shear_section(outdir, c)
     lines += shear_lines
     lines += stress_section(outdir, c)
+    lines += paper.shear_section(figs)
+    lines += paper.yade_section(figs)
     if not skip_resuspension:
         lines += resusp_section(outdir, c, campaign)
     (outdir / "validation.md").write_text("\n".join(lines) + "\n")
@@ -606,8 +628,14 @@ def main(argv=None):
     ap.add_argument("--out", default=str(REPO / "doc"))
     ap.add_argument("--quick", action="store_true", help="tiny and short: checks the pipeline only")
     ap.add_argument("--skip-resuspension", action="store_true")
-    ap.add_argument("--parts", default=",".join(PARTS),
-                    help="comma-separated parts to run (default all): " + ", ".join(PARTS))
+    ap.add_argument("--parts", default=",".join(p for p in PARTS if p not in OPT_IN),
+                    help="comma-separated parts to run (default all but " + ", ".join(OPT_IN)
+                    + "): " + ", ".join(PARTS))
+    ap.add_argument("--paper-N", type=int, nargs="+", default=list(paper.SIZES),
+                    help="sizes of the paper-scale shear (default 1000 4000 10000)")
+    ap.add_argument("--paper-phi", type=float, nargs="+", default=list(paper.PHIS))
+    ap.add_argument("--paper-seeds", type=int, default=len(paper.SEEDS),
+                    help="independent packings at N = 1000 (1 to 3)")
     ap.add_argument("--no-run", action="store_true", help="only write the report from the tables")
     ap.add_argument("--no-report", action="store_true", help="only run (e.g. parts in parallel)")
     ap.add_argument("--jobs", type=int, default=1, help="points run at a time (subprocess runner)")
@@ -621,7 +649,8 @@ def main(argv=None):
     ap.add_argument("--shields-gradient", type=float, nargs="+", default=[0.5])
     args = ap.parse_args(argv)
     c = Campaign(args.quick, args.N, args.strain, args.strain_norolling, args.resusp_N,
-                 args.resusp_strain, args.shields, args.shields_gradient, args.jobs)
+                 args.resusp_strain, args.shields, args.shields_gradient, args.jobs,
+                 args.paper_N, args.paper_phi, args.paper_seeds)
     outdir = Path(args.out)
     (outdir / "validation").mkdir(parents=True, exist_ok=True)
     parts = [p for p in args.parts.split(",") if p]
@@ -629,7 +658,7 @@ def main(argv=None):
         if p not in PARTS:
             ap.error(f"unknown part {p!r}; the parts are {', '.join(PARTS)}")
     if args.skip_resuspension:
-        parts = [p for p in parts if p.startswith("shear")]
+        parts = [p for p in parts if "shear" in p or p == "yade-crosscheck"]
     t0 = time.time()
     if not args.no_run:
         for p in parts:

@@ -1,0 +1,125 @@
+"""Points longer than a job may run: a sheared point of examples/in.shear cut by a kill and resumed
+from its newest restart file (lubrough.sweep's checkpoints) must give the series of an uncut run:
+the same samples up to the restart's step (bit for bit: the same code on the same state), the
+same time steps after it (none lost, none twice), the stresses of the first samples after the
+restart to 1e-3 (a resumed run starts from the full-step velocities of the restart file, where the
+running step had its half-step ones: a small kick, not a new trajectory), and means within the
+statistical error. A restart file cut while it was written is set aside and the one
+before it used. And the input's own errors: a restart beyond the end of the run."""
+
+import os
+import subprocess
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from lubrough import sweep
+
+REPO = Path(__file__).resolve().parents[2]
+POINT = {"N": 150, "phi": 0.45, "mu": 0.5, "strain": 0.3, "seed": 777}
+CKPT = 0.05
+
+
+def _run(out, workdir):
+    res = sweep.run_points(sweep.SHEAR_INPUT, [POINT], out, outputs=sweep.SHEAR_OUTPUTS,
+                           series=sweep.SHEAR_SERIES, series_every=sweep.SHEAR_SERIES_EVERY,
+                           derive=sweep.shear_derive, checkpoint=CKPT, runner="subprocess",
+                           workdir=workdir, progress=False)
+    assert res.ok, res.failed
+    return res.rows[-1]
+
+
+def _kill_after_checkpoints(workdir, n):
+    """Start the point's LAMMPS run as the sweep would, kill it once n restart files exist."""
+    job = sweep.make_job(sweep.SHEAR_INPUT, sweep.SHEAR_OUTPUTS, sweep.SHEAR_SERIES,
+                         sweep.SHEAR_SERIES_EVERY, sweep.shear_derive, checkpoint=CKPT)
+    workdir.mkdir(parents=True)
+    sweep._prepare_point(job, workdir)
+    cmd = sweep.subprocess_command(job, dict(POINT, checkpoint=CKPT), workdir)
+    proc = subprocess.Popen(cmd, cwd=workdir, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    t0 = time.time()
+    while len(sweep.checkpoints(workdir)) < n:
+        assert proc.poll() is None, "the run ended before its checkpoints"
+        assert time.time() - t0 < 600
+        time.sleep(0.05)
+    time.sleep(0.3)                       # a little past the checkpoint: samples to cut back
+    proc.kill()
+    proc.wait()
+    assert not (workdir / "results.txt").exists()
+
+
+def _series(row):
+    return np.loadtxt(Path(row["workdir"]) / "series.txt", comments="#", ndmin=2)
+
+
+@pytest.fixture(scope="module")
+def uncut(tmp_path_factory):
+    d = tmp_path_factory.mktemp("uncut")
+    return _run(d / "uncut.csv", d / "points")
+
+
+def test_resumed_point_equals_uncut_run(uncut, tmp_path):
+    wd = tmp_path / "points" / sweep._slug(POINT)
+    _kill_after_checkpoints(wd, 3)
+    steps = [s for s, _ in sweep.checkpoints(wd)]
+    # the newest restart file as if the kill had cut it while it was written
+    newest = sweep.checkpoints(wd)[-1][1]
+    newest.write_bytes(newest.read_bytes()[:newest.stat().st_size // 2])
+    row = _run(tmp_path / "cut.csv", tmp_path / "points")
+    assert row["resumes"] == 1
+    assert (newest.parent / (newest.name + ".unreadable")).exists()
+    resumed_at = steps[-2]
+    a, b = _series(uncut), _series(row)
+    assert np.array_equal(a[:, 0], b[:, 0]), "samples lost or repeated across the cut"
+    before = a[:, 0] <= resumed_at
+    assert before.sum() >= 5 and (~before).sum() >= 5
+    assert np.array_equal(a[before], b[before])
+    first = ~before & (a[:, 0] <= resumed_at + 2 * (a[1, 0] - a[0, 0]))
+    assert first.sum() == 2
+    scale = np.abs(a[:, 1:]).max(axis=0)
+    assert np.all(np.abs(a[first, 1:] - b[first, 1:]) <= 1e-3 * scale)
+    for q in ("etar", "eta22", "eta33"):
+        err = np.hypot(float(uncut[q + "_err"]), float(row[q + "_err"]))
+        assert abs(float(uncut[q]) - float(row[q])) <= 3.0 * err + 1e-9 * abs(float(uncut[q])), q
+    # the window average of the resumed run covers the whole last half (resumed before it)
+    assert abs(float(row["window_etar"]) - float(uncut["window_etar"])) <= \
+        3.0 * float(uncut["etar_err"]) + 1e-9
+    # the newest checkpoint stays, the older ones are gone
+    assert len(sweep.checkpoints(wd)) == 1
+
+
+def test_restart_beyond_the_end_is_an_error(uncut, tmp_path):
+    wd = Path(uncut["workdir"])
+    (_, restart), = sweep.checkpoints(wd)
+    short = dict(POINT, strain=0.1, checkpoint=CKPT, resume=str(restart))
+    cmd = [os.environ.get("LUBROUGH_LMP", str(REPO / "build" / "lmp")), "-in",
+           str(REPO / "examples" / "in.shear"), "-log", "none", "-echo", "screen"]
+    for k, v in short.items():
+        cmd += ["-var", k, str(v)]
+    res = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert res.returncode != 0
+    assert "beyond the end" in res.stdout
+
+
+def test_checkpoint_needs_series_and_a_resumable_input(tmp_path):
+    with pytest.raises(sweep.SweepError, match="series"):
+        sweep.make_job(sweep.SHEAR_INPUT, sweep.SHEAR_OUTPUTS, checkpoint=0.1)
+    with pytest.raises(sweep.SweepError, match="positive"):
+        sweep.make_job(sweep.SHEAR_INPUT, sweep.SHEAR_OUTPUTS, sweep.SHEAR_SERIES, "1",
+                       checkpoint=-1)
+    other = tmp_path / "in.other"
+    other.write_text("run 10\n")
+    with pytest.raises(sweep.SweepError, match="resume"):
+        sweep.make_job(other, {"x": "v_x"}, {"x": "v_x"}, "1", checkpoint=0.1)
+
+
+def test_truncate_series_drops_cut_lines(tmp_path):
+    f = tmp_path / "s.txt"
+    f.write_text("# title\n0 1.0\n10 2.0\n20 3.0\n30 4")
+    sweep.truncate_series(f, 20)
+    assert f.read_text() == "# title\n0 1.0\n10 2.0\n"
+    f.write_text("# t\n0 1\n10 2\n# t\n10 5\n20 3\n")
+    sweep.drop_repeated_samples(f)
+    assert f.read_text() == "# t\n0 1\n10 2\n# t\n20 3\n"

@@ -1,0 +1,84 @@
+"""The statistics of the paper-scale campaign against independent references: the error from the
+statistical inefficiency (pymbar) of an AR(1) series against its analytic value, the finite-size
+extrapolation in 1/N against an exact line and against the analytic error of a two-point line,
+the combination of independent packings, and phi_m of Maron-Pierce data."""
+
+import math
+
+import numpy as np
+import pytest
+
+from lubrough import paper, sweep
+
+
+def _ar1(rho, n, seed):
+    rng = np.random.default_rng(seed)
+    x = np.empty(n)
+    x[0] = rng.normal() / math.sqrt(1 - rho ** 2)
+    e = rng.normal(size=n)
+    for i in range(1, n):
+        x[i] = rho * x[i - 1] + e[i]
+    return x
+
+
+def test_statistical_inefficiency_of_ar1_matches_the_analytic_value():
+    # AR(1): C(t)/C(0) = rho^t, g = (1 + rho) / (1 - rho); var = 1 / (1 - rho^2)
+    rho, n = 0.8, 40000
+    x = _ar1(rho, n, 5)
+    g, err, _ = sweep.inefficiency_stats(x)
+    g_exact = (1 + rho) / (1 - rho)
+    assert g == pytest.approx(g_exact, rel=0.15)
+    err_exact = math.sqrt(g_exact / (1 - rho ** 2) / n)
+    assert err == pytest.approx(err_exact, rel=0.1)
+    # uncorrelated samples: g ~ 1
+    g1, _, _ = sweep.inefficiency_stats(np.random.default_rng(1).normal(size=20000))
+    assert g1 == pytest.approx(1.0, abs=0.1)
+
+
+def test_series_statistics_carries_both_errors_and_pymbars_equilibration():
+    steady = _ar1(0.5, 4000, 7)
+    x = np.concatenate([10.0 * np.exp(-np.arange(400) / 60.0) + steady[:400], steady])
+    stats = sweep.series_statistics({"q": x})
+    assert set(("q", "q_err", "q_err_si", "q_g", "t0_pymbar")) <= set(stats)
+    # the two error estimates of one series agree within their own noise
+    assert stats["q_err_si"] == pytest.approx(stats["q_err"], rel=0.5)
+    # pymbar puts the start of equilibrium inside the decaying transient's tail, not at 0
+    assert 50 <= stats["t0_pymbar"] <= 1200
+
+
+def test_extrapolation_in_one_over_n():
+    Ns = [1000, 4000, 10000]
+    vinf, b = 20.0, 3000.0
+    vals = [vinf + b / n for n in Ns]
+    fit = paper.extrapolate(Ns, vals, [0.1, 0.1, 0.1])
+    assert fit[0] == pytest.approx(vinf, rel=1e-12) and fit[2] == pytest.approx(b, rel=1e-10)
+    # two sizes: the line through both, its intercept's error by error propagation
+    e1, e2 = 0.3, 0.2
+    fit2 = paper.extrapolate([1000, 4000], [23.0, 20.75], [e1, e2])
+    assert fit2[0] == pytest.approx(20.0, rel=1e-12)
+    x1, x2 = 1 / 1000, 1 / 4000
+    # v_inf = (x1 v2 - x2 v1) / (x1 - x2)
+    err = math.hypot(x1 * e2, x2 * e1) / (x1 - x2)
+    assert fit2[1] == pytest.approx(err, rel=1e-10)
+    assert paper.extrapolate([1000], [1.0], [0.1]) is None
+
+
+def test_combining_packings_uses_their_spread():
+    rows = [{"etar": v, "etar_err": 0.01} for v in (10.0, 11.0, 12.0)]
+    m, e, n = paper.combine(rows, "etar")
+    assert (m, n) == (11.0, 3) and e == pytest.approx(1.0 / math.sqrt(3))
+    m1, e1, n1 = paper.combine(rows[:1], "etar")
+    assert (m1, e1, n1) == (10.0, 0.01, 1)
+
+
+def test_phim_of_maron_pierce_data():
+    phi = np.array([0.40, 0.45, 0.50, 0.55])
+    assert paper.phim_fit(phi, (1 - phi / 0.6) ** -2) == pytest.approx(0.6, rel=1e-12)
+
+
+def test_points_order_and_sizes():
+    pts = paper.points(1000, "yes")
+    assert len(pts) == len(paper.PHIS) * len(paper.SEEDS)
+    assert [p["seed"] for p in pts[:len(paper.PHIS)]] == [paper.SEEDS[0]] * len(paper.PHIS)
+    assert len(paper.points(4000, "no")) == len(paper.PHIS)
+    assert all(p["cutlub"] == 2.0 and p["rolling"] == "no" for p in paper.points(4000, "no"))

@@ -1,0 +1,330 @@
+"""The paper at its scale: homogeneous shear at the paper's settings (N up to 10^4, MPI, checkpointed
+points), the finite-size extrapolation in 1/N, and the cross-check with Yade 2023.02a.
+
+Used by tools/lubrough-validate (parts ``paper-shear-rolling-yes``, ``paper-shear-rolling-no`` and
+``yade-crosscheck``); everything here resumes: a finished point is skipped, a cut point continues
+from its newest restart file (lubrough.sweep's checkpoints), a finished Yade series is kept.
+
+Settings (the paper's: section 2 of the paper, doc/validation.md): examples/in.shear with cutoff 2
+mean radii, eps = 1e-3, mu = 0.5, k~ = 1e7 (rigid-rough; the collapsed-gap count of every point is
+reported), St = Re_p = 3e-3 (the examples' default after bench/run.py inertia), rolling lubrication
+on (the reference) or off; 4.5 strain units per point so that at least 3 remain after the MSER cut of
+the transient (the report gives each point's steady window); N = 1000 from 3 independent packings
+(seeds), then 4000 and 10^4 on 2 MPI ranks.
+"""
+
+import json
+import math
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from . import correlations as corr
+from . import plots, sweep
+
+REPO = Path(__file__).resolve().parents[2]
+PHIM = 0.58
+
+PHIS = (0.40, 0.45, 0.50, 0.53, 0.55, 0.57)
+SEEDS = (4928, 7411, 9157)
+SIZES = (1000, 4000, 10000)
+STRAIN = 4.5
+STEADY_MIN = 3.0
+CHECKPOINT = 0.25
+KAPPA = 1e7
+#: in.shear's stress parts, plus the pair counts of compute pair lubrough (contacts, collapsed gaps)
+SERIES = dict(sweep.SHEAR_SERIES, npairs="c_W[37]", ncontact="c_W[38]", ncollapsed="c_W[41]")
+STEADY = ("etar", "eta22", "eta33")
+
+
+def paper_file(outdir, rolling):
+    return Path(outdir) / f"paper_shear_rolling_{rolling}.csv"
+
+
+def points(N, rolling, phis=PHIS, seeds=SEEDS, strain=STRAIN):
+    """The points of one size, in the order they run: every phi of the first packing, then the
+    next packing (only N = 1000 has several)."""
+    use = seeds if N == 1000 else seeds[:1]
+    return [{"phi": phi, "mu": 0.5, "N": N, "strain": strain, "kappa": KAPPA, "seed": s,
+             "rolling": rolling, "cutlub": 2.0} for s in use for phi in phis]
+
+
+def run(outdir, rolling, sizes=SIZES, phis=PHIS, seeds=SEEDS, strain=STRAIN, checkpoint=CHECKPOINT,
+        jobs=1):
+    """Run (or resume) the points of every size in ``sizes``: N = 1000 on one rank, larger N on 2."""
+    for N in sizes:
+        nprocs = 1 if N <= 1000 else 2
+        sweep.run_points(sweep.SHEAR_INPUT, points(N, rolling, phis, seeds, strain),
+                         paper_file(outdir, rolling), outputs=sweep.SHEAR_OUTPUTS, series=SERIES,
+                         series_every=sweep.SHEAR_SERIES_EVERY, derive=sweep.shear_derive,
+                         steady=STEADY, checkpoint=checkpoint, nprocs=nprocs,
+                         jobs=jobs if nprocs == 1 else 1, runner="subprocess", progress=False)
+
+
+# ------------------------------------------------------------------------------------------------
+# analysis
+
+
+def combine(rows, name):
+    """Mean of ``name`` over independent runs and its standard error: the spread of the runs when
+    there are 2 or more (err = std / sqrt(n)), else the run's own block error. Returns (mean, err,
+    n)."""
+    x = np.array([float(r[name]) for r in rows])
+    if x.size >= 2:
+        return float(x.mean()), float(x.std(ddof=1) / math.sqrt(x.size)), x.size
+    e = float(rows[0].get(name + "_err") or float("nan"))
+    return float(x[0]), e, 1
+
+
+def extrapolate(Ns, means, errs):
+    """Weighted least-squares line value(1/N) = v_inf + b/N through the sizes; (v_inf, its error,
+    b). Two sizes: the line through both (error from theirs); fewer: None."""
+    Ns, m, e = (np.asarray(v, float) for v in (Ns, means, errs))
+    ok = np.isfinite(m) & np.isfinite(e) & (e > 0)
+    if ok.sum() < 2:
+        return None
+    x, y, w = 1.0 / Ns[ok], m[ok], 1.0 / e[ok] ** 2
+    A = np.vstack([np.ones_like(x), x]).T
+    cov = np.linalg.inv(A.T @ (A * w[:, None]))
+    coef = cov @ (A.T @ (w * y))
+    return float(coef[0]), float(math.sqrt(cov[0, 0])), float(coef[1])
+
+
+def phim_fit(phi, eta):
+    """phi_m of Maron-Pierce eta_r = (1 - phi/phi_m)^-2 fitted to eta_r(phi) (1/sqrt(eta_r) is
+    linear in phi and vanishes at phi_m). None with fewer than 2 points."""
+    phi, eta = np.asarray(phi, float), np.asarray(eta, float)
+    ok = np.isfinite(eta) & (eta > 1.0)
+    if ok.sum() < 2:
+        return None
+    slope, icpt = np.polyfit(phi[ok], 1.0 / np.sqrt(eta[ok]), 1)
+    return -icpt / slope if slope < 0 else None
+
+
+def steady_window(row):
+    """Strain of the retained part of a point's series (the MSER cut removed the rest)."""
+    n, cut = float(row["n_samples"]), float(row["n_discarded"])
+    return float(row["strain"]) * (n - cut) / n if n > 0 else float("nan")
+
+
+def _fmt(m, e, digits=3):
+    return f"{m:.{digits}g} ± {e:.2g}" if math.isfinite(e) else f"{m:.{digits}g}"
+
+
+def shear_section(outdir):
+    """Report lines of the paper-scale homogeneous shear (both rolling conventions)."""
+    figs = Path(outdir)
+    lines = ["## Homogeneous shear at the paper's settings", "",
+             "examples/in.shear through `lubrough.paper` (parts paper-shear-rolling-yes/-no): cutoff 2 "
+             f"mean radii, eps 1e-3, mu 0.5, k~ {KAPPA:g}, St = Re_p = 3e-3, {STRAIN:g} strain units per "
+             "point written as checkpointed series (a restart file every "
+             f"{CHECKPOINT:g} strain; cut points continue from there). Means after the MSER cut; "
+             "the errors of one run are block averages (10 blocks), with the error from pymbar's "
+             "statistical inefficiency beside them (`si`); where several packings ran (N = 1000: up "
+             "to 3 seeds) the error is the spread of the packings, std/sqrt(n). 'steady' is the strain "
+             "kept after the cut (the target is >= 3); 'contacts' the mean number of asperity contacts "
+             "per sphere, 'collapsed' the mean fraction of contacts with a collapsed gap "
+             "(u < 0.01 h_c: rigid-rough holds while it is small).", ""]
+    groups, walls = {}, []
+    for rolling in ("yes", "no"):
+        for r in sweep.read_results(paper_file(figs, rolling), numeric=True):
+            groups.setdefault((rolling, int(r["N"])), {}).setdefault(round(float(r["phi"]), 4), []).append(r)
+            nproc = 1 if int(r["N"]) <= 1000 else 2
+            walls.append((float(r["wall_s"]), nproc))
+    if not groups:
+        return lines + ["(no point has finished yet)", ""]
+    lines += ["| rolling | N | phi | packings | eta_r | si | eta_22 | / paper | eta_33 | / paper | "
+              "lambda_3 | paper | steady (strain) | contacts | collapsed |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    table = {}
+    for (rolling, N), byphi in sorted(groups.items(), key=lambda kv: (kv[0][0] != "yes", kv[0][1])):
+        for phi, rows in sorted(byphi.items()):
+            er, ee, n = combine(rows, "etar")
+            e22, e22e, _ = combine(rows, "eta22")
+            e33, e33e, _ = combine(rows, "eta33")
+            l3 = np.array([float(r["eta33"]) / float(r["eta22"]) for r in rows])
+            si = float(np.sqrt(np.mean([float(r["etar_err_si"]) ** 2 for r in rows]) / len(rows)))
+            p22 = float(corr.chevremont_eta22(phi, phim=PHIM))
+            p33 = float(corr.chevremont_eta33(phi, phim=PHIM))
+            pl3 = float(corr.chevremont_lambda3(phi))
+            steady = min(steady_window(r) for r in rows)
+            cont = np.mean([2.0 * float(r["ncontact"]) / float(r["N"]) for r in rows])
+            coll = np.mean([float(r["ncollapsed"]) / max(float(r["ncontact"]), 1e-300) for r in rows])
+            table[(rolling, N, phi)] = dict(etar=(er, ee), eta22=(e22, e22e), eta33=(e33, e33e),
+                                            lambda3=(float(l3.mean()), float(l3.std(ddof=1) / math.sqrt(l3.size))
+                                                     if l3.size > 1 else float("nan")), n=n)
+            lines.append(f"| {rolling} | {N} | {phi:.2f} | {n} | {_fmt(er, ee, 4)} | {si:.2g} | "
+                         f"{_fmt(e22, e22e)} | {e22 / p22:.2f} | {_fmt(e33, e33e)} | {e33 / p33:.2f} | "
+                         f"{l3.mean():.3g} | {pl3:.3g} | {steady:.2f} | {cont:.2f} | {coll:.2g} |")
+    lines.append("")
+    # the finite-size law: per (rolling, phi), the line in 1/N through the sizes run
+    ext = []
+    for rolling in ("yes", "no"):
+        for phi in PHIS:
+            sizes = sorted(N for (rol, N, p) in table if rol == rolling and p == round(phi, 4))
+            if len(sizes) < 2:
+                continue
+            cells = []
+            for q in ("etar", "eta22", "eta33", "lambda3"):
+                vals = [table[(rolling, N, round(phi, 4))][q] for N in sizes]
+                fit = extrapolate(sizes, [v[0] for v in vals], [v[1] for v in vals])
+                cells.append("—" if fit is None else f"{_fmt(fit[0], fit[1])} (slope {fit[2]:.3g})")
+            ext.append(f"| {rolling} | {phi:.2f} | {', '.join(str(N) for N in sizes)} | " + " | ".join(cells) + " |")
+    if ext:
+        lines += ["Finite size: value(N) = v_inf + b/N, weighted least squares through the sizes run "
+                  "(b, the slope in 1/N, says how far N = 1000 is from N -> infinity: v(1000) - v_inf = "
+                  "b/1000).", "",
+                  "| rolling | phi | N | eta_r inf | eta_22 inf | eta_33 inf | lambda_3 inf |",
+                  "|---|---|---|---|---|---|---|"] + ext + [""]
+    else:
+        lines += ["Finite size: only one N has finished per phi so far; the extrapolation in 1/N needs "
+                  "two (the campaign resumes with N = 4000 and 10^4 on 2 ranks).", ""]
+    for rolling in ("yes", "no"):
+        Ns = sorted({N for (rol, N, _) in table if rol == rolling})
+        for N in Ns:
+            ph = [p for (rol, n, p) in table if rol == rolling and n == N]
+            fit = phim_fit(ph, [table[(rolling, N, p)]["etar"][0] for p in ph])
+            if fit:
+                lines.append(f"phi_m from a Maron-Pierce fit of eta_r (rolling {rolling}, N = {N}, "
+                             f"phi = {', '.join(f'{p:.2f}' for p in sorted(ph))}): {fit:.3f} (the paper: 0.58).")
+    core = sum(w * n for w, n in walls)
+    lines += ["", f"Cost of these runs: {sum(w for w, _ in walls) / 3600:.2f} h of wall time summed over "
+              f"the points, {core / 3600:.2f} core-hours (points of N > 1000 ran on 2 ranks).", ""]
+    # a plot of the campaign's largest N per rolling convention against the paper's fits
+    for rolling in ("yes", "no"):
+        Ns = sorted({N for (rol, N, _) in table if rol == rolling})
+        if not Ns:
+            continue
+        N = Ns[-1]
+        rows = []
+        for (rol, n, p), v in sorted(table.items()):
+            if rol == rolling and n == N:
+                rows.append({"phi": p, "N": N, "rolling": rolling,
+                             **{q: v[q][0] for q in ("etar", "eta22", "eta33")},
+                             **{q + "_err": v[q][1] for q in ("etar", "eta22", "eta33")},
+                             "eta11": float("nan")})
+        if len(rows) < 2:
+            continue
+        src = figs / f"paper_shear_rolling_{rolling}_N{N}_mean.csv"
+        cols = list(rows[0])
+        src.write_text(",".join(cols) + "\n" + "".join(",".join(repr(float(r[c])) if c != "rolling" else r[c]
+                                                                for c in cols) + "\n" for r in rows))
+        try:
+            plots.plot_viscosities(src, figs / f"paper_viscosities_rolling_{rolling}.png", phim=PHIM,
+                                   components=(2, 3))
+            lines += [f"![eta_22, eta_33 at the paper's settings, rolling {rolling}, N = {N}]"
+                      f"(validation/paper_viscosities_rolling_{rolling}.png)", ""]
+        except Exception as exc:   # noqa: BLE001 - a plot must not lose the tables
+            lines += [f"(plot not made: {exc})", ""]
+    return lines
+
+
+# ------------------------------------------------------------------------------------------------
+# the cross-check with Yade 2023.02a (bench/run.py yade-series makes the series)
+
+YADE_PHIS = (0.45, 0.50)
+YADE_STRAIN = 3.0
+PARTS = (("NC", "contact normal"), ("SC", "contact tangential"), ("NL", "lubrication normal"),
+         ("SL", "lubrication tangential"))
+
+
+def run_yade(outdir, phis=YADE_PHIS, strain=YADE_STRAIN, N=1000):
+    """Both codes' stress series on the bench packings (bench/run.py yade-series; resumes)."""
+    cmd = [sys.executable, str(REPO / "bench" / "run.py"), "yade-series", "--phi", *map(str, phis),
+           "--series-n", str(N), "--series-strain", str(strain), "--series-dir", str(outdir)]
+    subprocess.run(cmd, check=True)
+
+
+def read_series(path):
+    """(strain, {column: array}) of a yade-series file (ours has a step column first)."""
+    data = np.loadtxt(path, comments="#", ndmin=2)
+    if data.shape[1] == 18:
+        data = data[:, 1:]
+    names = [f"{p}_{c}" for p, _ in PARTS for c in ("xx", "yy", "zz", "xy")]
+    return data[:, 0], {n: data[:, i + 1] for i, n in enumerate(names)}
+
+
+def tracking_strain(s, a, b, scale, tol):
+    """First strain at which |a - b| exceeds tol x scale (the series' mean magnitude); the end if
+    never."""
+    bad = np.nonzero(np.abs(a - b) > tol * scale)[0]
+    return float(s[bad[0]]) if bad.size else float(s[-1])
+
+
+def yade_section(outdir):
+    figs = Path(outdir)
+    found = sorted(figs.glob("yade_series_*_ours.txt"))
+    lines = ["## Cross-check with Yade 2023.02a", "",
+             "bench/run.py yade-series (part yade-crosscheck): the bench's packing (bench/in.pack) "
+             "read into pair lubrough and into a fresh Yade scene (Yade's interaction count asserted "
+             "equal to the geometric count of pairs in range first), the same physics (cutoff 2, "
+             "E = 1e7, kt/kn 0.5, mu 0.5, eps 1e-3, theta 0.55, rolling and twisting on, Re_p 1 at "
+             "a = 1, rho = 1: St = 1e-3 as in the race), the same time step (ours from fix "
+             "lubrough/timestep 0.8), one core each. The four parts of sigma_xy and of the normal "
+             "stresses (Yade's getTotalStresses(): normal/shear contact, normal/shear lubrication), "
+             "sampled every 0.01 strain; means after the MSER cut of the total sigma_xy of each "
+             "code, errors by block averages (pymbar's statistical-inefficiency error beside, si).",
+             ""]
+    if not found:
+        return lines + ["(not run yet: tools/lubrough-validate --parts yade-crosscheck)", ""]
+    plt = plots._pyplot()
+    for ours in found:
+        theirs = Path(str(ours).replace("_ours.txt", "_yade.txt"))
+        if not theirs.exists():
+            continue
+        meta_path = Path(str(ours).replace("_ours.txt", ".json"))
+        meta = json.loads(meta_path.read_text()) if meta_path.exists() else {}
+        so, o = read_series(ours)
+        sy, y = read_series(theirs)
+        n = min(so.size, sy.size)
+        so, sy = so[:n], sy[:n]
+        tot = {k: {c: sum(d[f"{p}_{c}"][:n] for p, _ in PARTS) for c in ("xx", "yy", "zz", "xy")}
+               for k, d in (("ours", o), ("yade", y))}
+        cut = max(sweep.mser_truncation(tot["ours"]["xy"]), sweep.mser_truncation(tot["yade"]["xy"]))
+        cut = min(cut, n // 2)
+        phi = meta.get("phi", float("nan"))
+        lines += [f"### N = {meta.get('N', '?')}, phi = {phi}: {so[-1]:.2f} strain units, mean over "
+                  f"strain {so[cut]:.2f} … {so[-1]:.2f} (dt {meta.get('dt', float('nan')):.4g}; wall "
+                  f"time ours {meta.get('wall_s_ours', float('nan')) / 60:.0f} min, Yade "
+                  f"{meta.get('wall_s_yade', float('nan')) / 60:.0f} min, run side by side)", "",
+                  "| part | component | pair lubrough | si | Yade 2023.02a | si | ratio |",
+                  "|---|---|---|---|---|---|---|"]
+        for p, label in PARTS + (("total", "total"),):
+            for c in ("xy", "yy", "zz", "xx"):
+                vals = []
+                for k, d in (("ours", o), ("yade", y)):
+                    x = tot[k][c] if p == "total" else d[f"{p}_{c}"][:n]
+                    m, e = sweep._block_stats(x[cut:], 10)
+                    _, esi, _ = sweep.inefficiency_stats(x[cut:])
+                    vals.append((m, e, esi))
+                (mo, eo, so_i), (my, ey, sy_i) = vals
+                ratio = mo / my if my != 0 else float("nan")
+                lines.append(f"| {label} | {c} | {_fmt(mo, eo, 4)} | {so_i:.2g} | {_fmt(my, ey, 4)} | "
+                             f"{sy_i:.2g} | {ratio:.3f} |")
+        scale = abs(float(np.mean(tot["yade"]["xy"][cut:])))
+        tr = {tol: tracking_strain(so, tot["ours"]["xy"], tot["yade"]["xy"], scale, tol)
+              for tol in (1e-3, 1e-2, 1e-1)}
+        lines += ["", "How long the two series track each other (the first strain at which the total "
+                  "sigma_xy of the two codes differs by more than a fraction of its mean): "
+                  + ", ".join(f"{tol:g}: strain {s:.2f}" for tol, s in tr.items())
+                  + ". After that the two trajectories are different realisations of the same "
+                  "statistics: the means and their errors are what must agree.", ""]
+        fig, axes = plt.subplots(2, 1, figsize=(6.4, 5.2), sharex=True)
+        for ax, c, lab in ((axes[0], "xy", r"$\sigma_{xy}/\eta\dot\gamma$"),
+                           (axes[1], "yy", r"$\sigma_{yy}/\eta\dot\gamma$")):
+            ax.plot(so, tot["ours"][c], lw=0.8, label="pair lubrough")
+            ax.plot(sy, tot["yade"][c], lw=0.8, ls="--", label="Yade 2023.02a")
+            ax.set_ylabel(lab)
+        axes[0].legend(fontsize=7)
+        axes[1].set_xlabel("strain")
+        axes[0].set_title(f"N = {meta.get('N', '?')}, phi = {phi}", fontsize=9)
+        fig.tight_layout()
+        png = f"yade_series_{meta.get('N', 'N')}_{phi}.png"
+        plots._save(fig, figs / png)
+        lines += [f"![stress series of both codes, phi = {phi}](validation/{png})", ""]
+    return lines
+
+
