@@ -239,3 +239,32 @@ def test_block_average_white_noise_and_errors():
         sbm.block_average(x[:5], 10)
     with pytest.raises(ValueError):
         sbm.block_average(x, 1)
+
+
+# ---------------------------------------------------------------------------------------------
+# steady state of a profile (sbm.profile_steady)
+
+def _windows(K, drift, seed, nbins=30, noise=0.01):
+    """K windows of a tanh profile whose interface rises by ``drift`` bins per window."""
+    rng = np.random.default_rng(seed)
+    y = np.arange(nbins, dtype=float)
+    return np.array([0.25 * (1 - np.tanh((y - 15.0 - drift * k) / 2.0)) + noise * rng.normal(size=nbins)
+                     for k in range(K)])
+
+
+def test_profile_steady_accepts_a_steady_profile_at_the_nominal_rate():
+    # with p_min = 0.01 a steady profile is rejected in about 1 % of the trials
+    rejected = sum(not sbm.profile_steady(_windows(10, 0.0, s))["steady"] for s in range(200))
+    assert rejected <= 10
+
+
+def test_profile_steady_rejects_a_rising_interface():
+    res = sbm.profile_steady(_windows(10, 0.2, 3))
+    assert not res["steady"] and res["p"] < 1e-4 and res["max_z"] > 3
+
+
+def test_profile_steady_needs_windows():
+    with pytest.raises(ValueError):
+        sbm.profile_steady(np.zeros((3, 10)))
+    res = sbm.profile_steady(np.zeros((6, 10)))
+    assert res["dof"] == 0 and not res["steady"]

@@ -282,3 +282,44 @@ def block_average(x, nblocks=10):
     used = x[x.size - n * nblocks:]
     means = used.reshape(nblocks, n).mean(axis=1)
     return float(means.mean()), float(means.std(ddof=1) / np.sqrt(nblocks))
+
+
+# ================================================================================================
+# Steady state of a profile
+# ================================================================================================
+
+def profile_steady(windows, phi_min=0.01, p_min=0.01):
+    """Is a volume-fraction profile steady? A test on the profile itself, not on a mean height.
+
+    ``windows``: array (K, nbins) of the profiles phi(y) averaged over K successive windows of equal
+    length (e.g. one per strain unit: the ``phi.<scene>.windows.txt`` of the resuspension examples),
+    oldest first, K >= 4. The windows are split into an early and a late half; in every bin where
+    either half's mean exceeds ``phi_min`` the two halves are compared by Welch's t test (their
+    difference against the scatter of the windows within each half; scipy.stats.ttest_ind), its
+    two-sided p turned into a normal deviate z. Under a steady profile (windows independent and
+    equally distributed) the sum of z^2 is chi^2-distributed with one degree of freedom per bin
+    (neighbouring bins are correlated, so this is a screen, not an exact test).
+
+    Returns a dict: ``steady`` (p >= p_min), ``chi2``, ``dof``, ``p`` (scipy.stats.chi2.sf),
+    ``max_z`` (the largest |z| of one bin) and ``bins`` (the bins tested). A bin without scatter in
+    both halves (e.g. an empty bin) is not tested.
+    """
+    from scipy import stats
+    w = np.asarray(windows, dtype=float)
+    if w.ndim != 2 or w.shape[0] < 4:
+        raise ValueError("need at least 4 windows (K x nbins), got shape %s" % (w.shape,))
+    k = w.shape[0] // 2
+    early, late = w[:k], w[w.shape[0] - k:]
+    me, ml = early.mean(axis=0), late.mean(axis=0)
+    spread = early.var(axis=0, ddof=1) + late.var(axis=0, ddof=1)
+    use = ((me > phi_min) | (ml > phi_min)) & (spread > 0)
+    dof = int(use.sum())
+    if dof == 0:
+        return {"steady": False, "chi2": float("nan"), "dof": 0, "p": float("nan"),
+                "max_z": float("nan"), "bins": use}
+    _, pbin = stats.ttest_ind(early[:, use], late[:, use], axis=0, equal_var=False)
+    z = stats.norm.isf(np.clip(pbin, 1e-300, 1.0) / 2.0)
+    c2 = float(np.sum(z ** 2))
+    p = float(stats.chi2.sf(c2, dof))
+    return {"steady": p >= p_min, "chi2": c2, "dof": dof, "p": p,
+            "max_z": float(np.max(np.abs(z))), "bins": use}

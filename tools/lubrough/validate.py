@@ -235,9 +235,14 @@ def resusp_results(outdir, name, N, strain, shields, comp, out=None, match=None)
             kept.write_text((wd / "series.txt").read_text())
         slope, slope_err, series = (drift(kept, float(row["dt"])) if kept.exists()
                                     else (float("nan"), float("nan"), None))
+        # the profile of every window (examples' phi.<scene>.windows.txt), kept the same way
+        wkept = outdir / f"windows_{name}_N{N}_{tag}.txt"
+        if (wd / f"phi.{name}.windows.txt").exists():
+            wkept.write_text((wd / f"phi.{name}.windows.txt").read_text())
         key = sh if match is None else float(row["Rep"])
         res[key] = {"row": row, "y": y, "phi": phi, "csv": csv, "comp": comp, "slope": slope,
-                    "slope_err": slope_err, "series": series, "Sh": sh}
+                    "slope_err": slope_err, "series": series, "Sh": sh,
+                    "windows": wkept if wkept.exists() else None}
     return res
 
 
@@ -408,6 +413,20 @@ def _steady(entry, h0):
     return f"{rel * 100:+.1f} ± {10.0 * e / h0 * 100:.1f} % h0 per 10 strain ({verdict})"
 
 
+def _profile_steady(entry):
+    """The steady-state test on the profile itself (sbm.profile_steady) over the windows of the
+    second half of the run."""
+    if entry.get("windows") is None:
+        return "not recorded"
+    blocks = dumps.read_ave_time_vector(entry["windows"])
+    half = blocks[len(blocks) // 2:]
+    if len(half) < 4:
+        return f"too few windows ({len(half)})"
+    res = sbm.profile_steady(np.array([b[:, 1] for _, b in half]))
+    verdict = "steady" if res["steady"] else "developing"
+    return f"{verdict} (chi2 {res['chi2']:.1f} over {res['dof']} bins, p {res['p']:.2g}, {len(half)} windows)"
+
+
 def resusp_section(outdir, c, shear_campaign):
     figs = outdir / "validation"
     lines = ["## Viscous resuspension", "",
@@ -418,10 +437,13 @@ def resusp_section(outdir, c, shear_campaign):
              "height) above the floor top; eta_ii = (1/Sh) int_y^inf phi dy' with the top 6 a "
              "removed. Steady state: the slope of the mean height of the mobile spheres over the "
              "averaging window (a line fitted to 10 block means; 'steady' when it is within two "
-             "standard errors of zero or below 1 % of h0 per 10 strain units).", "",
+             "standard errors of zero or below 1 % of h0 per 10 strain units). Steady profile: the "
+             "phi(y) of the windows of the averaging half (one per strain unit), early half against "
+             "late half, bin by bin (sbm.profile_steady: Welch t tests combined into a chi^2, "
+             "'steady' for p >= 0.01); runs made before the windows were recorded say so.", "",
              "| N | strain | direction | Sh | A | Re_p | h0 | h | h/h0 | drift of the mean height | "
-             "eta_ii range (phi range) | / paper's eta_ii(phi) | / homogeneous shear (same N) |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "steady profile | eta_ii range (phi range) | / paper's eta_ii(phi) | / homogeneous shear (same N) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     heights, profiles = [], {2: [], 3: []}
     shear_checks = []
     bulk = []
@@ -441,10 +463,11 @@ def resusp_section(outdir, c, shear_campaign):
             sh = entry["Sh"]
             A = float(sbm.acrivos(sh, 1.0, h0))
             rep = float(entry["row"].get("Rep", 3e-3) or 3e-3)
-            rng, paper, ph, eta = _against_paper(entry)
+            rng, vs_paper, ph, eta = _against_paper(entry)
             vs = _against_shear(ph, eta, shear_campaign.get("yes"), comp) if main else "—"
             lines.append(f"| {N} | {strain:g} | {name} | {sh:.3g} | {A:.3g} | {rep:g} | {h0:.2f} | "
-                         f"{h:.2f} | {hh:.3f} | {_steady(entry, h0)} | {rng} | {paper} | {vs} |")
+                         f"{h:.2f} | {hh:.3f} | {_steady(entry, h0)} | {_profile_steady(entry)} | "
+                         f"{rng} | {vs_paper} | {vs} |")
             heights.append((A, hh, rep, f"{name} direction ({source})".replace(",", ";")))
             if name == "gradient":
                 shear_checks.append((sh, N, _bed_velocity(entry, h)))
