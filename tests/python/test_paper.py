@@ -82,3 +82,17 @@ def test_points_order_and_sizes():
     assert [p["seed"] for p in pts[:len(paper.PHIS)]] == [paper.SEEDS[0]] * len(paper.PHIS)
     assert len(paper.points(4000, "no")) == len(paper.PHIS)
     assert all(p["cutlub"] == 2.0 and p["rolling"] == "no" for p in paper.points(4000, "no"))
+
+
+def test_agreement_of_the_two_methods():
+    # shear eta = 10 at phi 0.40, 100 at 0.55 (log-linear); resuspension 20 % above it everywhere
+    sp, se = [0.40, 0.55], [10.0, 100.0]
+    ph = np.linspace(0.30, 0.57, 28)
+    ref = np.exp(np.interp(ph, sp, np.log(se)))
+    n, frac, med, (lo, hi) = paper.agreement(ph, 1.2 * ref, sp, se)
+    inside = (ph / 0.58 > 0.6) & (ph / 0.58 < 0.95) & (ph >= 0.40) & (ph <= 0.55)
+    assert n == inside.sum() and frac == 1.0 and med == pytest.approx(1.2)
+    assert lo >= 0.40 and hi <= 0.55
+    n2, frac2, med2, _ = paper.agreement(ph, 1.5 * ref, sp, se)
+    assert frac2 == 0.0 and med2 == pytest.approx(1.5)
+    assert paper.agreement(ph, ref, [0.40], [10.0]) is None

@@ -328,3 +328,84 @@ def yade_section(outdir):
     return lines
 
 
+
+
+# ------------------------------------------------------------------------------------------------
+# the paper's headline figure: eta_22 and eta_33 from homogeneous shear and from resuspension
+
+HEADLINE_RANGE = (0.6, 0.95)     # phi / phi_m where the two methods are compared
+HEADLINE_TOL = 0.25
+
+
+def agreement(ph, eta, shear_phi, shear_eta, phim=PHIM, rng=HEADLINE_RANGE, tol=HEADLINE_TOL):
+    """Resuspension eta_ii(phi) points against homogeneous shear, interpolated in log eta between
+    the shear volume fractions, where rng[0] < phi/phi_m < rng[1] and inside the shear points'
+    range. Returns (n points compared, fraction within tol, median ratio, phi range compared) or
+    None when nothing overlaps."""
+    ph, eta = np.asarray(ph, float), np.asarray(eta, float)
+    sp, se = np.asarray(shear_phi, float), np.asarray(shear_eta, float)
+    ok = se > 0
+    sp, se = sp[ok], se[ok]
+    order = np.argsort(sp)
+    sp, se = sp[order], se[order]
+    if sp.size < 2:
+        return None
+    use = (ph / phim > rng[0]) & (ph / phim < rng[1]) & (ph >= sp[0]) & (ph <= sp[-1]) & (eta > 0)
+    if not np.any(use):
+        return None
+    ratio = eta[use] / np.exp(np.interp(ph[use], sp, np.log(se)))
+    return (int(use.sum()), float(np.mean(np.abs(ratio - 1.0) <= tol)), float(np.median(ratio)),
+            (float(ph[use].min()), float(ph[use].max())))
+
+
+def headline_section(outdir, profiles):
+    """eta_22, eta_33 from the paper-scale homogeneous shear (the largest N of each rolling
+    convention) and from the resuspension profiles ({2: [csv, ...], 3: [...]}) on one plot each
+    with the paper's fits, and whether the two methods agree within 25 % for 0.6 < phi/phi_m <
+    0.95 (measured)."""
+    from . import sbm
+    figs = Path(outdir)
+    lines = ["## The paper's headline: eta_22 and eta_33 by both methods", ""]
+    means = {}
+    for rolling in ("yes", "no"):
+        found = sorted(figs.glob(f"paper_shear_rolling_{rolling}_N*_mean.csv"),
+                       key=lambda f: int(f.stem.split("_N")[1].split("_")[0]))
+        if found:
+            means[rolling] = found[-1]
+    if not means or not (profiles.get(2) or profiles.get(3)):
+        return lines + ["(needs the paper-scale shear and the resuspension profiles)", ""]
+    sentences = []
+    for comp in (2, 3):
+        if not profiles.get(comp):
+            continue
+        for rolling, src in means.items():
+            cols, _ = plots.read_table(src)
+            name = f"eta{comp}{comp}"
+            for csvp in profiles[comp]:
+                prof = plots.read_profile(csvp)
+                ph, eta = sbm.eta_from_profile(prof.y, prof.phi, prof.Sh, prof.a)
+                res = agreement(ph, eta, cols["phi"], cols[name])
+                where = f"eta_{comp}{comp}, {Path(csvp).stem.replace('profile_', '')} vs shear rolling {rolling} ({src.stem.split('_')[-2]})"
+                if res is None:
+                    sentences.append(f"{where}: no overlap in 0.6 < phi/phi_m < 0.95 with the shear points")
+                    continue
+                n, frac, med, (lo, hi) = res
+                verdict = "agree" if frac >= 0.5 and abs(med - 1.0) <= HEADLINE_TOL else "do not agree"
+                sentences.append(f"{where}: {verdict} within 25 % (median ratio {med:.2f}, {frac * 100:.0f} % "
+                                 f"of {n} profile points within 25 %, phi {lo:.2f} … {hi:.2f})")
+            try:
+                png = f"headline_{comp}{comp}_rolling_{rolling}.png"
+                plots.plot_resuspension_vs_shear(profiles[comp], figs / png, shear=src, component=comp,
+                                                 phim=PHIM)
+                lines += [f"![eta_{comp}{comp}: resuspension and homogeneous shear (rolling {rolling})]"
+                          f"(validation/{png})", ""]
+            except Exception as exc:   # noqa: BLE001 - a plot must not lose the text
+                lines += [f"(plot not made: {exc})", ""]
+    lines += ["Measured, for 0.6 < phi/phi_m < 0.95: " + "; ".join(sentences) + ".", "",
+              "Why they differ where they do (read with the sections above): the resuspension runs "
+              "of this report use the reference example's settings (cutoff 1, k~ 1e6), the paper-scale "
+              "shear the paper's (cutoff 2, k~ 1e7), and cutoff 2 raises eta_22 by ~1.5x at phi 0.45 "
+              "(issue 11); the gradient-direction bed is not sheared at the imposed rate (its velocity "
+              "profile above), so the suspension balance does not hold there; and a profile that is "
+              "still developing (the steady-profile column) gives the eta_ii(phi) of its transient.", ""]
+    return lines

@@ -642,6 +642,9 @@ def write_report(outdir, c, elapsed, skip_resuspension=False):
     lines += paper.yade_section(figs)
     if not skip_resuspension:
         lines += resusp_section(outdir, c, campaign)
+        profs = {comp: sorted(str(f) for f in figs.glob(f"profile_{name}_N{c.resusp_N}_Sh*.csv"))
+                 for comp, name in ((2, "gradient"), (3, "vorticity"))}
+        lines += paper.headline_section(figs, profs)
     (outdir / "validation.md").write_text("\n".join(lines) + "\n")
     return outdir / "validation.md"
 
