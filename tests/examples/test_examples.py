@@ -134,3 +134,45 @@ def test_resuspension_refuses_a_box_too_narrow_for_its_lattice(tmp_path):
                          cwd=tmp_path, capture_output=True, text=True, timeout=120)
     assert res.returncode != 0
     assert "Lxz = 5 is too small for the initial lattice" in (tmp_path / "log.lammps").read_text()
+
+
+@pytest.mark.parametrize("N, Lxz", [(200, 14.0), (1000, 25.6)])
+def test_gradient_scene_can_start_suspended(N, Lxz, tmp_path):
+    """-var start suspension: exactly N mobile spheres spread at random over the height that gives
+    phi = phis (0.20) above the floor, none touching another (periodic seams included) or the
+    floor."""
+    lmp = str(Path(os.environ.get("LUBROUGH_LMP", REPO / "build" / "lmp")).resolve())
+    res = subprocess.run([lmp, "-in", str(REPO / "examples" / "in.resusp.gradient"), "-log",
+                          "log.lammps", "-screen", "none", "-nocite", "-var", "N", str(N),
+                          "-var", "Lxz", str(Lxz), "-var", "strain", "1e-4", "-var", "start",
+                          "suspension"], cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, (tmp_path / "log.lammps").read_text()[-2000:]
+    atoms, _ = _first_frame(tmp_path / "resusp.gradient.dump")
+    mobile = atoms["type"] == 1
+    assert mobile.sum() == N
+    x, y, z, r = (atoms[c] for c in ("x", "y", "z", "radius"))
+    dx = x[:, None] - x[None, :]
+    dz = z[:, None] - z[None, :]
+    dx -= Lxz * np.round(dx / Lxz)
+    dz -= Lxz * np.round(dz / Lxz)
+    d = np.sqrt(dx ** 2 + (y[:, None] - y[None, :]) ** 2 + dz ** 2)
+    np.fill_diagonal(d, np.inf)
+    assert np.min((d - (r[:, None] + r[None, :]))[mobile]) > 0.0
+    hs = N * 4.0 / 3.0 * np.pi / (0.20 * Lxz * Lxz)
+    ym = y[mobile]
+    assert ym.min() >= 3.2 - 1e-9 and ym.max() <= 3.2 + hs + 1e-9
+    # spread over the height, not a bed: the mean near the middle, the spread of a uniform law
+    assert abs(ym.mean() - (3.2 + hs / 2)) < 0.1 * hs
+    assert abs(ym.std() - hs / np.sqrt(12.0)) < 0.1 * hs
+
+
+def test_gradient_scene_refuses_a_bad_start(tmp_path):
+    lmp = str(Path(os.environ.get("LUBROUGH_LMP", REPO / "build" / "lmp")).resolve())
+    for extra, msg in ((["-var", "start", "foo"], "start = foo; use bed or suspension"),
+                       (["-var", "start", "suspension", "-var", "phis", "0.4"],
+                        "phis = 0.4 cannot be placed")):
+        res = subprocess.run([lmp, "-in", str(REPO / "examples" / "in.resusp.gradient"), "-log",
+                              "log.lammps", "-screen", "none", "-nocite"] + extra,
+                             cwd=tmp_path, capture_output=True, text=True, timeout=120)
+        assert res.returncode != 0
+        assert msg in (tmp_path / "log.lammps").read_text()
