@@ -52,6 +52,7 @@ FixLubroughDrag::FixLubroughDrag(LAMMPS *lmp, int narg, char **arg) :
   eta_abs = fraction = -1.0;
   eta_d = 0.0;
   rotation = 0;
+  for (int k = 0; k < 3; k++) dims[k] = 1;
 
   int iarg = 3;
   while (iarg < narg) {
@@ -66,6 +67,21 @@ FixLubroughDrag::FixLubroughDrag(LAMMPS *lmp, int narg, char **arg) :
         eta_abs = val;
       else
         fraction = val;
+      iarg += 2;
+    } else if (kw == "dims") {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix lubrough/drag dims", error);
+      const std::string d = arg[iarg + 1];
+      for (int k = 0; k < 3; k++) dims[k] = 0;
+      for (const char c : d) {
+        const int k = (c == 'x') ? 0 : (c == 'y') ? 1 : (c == 'z') ? 2 : -1;
+        if (k < 0 || dims[k])
+          error->all(FLERR,
+                     "Fix lubrough/drag dims '{}': give each of x, y, z at most once (e.g. dims x "
+                     "for the flow direction only, dims xyz for all)",
+                     d);
+        dims[k] = 1;
+      }
+      if (d.empty()) error->all(FLERR, "Fix lubrough/drag dims: give at least one of x, y, z");
       iarg += 2;
     } else if (kw == "rotation") {
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix lubrough/drag rotation", error);
@@ -158,6 +174,7 @@ void FixLubroughDrag::post_force(int /*vflag*/)
     field->velocity(domain, x[i], u);
     const double gam = ct * r;
     for (int k = 0; k < 3; k++) {
+      if (!dims[k]) continue;
       const double dv = v[i][k] - u[k];
       const double fk = -gam * dv;
       f[i][k] += fk;

@@ -35,6 +35,7 @@ class FixLubroughDrag : public Fix {
   double fraction;    // fraction of the pair's eta (< 0 if absolute)
   double eta_d;       // drag viscosity in use
   int rotation;       // 1: rotational drag too
+  int dims[3];        // 1: the drag acts along this dimension
   class LubroughAffine *field;
   double stats[4], stats_all[4];
   int reduced;

@@ -158,6 +158,23 @@ pair_coeff * * kn 1000
     assert rel(fa[:3], [-GAM * 1.0, -GAM * 0.5, 0.0]) < 1e-14
 
 
+@pytest.mark.parametrize("dims", ["x", "y", "z", "xz", "zyx"])
+def test_dims_restricts_the_drag(dims):
+    """dims: the drag acts along the dimensions named, the same force there as without dims,
+    nothing along the others; the dissipated power is the sum over the dimensions that act."""
+    common = HEAD + f"""create_atoms 1 single 5 7 5
+set atom 1 diameter {2 * R} density {RHO}
+velocity all set 1.0 0.5 -0.25
+"""
+    full = fvec(run_lmp(common + f"fix d all lubrough/drag eta {ETA} erate {GDOT}\nrun 0 post no"), "d", 4)
+    part = fvec(run_lmp(common + f"fix d all lubrough/drag eta {ETA} erate {GDOT} dims {dims}\n"
+                                 "run 0 post no"), "d", 4)
+    on = np.array(["xyz"[k] in dims for k in range(3)])
+    assert np.all(part[:3][on] == full[:3][on]) and np.all(part[:3][~on] == 0.0)
+    dv = np.array([1.0 - GDOT * 7.0, 0.5, -0.25])       # U = gdot y e_x, origin 0
+    assert part[3] == pytest.approx(-GAM * np.sum(dv[on] ** 2), rel=1e-13)
+
+
 BASE = HEAD + "create_atoms 1 single 5 5 5"
 
 
@@ -176,6 +193,9 @@ BASE = HEAD + "create_atoms 1 single 5 5 5"
     ("fix d all lubrough/drag eta 1 erate 1 deform dd", "deform and erate exclude each other"),
     ("fix d all lubrough/drag eta 1 rotation maybe", "Expected boolean parameter"),
     ("fix d nogroup lubrough/drag eta 1", "Could not find fix group ID"),
+    ("fix d all lubrough/drag eta 1 dims w", "dims 'w': give each of x, y, z at most once"),
+    ("fix d all lubrough/drag eta 1 dims xx", "dims 'xx': give each of x, y, z at most once"),
+    ("fix d all lubrough/drag eta 1 dims", "missing argument"),
 ])
 def test_errors(cmd, msg):
     err = lammps_error(BASE + "\n" + cmd)

@@ -96,3 +96,26 @@ def test_agreement_of_the_two_methods():
     n2, frac2, med2, _ = paper.agreement(ph, 1.5 * ref, sp, se)
     assert frac2 == 0.0 and med2 == pytest.approx(1.5)
     assert paper.agreement(ph, ref, [0.40], [10.0]) is None
+
+
+def test_pymbar_truncation_and_recomputing_a_results_file(tmp_path):
+    steady = _ar1(0.5, 2000, 11)
+    x = np.concatenate([20.0 * np.exp(-np.arange(300) / 40.0), np.zeros(1700)]) + steady
+    a = sweep.series_statistics({"q": x}, truncation="mser")
+    b = sweep.series_statistics({"q": x}, truncation="pymbar")
+    assert b["n_discarded"] == b["t0_pymbar"] and b["n_discarded_mser"] == a["n_discarded"]
+    # the transient left after the cut, 20 exp(-t/40), biases the mean by less than its error
+    for s in (a, b):
+        cut = s["n_discarded"]
+        assert 20.0 * 40.0 * math.exp(-cut / 40.0) / (x.size - cut) < s["q_err"]
+    with pytest.raises(ValueError):
+        sweep.series_statistics({"q": x}, truncation="foo")
+    # a results file whose point's series is still there gets the new rule's numbers
+    wd = tmp_path / "pt"
+    wd.mkdir()
+    np.savetxt(wd / "series.txt", np.column_stack([np.arange(x.size) * 10, x]), header="t")
+    out = tmp_path / "r.csv"
+    sweep.ResultsWriter(out).append(dict(key="k=1", input="x", k=1, workdir=str(wd), **a))
+    assert sweep.recompute_statistics(out, {"q": "v_q"}, truncation="pymbar") == 1
+    row = sweep.read_results(out)[0]
+    assert row["n_discarded"] == b["n_discarded"] and row["q"] == pytest.approx(b["q"], rel=1e-14)

@@ -38,6 +38,9 @@ KAPPA = 1e7
 #: in.shear's stress parts, plus the pair counts of compute pair lubrough (contacts, collapsed gaps)
 SERIES = dict(sweep.SHEAR_SERIES, npairs="c_W[37]", ncontact="c_W[38]", ncollapsed="c_W[41]")
 STEADY = ("etar", "eta22", "eta33")
+#: the transient cut: pymbar's detectEquilibration (the MSER-5 cut, kept as n_discarded_mser, is
+#: more conservative on these series: 1.65 of 4.5 strain units at phi 0.40, pymbar's 0.43)
+TRUNCATION = "pymbar"
 
 
 def paper_file(outdir, rolling):
@@ -52,6 +55,12 @@ def points(N, rolling, phis=PHIS, seeds=SEEDS, strain=STRAIN):
              "rolling": rolling, "cutlub": 2.0} for s in use for phi in phis]
 
 
+def restat(outdir, rolling):
+    """Recompute the statistics of the finished points from their series (the campaign's rule)."""
+    return sweep.recompute_statistics(paper_file(outdir, rolling), SERIES, sweep.shear_derive,
+                                      STEADY, truncation=TRUNCATION)
+
+
 def run(outdir, rolling, sizes=SIZES, phis=PHIS, seeds=SEEDS, strain=STRAIN, checkpoint=CHECKPOINT,
         jobs=1):
     """Run (or resume) the points of every size in ``sizes``: N = 1000 on one rank, larger N on 2."""
@@ -60,7 +69,8 @@ def run(outdir, rolling, sizes=SIZES, phis=PHIS, seeds=SEEDS, strain=STRAIN, che
         sweep.run_points(sweep.SHEAR_INPUT, points(N, rolling, phis, seeds, strain),
                          paper_file(outdir, rolling), outputs=sweep.SHEAR_OUTPUTS, series=SERIES,
                          series_every=sweep.SHEAR_SERIES_EVERY, derive=sweep.shear_derive,
-                         steady=STEADY, checkpoint=checkpoint, nprocs=nprocs,
+                         steady=STEADY, checkpoint=checkpoint, truncation=TRUNCATION,
+                         nprocs=nprocs,
                          jobs=jobs if nprocs == 1 else 1, runner="subprocess", progress=False)
 
 
@@ -121,7 +131,10 @@ def shear_section(outdir):
              "examples/in.shear through `lubrough.paper` (parts paper-shear-rolling-yes/-no): cutoff 2 "
              f"mean radii, eps 1e-3, mu 0.5, k~ {KAPPA:g}, St = Re_p = 3e-3, {STRAIN:g} strain units per "
              "point written as checkpointed series (a restart file every "
-             f"{CHECKPOINT:g} strain; cut points continue from there). Means after the MSER cut; "
+             f"{CHECKPOINT:g} strain; cut points continue from there). Means after the transient "
+             "(cut where pymbar's detectEquilibration puts the start of equilibrium, the latest of "
+             "eta_r, eta_22, eta_33; 'MSER cut' gives the strain MSER-5 would have cut, for "
+             "comparison); "
              "the errors of one run are block averages (10 blocks), with the error from pymbar's "
              "statistical inefficiency beside them (`si`); where several packings ran (N = 1000: up "
              "to 3 seeds) the error is the spread of the packings, std/sqrt(n). 'steady' is the strain "
@@ -137,8 +150,8 @@ def shear_section(outdir):
     if not groups:
         return lines + ["(no point has finished yet)", ""]
     lines += ["| rolling | N | phi | packings | eta_r | si | eta_22 | / paper | eta_33 | / paper | "
-              "lambda_3 | paper | steady (strain) | contacts | collapsed |",
-              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+              "lambda_3 | paper | steady (strain) | MSER cut (strain) | contacts | collapsed |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     table = {}
     for (rolling, N), byphi in sorted(groups.items(), key=lambda kv: (kv[0][0] != "yes", kv[0][1])):
         for phi, rows in sorted(byphi.items()):
@@ -151,6 +164,8 @@ def shear_section(outdir):
             p33 = float(corr.chevremont_eta33(phi, phim=PHIM))
             pl3 = float(corr.chevremont_lambda3(phi))
             steady = min(steady_window(r) for r in rows)
+            mser = max(float(r["strain"]) * float(r.get("n_discarded_mser", r["n_discarded"]))
+                       / float(r["n_samples"]) for r in rows)
             cont = np.mean([2.0 * float(r["ncontact"]) / float(r["N"]) for r in rows])
             coll = np.mean([float(r["ncollapsed"]) / max(float(r["ncontact"]), 1e-300) for r in rows])
             table[(rolling, N, phi)] = dict(etar=(er, ee), eta22=(e22, e22e), eta33=(e33, e33e),
@@ -158,7 +173,7 @@ def shear_section(outdir):
                                                      if l3.size > 1 else float("nan")), n=n)
             lines.append(f"| {rolling} | {N} | {phi:.2f} | {n} | {_fmt(er, ee, 4)} | {si:.2g} | "
                          f"{_fmt(e22, e22e)} | {e22 / p22:.2f} | {_fmt(e33, e33e)} | {e33 / p33:.2f} | "
-                         f"{l3.mean():.3g} | {pl3:.3g} | {steady:.2f} | {cont:.2f} | {coll:.2g} |")
+                         f"{l3.mean():.3g} | {pl3:.3g} | {steady:.2f} | {mser:.2f} | {cont:.2f} | {coll:.2g} |")
     lines.append("")
     # the finite-size law: per (rolling, phi), the line in 1/N through the sizes run
     ext = []

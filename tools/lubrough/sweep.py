@@ -68,7 +68,9 @@ Averaging modes
     4. next to it, the error from the statistical inefficiency g of the retained samples (pymbar's
        ``timeseries.statisticalInefficiency``, Debian ``python3-pymbar``): ``NAME_err_si`` =
        sqrt(var g / n), ``NAME_g``; and ``t0_pymbar``, the largest equilibration time (in samples)
-       that pymbar's ``detectEquilibration`` finds in the steady quantities, to compare with MSER's.
+       that pymbar's ``detectEquilibration`` finds in the steady quantities, to compare with MSER's
+       (``truncation="pymbar"``, the paper-scale campaign's rule, cuts there instead of at MSER's
+       point; ``n_discarded_mser`` keeps MSER's).
 
     The row then holds the series means under the plain names, ``NAME_err`` for their errors, the
     window values as ``window_NAME``, and ``n_samples``, ``n_discarded``, ``steady_step`` (first
@@ -409,7 +411,7 @@ def inefficiency_stats(x, whole=None):
     return g, err, t_eq
 
 
-def series_statistics(table, derive=None, steady=None, nblocks=10, batch=5):
+def series_statistics(table, derive=None, steady=None, nblocks=10, batch=5, truncation="mser"):
     """Steady-state means and standard errors of a time series table.
 
     ``table``: dict name -> 1-D array (equal lengths), plus optionally 'step'. ``derive``: callable
@@ -427,8 +429,14 @@ def series_statistics(table, derive=None, steady=None, nblocks=10, batch=5):
         raise ValueError("series of unequal lengths: %s" % sorted(lengths))
     n = lengths.pop()
     names = list(series) if steady is None else list(steady)
-    cut = max([mser_truncation(series[k], batch) for k in names] or [0])
-    cut = min(cut, n // 2)
+    cut_mser = min(max([mser_truncation(series[k], batch) for k in names] or [0]), n // 2)
+    if truncation == "mser":
+        cut = cut_mser
+    elif truncation == "pymbar":
+        cut = min(max([inefficiency_stats(series[k], series[k])[2] or 0 for k in names] or [0]),
+                  n // 2)
+    else:
+        raise ValueError("truncation must be 'mser' or 'pymbar', got %r" % (truncation,))
     out = {}
     t0 = []
     for k, v in series.items():
@@ -443,6 +451,7 @@ def series_statistics(table, derive=None, steady=None, nblocks=10, batch=5):
     out["t0_pymbar"] = max(t0) if t0 else float("nan")
     out["n_samples"] = n
     out["n_discarded"] = cut
+    out["n_discarded_mser"] = cut_mser
     if "step" in table and n > 0:
         out["steady_step"] = int(np.asarray(table["step"])[cut])
     return out
@@ -815,7 +824,7 @@ def _restart_unreadable(workdir):
 # ================================================================================================
 
 def make_job(input, outputs, series=None, series_every=None, derive=None, steady=None, nblocks=10,
-             files=(), checkpoint=None):
+             files=(), checkpoint=None, truncation="mser"):
     """The description of what to run for every point (a plain dict)."""
     input = Path(input)
     if not input.is_file():
@@ -842,7 +851,8 @@ def make_job(input, outputs, series=None, series_every=None, derive=None, steady
                              "(examples/in.shear can)" % input)
     return {"input": input.resolve(), "outputs": outputs, "series": series or None,
             "series_every": series_every, "derive": derive, "steady": steady,
-            "nblocks": nblocks, "files": list(files or ()), "checkpoint": checkpoint}
+            "nblocks": nblocks, "files": list(files or ()), "checkpoint": checkpoint,
+            "truncation": truncation}
 
 
 def run_point(job, point, workdir, runner="python", nprocs=1, lmp=None, mpiexec=None,
@@ -894,7 +904,8 @@ def run_point(job, point, workdir, runner="python", nprocs=1, lmp=None, mpiexec=
     row = {}
     if job["series"]:
         table = read_ave_time(workdir / "series.txt", list(job["series"]))
-        stats = series_statistics(table, job["derive"], job["steady"], job["nblocks"])
+        stats = series_statistics(table, job["derive"], job["steady"], job["nblocks"],
+                                  truncation=job.get("truncation", "mser"))
         for name in job["outputs"]:
             row["window_" + name] = values[name]
         row.update(stats)
@@ -934,7 +945,7 @@ def _default_workdir(out):
 def run_points(input, points, out, outputs=None, series=None, series_every=None, derive=None,
                steady=None, nblocks=10, files=(), workdir=None, resume=True, nprocs=1, jobs=1,
                runner=None, lmp=None, mpiexec=None, mpiexec_args=(), timeout=None, progress=True,
-               checkpoint=None):
+               checkpoint=None, truncation="mser"):
     """Run a list of points of a LAMMPS input and append one result row per point to ``out``.
 
     Parameters
@@ -955,6 +966,8 @@ def run_points(input, points, out, outputs=None, series=None, series_every=None,
     lmp, mpiexec, mpiexec_args, timeout : the subprocess runner's executable, launcher, extra
         launcher arguments and per-point time limit (s).
     progress : show a tqdm progress bar on stderr.
+    truncation : the series mode's transient cut, 'mser' (default) or 'pymbar'
+        (:func:`series_statistics`).
     checkpoint : (series mode, an input with ``checkpoint``/``resume`` variables such as
         examples/in.shear) a restart file every ``checkpoint`` strain units in the point's work
         directory; a point cut before its end (a killed job, a reboot, a wall-time limit) continues
@@ -977,7 +990,7 @@ def run_points(input, points, out, outputs=None, series=None, series_every=None,
         input_name = str(input)
     else:
         job = make_job(input, outputs, series, series_every, derive, steady, nblocks, files,
-                       checkpoint)
+                       checkpoint, truncation)
         input_name = str(job["input"])
         if runner is None:
             runner = "subprocess" if int(nprocs) > 1 or int(jobs) > 1 else "python"
@@ -1072,6 +1085,32 @@ def run_points(input, points, out, outputs=None, series=None, series_every=None,
         if bar is not None:
             bar.close()
     return SweepResult(out, read_results(out), ran, skipped, failed)
+
+
+def recompute_statistics(out, series, derive=None, steady=None, nblocks=10, truncation="mser"):
+    """Recompute the series statistics of the rows of a results file from their work directories'
+    series (e.g. after a change of the truncation rule), rewriting the file; rows whose series is
+    gone keep their values. Returns the number of rows recomputed."""
+    out = Path(out)
+    rows = read_results(out, numeric=False)
+    if not rows:
+        return 0
+    done = 0
+    for row in rows:
+        f = Path(row.get("workdir", "")) / "series.txt"
+        if not f.is_file():
+            continue
+        row.update(series_statistics(read_ave_time(f, list(series)), derive, steady, nblocks,
+                                     truncation=truncation))
+        done += 1
+    tmp = out.with_name(out.name + ".tmp")
+    if tmp.exists():
+        tmp.unlink()
+    writer = ResultsWriter(tmp)
+    for row in rows:
+        writer.append(row)
+    tmp.replace(out)
+    return done
 
 
 def phi_sweep(phis, mus, N, strain, out="shear.csv", Rep=None, kappa=None, seed=None, extra=None,
