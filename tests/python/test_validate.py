@@ -32,6 +32,10 @@ def test_quick_validation_writes_report(tmp_path):
         wd = wd if wd.is_absolute() else REPO / wd
         assert len(list(wd.glob("ckpt.*.restart"))) == 1    # the newest checkpoint is kept
     assert "## Cross-check with Yade" in text               # opt-in part: the section says so
+    forcing = text.split("## Gradient-direction resuspension: the forcing")[1].split("\n## ")[0]
+    frows = [l for l in forcing.splitlines() if l.startswith("| 200 | 0.02 |")]
+    assert len(frows) == 2 and "| bed |" in frows[0] and "| suspension |" in frows[1]
+    assert "## The paper's headline" in text
     for png in ("viscosities_rolling_yes.png", "ratios_rolling_no.png", "profiles.png",
                 "height.png", "height_series.png", "resusp_vs_shear_22.png",
                 "resusp_vs_shear_33.png"):

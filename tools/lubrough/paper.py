@@ -424,3 +424,95 @@ def headline_section(outdir, profiles):
               "profile above), so the suspension balance does not hold there; and a profile that is "
               "still developing (the steady-profile column) gives the eta_ii(phi) of its transient.", ""]
     return lines
+
+
+# ------------------------------------------------------------------------------------------------
+# gradient-direction resuspension: which forcing shears the bed at the imposed rate?
+
+FORCING_SHORT = dict(N=200, strain=8.0, Sh=0.5)
+FORCING_LONG = dict(N=400, strain=20.0, Sh=0.5)
+#: (start, eta_d / eta, dimensions of the drag): the paper's forcing from the lattice bed, the same
+#: from a suspension, stronger drags, and drags on the flow component only
+FORCINGS = (("bed", 1.0 / 30.0, "xyz"), ("suspension", 1.0 / 30.0, "xyz"), ("suspension", 1.0, "xyz"),
+            ("suspension", 10.0, "xyz"), ("suspension", 1.0, "x"), ("suspension", 10.0, "x"))
+FORCING_CHOSEN = ("suspension", 1.0, "x")
+
+
+def forcing_file(outdir):
+    return Path(outdir) / "gradient_forcing.csv"
+
+
+def forcing_points():
+    pts = [dict(FORCING_SHORT, start=s, dragfrac=round(f, 10), dragdims=d) for s, f, d in FORCINGS]
+    s, f, d = FORCING_CHOSEN
+    pts.append(dict(FORCING_LONG, start=s, dragfrac=round(f, 10), dragdims=d))
+    return pts
+
+
+def run_forcing(outdir, quick=False):
+    pts = forcing_points()
+    if quick:
+        pts = [dict(p, N=200, strain=0.02) for p in pts[:2]]
+    sweep.run_points(REPO / "examples" / "in.resusp.gradient", pts, forcing_file(outdir),
+                     outputs={"ytop": "v_ytop", "h0": "v_h0"}, runner="subprocess", progress=False)
+
+
+def bed_summary(workdir, h0):
+    """h (interface above the floor top y = 2 a), the bulk phi (3 a above the floor to 3 a below
+    the interface) and vx/U per slab of 2 a from the floor top to the interface (dump, second
+    half of its frames)."""
+    from . import dumps, sbm
+    y, phi = dumps.profile_from_ave_time(Path(workdir) / "phi.gradient.txt")
+    h = float(sbm.interface_height(y, phi)) - 2.0
+    core = (y - 2.0 > 3.0) & (y - 2.0 < h - 3.0)
+    nb = max(1, int(h // 2.0))
+    yc, v, _ = dumps.velocity_profile(Path(workdir) / "resusp.gradient.dump", axis=1, component=0,
+                                      nbins=nb, lo=2.0, hi=2.0 + 2.0 * nb, types=[1],
+                                      last_fraction=0.5)
+    ratio = [float(v[k] / (yc[k] - 2.0)) for k in range(nb)]
+    return {"h": h, "h_h0": h / h0, "phi_bulk": float(phi[core].mean()) if core.any() else float("nan"),
+            "vx_over_U": ratio}
+
+
+def forcing_section(outdir):
+    figs = Path(outdir)
+    rows = sweep.read_results(forcing_file(figs), numeric=True)
+    lines = ["## Gradient-direction resuspension: the forcing that shears the bed", "",
+             "examples/in.resusp.gradient at Sh = 0.5 (part gradient-forcing): the start (the lattice "
+             "bed at phi 0.50, or `-var start suspension`: the spheres at random at phi 0.20, the bed "
+             "forming under shear), the drag viscosity eta_d / eta (`-var dragfrac`; the paper: 1/30) "
+             "and the dimensions it acts along (`-var dragdims`; fix lubrough/drag dims). h: interface "
+             "above the floor top; phi bulk: 3 a above the floor to 3 a below the interface; vx/U: the "
+             "mean vx of the mobile spheres in slabs of 2 a from the floor up, over the second half of "
+             "the dump frames, over U = gdot (y - 2 a) at the slab centre (1 = sheared at the imposed "
+             "rate).", "",
+             "| N | strain | start | eta_d / eta | dims | h / h0 | phi bulk | vx/U per slab (floor up) | wall (s) |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    if not rows:
+        return lines[:-3] + ["(not run yet: tools/lubrough-validate --parts gradient-forcing)", ""]
+    for r in rows:
+        tag = f"N{int(r['N'])}_{r['start']}_{float(r['dragfrac']):g}_{r['dragdims']}_s{float(r['strain']):g}"
+        kept = figs / f"forcing_{tag}.json"
+        wd = Path(r["workdir"])
+        wd = wd if wd.is_absolute() else REPO / wd
+        if (wd / "resusp.gradient.dump").exists():
+            kept.write_text(json.dumps(bed_summary(wd, float(r["h0"]))) + "\n")
+        if not kept.exists():
+            continue
+        s = json.loads(kept.read_text())
+        lines.append(f"| {int(r['N'])} | {float(r['strain']):g} | {r['start']} | {float(r['dragfrac']):.3g} | "
+                     f"{r['dragdims']} | {s['h_h0']:.2f} | {s['phi_bulk']:.3f} | "
+                     + " ".join(f"{x:.2f}" for x in s["vx_over_U"]) + f" | {float(r['wall_s']):.0f} |")
+    lines += ["", "Reading the table: a drag of eta/30 toward U carries too little shear stress to shear "
+              "a dense bed. In a Brinkman picture the drag's reach into a bed of viscosity eta eta_r is "
+              "the length sqrt(eta eta_r / (n 6 pi eta_d a)) (n the number density): at phi 0.5 "
+              "(eta_r ~ 100, n = 0.12 / a^3) and eta_d = eta/30 about 36 a, three times the bed, so the "
+              "bed barely moves, and from the lattice start it compacts above phi_m and jams. With "
+              "eta_d = eta the length falls to ~7 a and the bed follows U within about 10 %; along all "
+              "three dimensions such a drag also resists the settling (a lone sphere falls at "
+              "W/(6 pi eta_d a)), so the suspended start has not formed its bed within the run; on the "
+              "flow component only (dims x) the settling is left to the pair forces and gravity, as in "
+              "the vorticity scene, and the bed forms sheared. The campaign's gradient scene therefore "
+              "uses the suspended start with eta_d = eta on the flow component (the last row: the "
+              "longer run).", ""]
+    return lines

@@ -36,7 +36,8 @@ PHIM = 0.58   # the paper's jamming fraction for mu = 0.5
 
 
 PARTS = ("shear-rolling-yes", "shear-rolling-no", "shear-stress", "resusp-gradient", "resusp-vorticity",
-         "inertia", "paper-shear-rolling-yes", "paper-shear-rolling-no", "yade-crosscheck")
+         "inertia", "paper-shear-rolling-yes", "paper-shear-rolling-no", "yade-crosscheck",
+         "gradient-forcing")
 #: parts that run only when named (they install Debian's yade)
 OPT_IN = ("yade-crosscheck",)
 
@@ -167,6 +168,8 @@ def run_part(outdir, c, part):
     elif part.startswith("paper-shear-rolling-"):
         paper.run(outdir, part.rsplit("-", 1)[1], c.paper_sizes, c.paper_phis, c.paper_seeds,
                   c.paper_strain, c.paper_checkpoint, c.jobs)
+    elif part == "gradient-forcing":
+        paper.run_forcing(outdir, c.quick)
     elif part == "yade-crosscheck":
         paper.run_yade(outdir, strain=0.002 if c.quick else paper.YADE_STRAIN,
                        N=300 if c.quick else 1000)
@@ -644,6 +647,7 @@ def write_report(outdir, c, elapsed, skip_resuspension=False):
         lines += resusp_section(outdir, c, campaign)
         profs = {comp: sorted(str(f) for f in figs.glob(f"profile_{name}_N{c.resusp_N}_Sh*.csv"))
                  for comp, name in ((2, "gradient"), (3, "vorticity"))}
+        lines += paper.forcing_section(figs)
         lines += paper.headline_section(figs, profs)
     (outdir / "validation.md").write_text("\n".join(lines) + "\n")
     return outdir / "validation.md"
@@ -684,7 +688,7 @@ def main(argv=None):
         if p not in PARTS:
             ap.error(f"unknown part {p!r}; the parts are {', '.join(PARTS)}")
     if args.skip_resuspension:
-        parts = [p for p in parts if "shear" in p or p == "yade-crosscheck"]
+        parts = [p for p in parts if "shear" in p or p == "yade-crosscheck"]   # (not resusp-*, gradient-forcing)
     t0 = time.time()
     if not args.no_run:
         for p in parts:
