@@ -96,6 +96,19 @@ def _first_frame(dump):
     return {c: data[:, i] for i, c in enumerate(cols)}, lo_hi
 
 
+def _gaps(atoms, Lxz):
+    """Surface gaps of all pairs of a dump frame, minimum image in the periodic x and z (the
+    diagonal is inf)."""
+    x, y, z, r = (atoms[c] for c in ("x", "y", "z", "radius"))
+    dx = x[:, None] - x[None, :]
+    dz = z[:, None] - z[None, :]
+    dx -= Lxz * np.round(dx / Lxz)
+    dz -= Lxz * np.round(dz / Lxz)
+    d = np.sqrt(dx ** 2 + (y[:, None] - y[None, :]) ** 2 + dz ** 2)
+    np.fill_diagonal(d, np.inf)
+    return d - (r[:, None] + r[None, :])
+
+
 @pytest.mark.parametrize("scene", ["gradient", "vorticity"])
 def test_resuspension_starts_from_a_flat_non_overlapping_bed(scene, tmp_path):
     """The initial bed of the resuspension examples: exactly N mobile spheres, none touching
@@ -111,16 +124,8 @@ def test_resuspension_starts_from_a_flat_non_overlapping_bed(scene, tmp_path):
     atoms, box = _first_frame(tmp_path / f"resusp.{scene}.dump")
     mobile = atoms["type"] == 1
     assert mobile.sum() == N
-    x, y, z, r = (atoms[c] for c in ("x", "y", "z", "radius"))
-    # pair distances with the minimum image in the periodic x and z
-    dx = x[:, None] - x[None, :]
-    dz = z[:, None] - z[None, :]
-    dx -= Lxz * np.round(dx / Lxz)
-    dz -= Lxz * np.round(dz / Lxz)
-    d = np.sqrt(dx ** 2 + (y[:, None] - y[None, :]) ** 2 + dz ** 2)
-    np.fill_diagonal(d, np.inf)
-    gap = d - (r[:, None] + r[None, :])
-    assert np.min(gap[mobile]) > 0.0    # every pair with a mobile sphere (the floor ones touch)
+    y = atoms["y"]
+    assert np.min(_gaps(atoms, Lxz)[mobile]) > 0.0   # every pair with a mobile sphere (the floor ones touch)
     nc = int(np.ceil(Lxz / 3.9))
     ay = 4 * 4.0 / 3.0 * np.pi / (0.5 * (Lxz / nc) ** 2)
     nk = int(np.ceil(N / (4 * nc * nc)))
@@ -150,14 +155,8 @@ def test_gradient_scene_can_start_suspended(N, Lxz, tmp_path):
     atoms, _ = _first_frame(tmp_path / "resusp.gradient.dump")
     mobile = atoms["type"] == 1
     assert mobile.sum() == N
-    x, y, z, r = (atoms[c] for c in ("x", "y", "z", "radius"))
-    dx = x[:, None] - x[None, :]
-    dz = z[:, None] - z[None, :]
-    dx -= Lxz * np.round(dx / Lxz)
-    dz -= Lxz * np.round(dz / Lxz)
-    d = np.sqrt(dx ** 2 + (y[:, None] - y[None, :]) ** 2 + dz ** 2)
-    np.fill_diagonal(d, np.inf)
-    assert np.min((d - (r[:, None] + r[None, :]))[mobile]) > 0.0
+    y = atoms["y"]
+    assert np.min(_gaps(atoms, Lxz)[mobile]) > 0.0
     hs = N * 4.0 / 3.0 * np.pi / (0.20 * Lxz * Lxz)
     ym = y[mobile]
     assert ym.min() >= 3.2 - 1e-9 and ym.max() <= 3.2 + hs + 1e-9

@@ -549,17 +549,6 @@ def resusp_section(outdir, c, shear_campaign):
     return lines
 
 
-def _phim_fit(phi, eta):
-    """phi_m of Maron-Pierce eta_r = (1 - phi/phi_m)^-2 fitted to eta_r(phi): 1/sqrt(eta_r) is
-    linear in phi and vanishes at phi_m (least squares). None with fewer than 2 points."""
-    phi, eta = np.asarray(phi, float), np.asarray(eta, float)
-    ok = np.isfinite(eta) & (eta > 1.0)
-    if ok.sum() < 2:
-        return None
-    slope, icpt = np.polyfit(phi[ok], 1.0 / np.sqrt(eta[ok]), 1)
-    return -icpt / slope if slope < 0 else None
-
-
 def stress_section(outdir, c):
     figs = outdir / "validation"
     rows = sweep.read_results(stress_file(figs), numeric=True)
@@ -602,9 +591,9 @@ def stress_section(outdir, c):
         ratio = f"{eta / float(rr['etar']):.3f}" if rr else "—"
         lines.append(f"| {phi} | {n} | {float(r['sigma']):.4g} | {sxy:.4g} ± {dsxy:.2g} | {rate:.4g} ± "
                      f"{drate:.2g} | {eta:.4g} ± {deta:.2g} | {ref} | {ratio} | {strain_end:.3g} |")
-    fit_s = _phim_fit(st_phi, st_eta)
+    fit_s = paper.phim_fit(st_phi, st_eta)
     rphi = sorted(rate_rows)
-    fit_r = _phim_fit(rphi, [float(rate_rows[p]["etar"]) for p in rphi])
+    fit_r = paper.phim_fit(rphi, [float(rate_rows[p]["etar"]) for p in rphi])
     lines.append("")
     txt = "phi_m from Maron-Pierce fits, eta_r = (1 - phi/phi_m)^-2: "
     txt += f"stress control {fit_s:.3f}" if fit_s else "stress control: too few points"
