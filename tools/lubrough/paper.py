@@ -15,7 +15,6 @@ the transient (the report gives each point's steady window); N = 1000 from 3 ind
 
 import json
 import math
-import os
 import subprocess
 import sys
 from pathlib import Path

@@ -889,7 +889,7 @@ def run_point(job, point, workdir, runner="python", nprocs=1, lmp=None, mpiexec=
             else:
                 values = run_subprocess(job, run_vars, workdir, nprocs, lmp, mpiexec, mpiexec_args,
                                         timeout, step)
-        except PointError as exc:
+        except PointError:
             if restart is not None and _restart_unreadable(workdir):
                 # cut while it was being written: set it aside, continue from the one before
                 restart.rename(restart.with_name(restart.name + ".unreadable"))
