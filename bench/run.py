@@ -950,11 +950,12 @@ def bench_yade_series(args):
                 [str(LMP), "-log", str(wd / "log.lammps"), "-screen", "none", "-nocite"] + cargs,
                 cwd=wd, env=dict(os.environ, OMP_NUM_THREADS="1"), stdout=subprocess.PIPE,
                 stderr=subprocess.STDOUT, text=True)))
-        walls = {}
+        walls, failed = {}, []
         for code, path, proc in procs:
             out, _ = proc.communicate()
             if proc.returncode != 0:
-                sys.exit(f"bench yade-series: {code} failed:\n{out[-3000:]}")
+                failed.append(f"{code} failed:\n{out[-3000:]}")
+                continue
             Path(f"{path}.part").replace(path)
             walls[code] = round(time.time() - t0, 1)
         old = json.loads(meta.read_text()) if meta.exists() else {}
@@ -962,6 +963,8 @@ def bench_yade_series(args):
                         pairs_in_range=geo, parameters=RACE))
         old.update({f"wall_s_{k}": v for k, v in walls.items()})
         meta.write_text(json.dumps(old, indent=1) + "\n")
+        if failed:     # what finished is kept: a rerun runs only the rest
+            sys.exit("bench yade-series: " + "\n".join(failed))
         print(f"bench yade-series: N {n} phi {phi}: dt {dt:.4g}, {steps} steps; wall {walls} s",
               flush=True)
 

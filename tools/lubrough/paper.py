@@ -300,10 +300,11 @@ def yade_section(outdir):
         cut = max(sweep.mser_truncation(tot["ours"]["xy"]), sweep.mser_truncation(tot["yade"]["xy"]))
         cut = min(cut, n // 2)
         phi = meta.get("phi", float("nan"))
+        walls = ", ".join(f"{label} {meta[k] / 60:.0f} min" for k, label in
+                          (("wall_s_ours", "ours"), ("wall_s_yade", "Yade")) if k in meta)
         lines += [f"### N = {meta.get('N', '?')}, phi = {phi}: {so[-1]:.2f} strain units, mean over "
-                  f"strain {so[cut]:.2f} … {so[-1]:.2f} (dt {meta.get('dt', float('nan')):.4g}; wall "
-                  f"time ours {meta.get('wall_s_ours', float('nan')) / 60:.0f} min, Yade "
-                  f"{meta.get('wall_s_yade', float('nan')) / 60:.0f} min, run side by side)", "",
+                  f"strain {so[cut]:.2f} … {so[-1]:.2f} (dt {meta.get('dt', float('nan')):.4g}"
+                  + (f"; wall time {walls}, run side by side" if walls else "") + ")", "",
                   "| part | component | pair lubrough | si | Yade 2023.02a | si | ratio |",
                   "|---|---|---|---|---|---|---|"]
         for p, label in PARTS + (("total", "total"),):
