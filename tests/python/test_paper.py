@@ -119,3 +119,13 @@ def test_pymbar_truncation_and_recomputing_a_results_file(tmp_path):
     assert sweep.recompute_statistics(out, {"q": "v_q"}, truncation="pymbar") == 1
     row = sweep.read_results(out)[0]
     assert row["n_discarded"] == b["n_discarded"] and row["q"] == pytest.approx(b["q"], rel=1e-14)
+
+
+def test_tracking_strain():
+    s = np.linspace(0.0, 1.0, 11)
+    a = np.ones(11)
+    b = a.copy()
+    b[0] = 0.0           # the set-up sample is skipped
+    b[7:] += 0.05
+    assert paper.tracking_strain(s, a, b, 1.0, 0.01) == pytest.approx(0.7)
+    assert paper.tracking_strain(s, a, b, 1.0, 0.1) == 1.0

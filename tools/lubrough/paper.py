@@ -263,9 +263,9 @@ def read_series(path):
 
 def tracking_strain(s, a, b, scale, tol):
     """First strain at which |a - b| exceeds tol x scale (the series' mean magnitude); the end if
-    never."""
-    bad = np.nonzero(np.abs(a - b) > tol * scale)[0]
-    return float(s[bad[0]]) if bad.size else float(s[-1])
+    never. The first sample is skipped (ours is the set-up's, before any force is tallied)."""
+    bad = np.nonzero(np.abs(a[1:] - b[1:]) > tol * scale)[0]
+    return float(s[bad[0] + 1]) if bad.size else float(s[-1])
 
 
 def yade_section(outdir):
