@@ -324,7 +324,9 @@ def yade_section(outdir):
               for tol in (1e-3, 1e-2, 1e-1)}
         lines += ["", "How long the two series track each other (the first strain at which the total "
                   "sigma_xy of the two codes differs by more than a fraction of its mean): "
-                  + ", ".join(f"{tol:g}: strain {s:.2f}" for tol, s in tr.items())
+                  + ", ".join(f"{tol:g}: strain {s:.2f}" if s < so[-1] else
+                              f"{tol:g}: not within the run (strain {so[-1]:.2f})"
+                              for tol, s in tr.items())
                   + ". After that the two trajectories are different realisations of the same "
                   "statistics: the means and their errors are what must agree.", ""]
         fig, axes = plt.subplots(2, 1, figsize=(6.4, 5.2), sharex=True)
