@@ -444,6 +444,11 @@ def forcing_file(outdir):
     return Path(outdir) / "gradient_forcing.csv"
 
 
+def forcing_profile(outdir):
+    """The time-averaged phi(y) of the long run with the chosen forcing (a profile CSV)."""
+    return Path(outdir) / f"profile_gradient_forcing_N{FORCING_LONG['N']}_Sh{FORCING_LONG['Sh']:g}.csv"
+
+
 def forcing_points():
     pts = [dict(FORCING_SHORT, start=s, dragfrac=round(f, 10), dragdims=d) for s, f, d in FORCINGS]
     s, f, d = FORCING_CHOSEN
@@ -499,6 +504,15 @@ def forcing_section(outdir):
         wd = wd if wd.is_absolute() else REPO / wd
         if (wd / "resusp.gradient.dump").exists():
             kept.write_text(json.dumps(bed_summary(wd, float(r["h0"]))) + "\n")
+        chosen = (r["start"], round(float(r["dragfrac"]), 6), r["dragdims"]) == \
+            (FORCING_CHOSEN[0], round(FORCING_CHOSEN[1], 6), FORCING_CHOSEN[2])
+        if chosen and int(r["N"]) == FORCING_LONG["N"] and (wd / "phi.gradient.txt").exists():
+            # its profile, for eta_22 by the suspension balance (the headline section)
+            from . import dumps
+            y, phi = dumps.profile_from_ave_time(wd / "phi.gradient.txt")
+            dumps.write_profile_csv(forcing_profile(figs), y, phi, Sh=float(r["Sh"]), a=1.0,
+                                    y_floor=2.0, component=2,
+                                    label=f"gradient, sheared bed (eta_d = eta on x), Sh = {float(r['Sh']):g}")
         if not kept.exists():
             continue
         s = json.loads(kept.read_text())
@@ -514,7 +528,19 @@ def forcing_section(outdir):
               "three dimensions such a drag also resists the settling (a lone sphere falls at "
               "W/(6 pi eta_d a)), so the suspended start has not formed its bed within the run; on the "
               "flow component only (dims x) the settling is left to the pair forces and gravity, as in "
-              "the vorticity scene, and the bed forms sheared. The campaign's gradient scene therefore "
-              "uses the suspended start with eta_d = eta on the flow component (the last row: the "
-              "longer run).", ""]
+              "the vorticity scene, and the bed forms sheared. That forcing (the last row: the longer "
+              "run) is the one whose profile gives eta_22 by the suspension balance in the headline "
+              "section below; the resuspension table above still holds the paper's forcing (the "
+              "resusp-gradient part at N = 1000 has not been rerun with it).", ""]
+    prof = forcing_profile(figs)
+    if prof.exists():
+        from . import sbm
+        pr = plots.read_profile(prof)
+        ph, eta = sbm.eta_from_profile(pr.y - 2.0, pr.phi, pr.Sh)
+        if len(ph):
+            ref = corr.chevremont_eta22(ph, phim=PHIM)
+            ok = (ph > 0.05) & (ph < PHIM) & (ref > 0)
+            lines += [f"eta_22 of that profile by the suspension balance: {eta.min():.3g} … {eta.max():.3g} "
+                      f"over phi {ph.min():.2f} … {ph.max():.2f}; median ratio to the paper's eta_22(phi) "
+                      f"{np.median(eta[ok] / ref[ok]):.2f}.", ""]
     return lines
