@@ -271,6 +271,9 @@ def tracking_strain(s, a, b, scale, tol):
 def yade_section(outdir):
     figs = Path(outdir)
     found = sorted(figs.glob("yade_series_*_ours.txt"))
+    for f in figs.glob("yade_series_*_yade_cut.txt"):      # superseded by a finished run
+        if Path(str(f).replace("_yade_cut.txt", "_yade.txt")).exists():
+            f.unlink()
     lines = ["## Cross-check with Yade 2023.02a", "",
              "bench/run.py yade-series (part yade-crosscheck): the bench's packing (bench/in.pack) "
              "read into pair lubrough and into a fresh Yade scene (Yade's interaction count asserted "
@@ -287,8 +290,16 @@ def yade_section(outdir):
     plt = plots._pyplot()
     for ours in found:
         theirs = Path(str(ours).replace("_ours.txt", "_yade.txt"))
+        cut_short = None
         if not theirs.exists():
-            continue
+            part = Path(str(theirs) + ".part")     # a Yade run cut before its end (kept as it is)
+            if not part.exists():
+                continue
+            keep = figs / (theirs.stem + "_cut.txt")
+            keep.write_text(part.read_text())
+            theirs = keep
+        if theirs.name.endswith("_cut.txt"):
+            cut_short = True
         meta_path = Path(str(ours).replace("_ours.txt", ".json"))
         meta = json.loads(meta_path.read_text()) if meta_path.exists() else {}
         so, o = read_series(ours)
@@ -307,6 +318,11 @@ def yade_section(outdir):
                   + (f"; wall time {walls}, run side by side" if walls else "") + ")", "",
                   "| part | component | pair lubrough | si | Yade 2023.02a | si | ratio |",
                   "|---|---|---|---|---|---|---|"]
+        if cut_short:
+            lines[-2:-2] = [f"Yade's run was cut at strain {sy[-1]:.2f} of the {meta.get('strain', 3.0):g} "
+                            "asked for (the session's time ran out): both codes are compared over the "
+                            "strain it reached. A rerun of the part runs Yade's series again from the "
+                            "start.", ""]
         for p, label in PARTS + (("total", "total"),):
             for c in ("xy", "yy", "zz", "xx"):
                 vals = []
