@@ -320,7 +320,7 @@ def yade_section(outdir):
                   "|---|---|---|---|---|---|---|"]
         if cut_short:
             lines[-2:-2] = [f"Yade's run was cut at strain {sy[-1]:.2f} of the {meta.get('strain', 3.0):g} "
-                            "asked for (the session's time ran out): both codes are compared over the "
+                            "asked for (cut before its end): both codes are compared over the "
                             "strain it reached. A rerun of the part runs Yade's series again from the "
                             "start.", ""]
         for p, label in PARTS + (("total", "total"),):
