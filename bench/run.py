@@ -950,14 +950,19 @@ def bench_yade_series(args):
                 [str(LMP), "-log", str(wd / "log.lammps"), "-screen", "none", "-nocite"] + cargs,
                 cwd=wd, env=dict(os.environ, OMP_NUM_THREADS="1"), stdout=subprocess.PIPE,
                 stderr=subprocess.STDOUT, text=True)))
-        walls, failed = {}, []
+        walls, failed, ended = {}, [], {}
+        while len(ended) < len(procs):          # each code's own end time (they run side by side)
+            for code, _, proc in procs:
+                if code not in ended and proc.poll() is not None:
+                    ended[code] = time.time() - t0
+            time.sleep(1.0)
         for code, path, proc in procs:
             out, _ = proc.communicate()
             if proc.returncode != 0:
                 failed.append(f"{code} failed:\n{out[-3000:]}")
                 continue
             Path(f"{path}.part").replace(path)
-            walls[code] = round(time.time() - t0, 1)
+            walls[code] = round(ended[code], 1)
         old = json.loads(meta.read_text()) if meta.exists() else {}
         old.update(dict(N=n, phi=phi, dt=dt, steps=steps, every=every, strain=strain,
                         pairs_in_range=geo, parameters=RACE))
