@@ -936,9 +936,10 @@ def bench_yade_series(args):
             cmd = [yade, "-j1", "-n", "-x", str(HERE / "yade_shear.py"), str(data)] + \
                   [str(RACE[k]) for k in ("E", "ktratio", "mu", "eps", "cutlub", "theta")] + \
                   [repr(dt), "0", str(steps), f"series:{theirs}.part:{every}"]
+            ylog = open(Path(tempfile.mkdtemp(prefix="yade_series_")) / "yade.out", "w+")
             procs.append(("yade", theirs, subprocess.Popen(
                 cmd, cwd=outdir, env=dict(os.environ, OMP_NUM_THREADS="1"),
-                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)))
+                stdout=ylog, stderr=subprocess.STDOUT, text=True), ylog))
         if not series_complete(ours, strain):
             cargs = ["-in", str(HERE / "in.race"), "-var", "data", str(data), "-var", "dt", repr(dt),
                      "-var", "warm", "0", "-var", "steps", str(steps), "-var", "series",
@@ -946,18 +947,21 @@ def bench_yade_series(args):
             for k, v in RACE.items():
                 cargs += ["-var", k, str(v)]
             wd = Path(tempfile.mkdtemp(prefix="race_series_"))
+            olog = open(wd / "lmp.out", "w+")
             procs.append(("ours", ours, subprocess.Popen(
                 [str(LMP), "-log", str(wd / "log.lammps"), "-screen", "none", "-nocite"] + cargs,
-                cwd=wd, env=dict(os.environ, OMP_NUM_THREADS="1"), stdout=subprocess.PIPE,
-                stderr=subprocess.STDOUT, text=True)))
+                cwd=wd, env=dict(os.environ, OMP_NUM_THREADS="1"), stdout=olog,
+                stderr=subprocess.STDOUT, text=True), olog))
         walls, failed, ended = {}, [], {}
         while len(ended) < len(procs):          # each code's own end time (they run side by side)
-            for code, _, proc in procs:
+            for code, _, proc, _ in procs:
                 if code not in ended and proc.poll() is not None:
                     ended[code] = time.time() - t0
             time.sleep(1.0)
-        for code, path, proc in procs:
-            out, _ = proc.communicate()
+        for code, path, proc, logf in procs:
+            logf.seek(0)
+            out = logf.read()
+            logf.close()
             if proc.returncode != 0:
                 failed.append(f"{code} failed:\n{out[-3000:]}")
                 continue
