@@ -268,12 +268,26 @@ def tracking_strain(s, a, b, scale, tol):
     return float(s[bad[0] + 1]) if bad.size else float(s[-1])
 
 
+def _series_file(figs, stem, who):
+    """The series of one code ('ours' or 'yade') of a cross-check: the finished file, else a run
+    cut before its end (the bench's ``.part``, copied once to a ``_cut.txt`` that the report keeps).
+    Returns (path or None, cut)."""
+    final = figs / f"{stem}_{who}.txt"
+    kept = figs / f"{stem}_{who}_cut.txt"
+    part = figs / f"{stem}_{who}.txt.part"
+    if final.exists():
+        if kept.exists():
+            kept.unlink()                  # superseded by a finished run
+        return final, False
+    if part.exists():
+        kept.write_text("".join(l for l in part.read_text().splitlines(keepends=True)
+                                if l.endswith("\n")))
+    return (kept, True) if kept.exists() else (None, False)
+
+
 def yade_section(outdir):
     figs = Path(outdir)
-    found = sorted(figs.glob("yade_series_*_ours.txt"))
-    for f in figs.glob("yade_series_*_yade_cut.txt"):      # superseded by a finished run
-        if Path(str(f).replace("_yade_cut.txt", "_yade.txt")).exists():
-            f.unlink()
+    stems = sorted({f.name.split("_ours")[0] for f in figs.glob("yade_series_*_ours*")})
     lines = ["## Cross-check with Yade 2023.02a", "",
              "bench/run.py yade-series (part yade-crosscheck): the bench's packing (bench/in.pack) "
              "read into pair lubrough and into a fresh Yade scene (Yade's interaction count asserted "
@@ -285,25 +299,28 @@ def yade_section(outdir):
              "sampled every 0.01 strain; means after the MSER cut of the total sigma_xy of each "
              "code, errors by block averages (pymbar's statistical-inefficiency error beside, si).",
              ""]
-    if not found:
-        return lines + ["(not run yet: tools/lubrough-validate --parts yade-crosscheck)", ""]
     plt = plots._pyplot()
-    for ours in found:
-        theirs = Path(str(ours).replace("_ours.txt", "_yade.txt"))
-        cut_short = None
-        if not theirs.exists():
-            part = Path(str(theirs) + ".part")     # a Yade run cut before its end (kept as it is)
-            if not part.exists():
-                continue
-            keep = figs / (theirs.stem + "_cut.txt")
-            keep.write_text(part.read_text())
-            theirs = keep
-        if theirs.name.endswith("_cut.txt"):
-            cut_short = True
-        meta_path = Path(str(ours).replace("_ours.txt", ".json"))
+    shown = 0
+    for stem in stems:
+        ours, ours_cut = _series_file(figs, stem, "ours")
+        theirs, cut_short = _series_file(figs, stem, "yade")
+        if ours is None or theirs is None:
+            continue
+        shown += 1
+        # the run's settings: the bench's record, else the file name (N, phi) and the series (dt)
+        meta_path = figs / f"{stem}.json"
         meta = json.loads(meta_path.read_text()) if meta_path.exists() else {}
+        if "N" not in meta:
+            _, _, n_txt, phi_txt = stem.split("_")
+            meta.update(N=int(n_txt), phi=float(phi_txt))
+            raw = np.loadtxt(ours, comments="#", ndmin=2)
+            if raw.shape[1] == 18 and raw.shape[0] > 1 and raw[1, 0] > 0:
+                meta["dt"] = float(raw[1, 1] / raw[1, 0])
         so, o = read_series(ours)
         sy, y = read_series(theirs)
+        asked = float(meta.get("strain", YADE_STRAIN))
+        ours_cut = ours_cut and so[-1] < asked - 0.015       # a .part that got to its end is whole
+        cut_short = cut_short and sy[-1] < asked - 0.015
         n = min(so.size, sy.size)
         so, sy = so[:n], sy[:n]
         tot = {k: {c: sum(d[f"{p}_{c}"][:n] for p, _ in PARTS) for c in ("xx", "yy", "zz", "xy")}
@@ -318,8 +335,9 @@ def yade_section(outdir):
                   + (f"; wall time {walls}, run side by side" if walls else "") + ")", "",
                   "| part | component | pair lubrough | si | Yade 2023.02a | si | ratio |",
                   "|---|---|---|---|---|---|---|"]
-        if cut_short:
-            lines[-2:-2] = [f"Yade's run was cut at strain {sy[-1]:.2f} of the {meta.get('strain', 3.0):g} "
+        if cut_short or ours_cut:
+            who = "Yade's" if cut_short else "Our"
+            lines[-2:-2] = [f"{who} run was cut at strain {min(sy[-1], so[-1]):.2f} of the {asked:g} "
                             "asked for (cut before its end): both codes are compared over the "
                             "strain it reached. A rerun of the part runs Yade's series again from the "
                             "start.", ""]
@@ -358,6 +376,8 @@ def yade_section(outdir):
         png = f"yade_series_{meta.get('N', 'N')}_{phi}.png"
         plots._save(fig, figs / png)
         lines += [f"![stress series of both codes, phi = {phi}](validation/{png})", ""]
+    if not shown:
+        lines += ["(not run yet: tools/lubrough-validate --parts yade-crosscheck)", ""]
     return lines
 
 
