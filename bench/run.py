@@ -927,6 +927,16 @@ def bench_yade_series(args):
         ours = outdir / f"yade_series_{n}_{phi:.3f}_ours.txt"
         theirs = outdir / f"yade_series_{n}_{phi:.3f}_yade.txt"
         meta = outdir / f"yade_series_{n}_{phi:.3f}.json"
+        for path in (ours, theirs):     # a run that finished while its bench was cut
+            part = Path(f"{path}.part")
+            if not path.exists() and series_complete(part, strain):
+                part.replace(path)
+        if args.series_collect:         # only that, and the record of the settings
+            old = json.loads(meta.read_text()) if meta.exists() else {}
+            old.update(dict(N=n, phi=phi, dt=dt, steps=steps, every=every, strain=strain,
+                            pairs_in_range=geo, parameters=RACE))
+            meta.write_text(json.dumps(old, indent=1) + "\n")
+            continue
         procs, t0 = [], time.time()
         if not series_complete(theirs, strain):
             check = race_yade(yade, data, dt, 0, 0, "fixed")
@@ -1020,6 +1030,8 @@ def main():
     ap.add_argument("--series-strain", type=float, default=3.0,
                     help="strain of yade-series (default 3)")
     ap.add_argument("--series-dir", default=None, help="where yade-series writes (default bench/results)")
+    ap.add_argument("--series-collect", action="store_true",
+                    help="yade-series: start nothing, keep what finished and record the settings")
     ap.add_argument("--quick", action="store_true", help="small and short (a smoke test, seconds)")
     ap.add_argument("--tag", default="", help="suffix of the results file (effects-ir, e.g. 'before' "
                     "with LUBROUGH_LMP set to another build)")
