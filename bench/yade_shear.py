@@ -59,8 +59,7 @@ def main():
     O.periodic = True
     O.cell.hSize = Matrix3(lx, 0, 0, 0, ly, 0, 0, 0, lz)
     # flip the sheared cell to its most compact image as LAMMPS' fix deform ... flip yes does; an
-    # unflipped cell grows ever more skewed and the collider's cost with it (a 3-strain run at
-    # N = 1000 slowed from ~9 s to ~60 s per 0.01 strain before this)
+    # unflipped cell grows ever more skewed over a long run (Cell.flipFlippable defaults to false)
     O.cell.flipFlippable = True
     mat = O.materials.append(FrictMat(young=young, poisson=ktratio, frictionAngle=math.atan(mu),
                                       density=rhos.pop()))
