@@ -86,13 +86,13 @@ def test_resumed_point_equals_uncut_run(uncut, tmp_path):
     # the window average of the resumed run covers the whole last half (resumed before it)
     assert abs(float(row["window_etar"]) - float(uncut["window_etar"])) <= \
         3.0 * float(uncut["etar_err"]) + 1e-9
-    # the newest checkpoint stays, the older ones are gone
-    assert len(sweep.checkpoints(wd)) == 1
+    # a finished point keeps its newest restart file as final.restart, no checkpoint
+    assert sweep.checkpoints(wd) == [] and (wd / sweep.FINAL_RESTART).is_file()
 
 
 def test_restart_beyond_the_end_is_an_error(uncut, tmp_path):
     wd = Path(uncut["workdir"])
-    (_, restart), = sweep.checkpoints(wd)
+    restart = wd / sweep.FINAL_RESTART
     short = dict(POINT, strain=0.1, checkpoint=CKPT, resume=str(restart))
     cmd = [os.environ.get("LUBROUGH_LMP", str(REPO / "build" / "lmp")), "-in",
            str(REPO / "examples" / "in.shear"), "-log", "none", "-echo", "screen"]

@@ -30,7 +30,7 @@ def test_quick_validation_writes_report(tmp_path):
         assert float(rows[0]["etar_err_si"]) > 0.0 and float(rows[0]["etar_g"]) >= 1.0 - 1e-9
         wd = Path(rows[0]["workdir"])
         wd = wd if wd.is_absolute() else REPO / wd
-        assert len(list(wd.glob("ckpt.*.restart"))) == 1    # the newest checkpoint is kept
+        assert not list(wd.glob("ckpt.*.restart")) and (wd / "final.restart").is_file()
     assert "## Cross-check with Yade" in text               # opt-in part: the section says so
     forcing = text.split("## Gradient-direction resuspension: the forcing")[1].split("\n## ")[0]
     frows = [l for l in forcing.splitlines() if l.startswith("| 200 | 0.02 |")]

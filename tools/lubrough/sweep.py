@@ -757,6 +757,8 @@ def run_subprocess(job, point, workdir, nprocs=1, lmp=None, mpiexec=None, mpiexe
 #: restart files an input writes when it gets ``-var checkpoint S`` (examples/in.shear: one every
 #: S strain units, named by their time step) and continues from with ``-var resume FILE``
 CHECKPOINT_GLOB = "ckpt.*.restart"
+#: what a finished point keeps of its restart files (not a checkpoint: a rerun starts afresh)
+FINAL_RESTART = "final.restart"
 _CKPT_STEP = re.compile(r"^ckpt\.(\d+)\.restart$")
 
 
@@ -915,8 +917,13 @@ def run_point(job, point, workdir, runner="python", nprocs=1, lmp=None, mpiexec=
     row["dt"] = values.get("dt")
     if ckpt is not None:
         row["resumes"] = len(resumes_file.read_text().split()) if resumes_file.exists() else 0
-        for _, f in checkpoints(workdir)[:-1]:     # the newest stays: a longer run can go on from it
+        # a finished point is never resumed: its newest restart file becomes final.restart (a
+        # longer run can start from it by hand: -var resume final.restart -var strain <more>)
+        found = checkpoints(workdir)
+        for _, f in found[:-1]:
             f.unlink()
+        if found:
+            found[-1][1].replace(workdir / FINAL_RESTART)
     row["wall_s"] = round(time.time() - t0, 3)
     row["workdir"] = str(workdir)
     return row
@@ -973,8 +980,9 @@ def run_points(input, points, out, outputs=None, series=None, series_every=None,
         directory; a point cut before its end (a killed job, a reboot, a wall-time limit) continues
         from its newest restart file when the sweep is run again, its series keeping the samples
         up to that step. A restart file cut while it was written is set aside
-        (``.unreadable``) and the one before it used. The row counts the cuts (``resumes``); the
-        newest restart file is kept.
+        (``.unreadable``) and the one before it used. The row counts the cuts (``resumes``); a
+        finished point keeps its newest restart file as ``final.restart`` (a rerun of the point
+        starts afresh; a longer run can start from it with ``-var resume``).
 
     Returns a :class:`SweepResult`. Failed points are reported there and in ``<out>.errors.jsonl``
     and are not written to ``out``.
