@@ -370,21 +370,20 @@ def _against_paper(entry):
 
 def _against_shear(ph, eta, shear_rows, comp):
     """Median ratio of the resuspension eta_ii to the homogeneous-shear eta_ii of the same campaign,
-    interpolated in log eta between the shear volume fractions (only inside their range)."""
+    interpolated in log eta between the shear volume fractions (only inside their range;
+    paper.agreement over every phi)."""
     if not shear_rows or not len(ph):
         return "n/a"
     name = f"eta{comp}{comp}"
-    sp = np.array([float(r["phi"]) for r in shear_rows])
-    se = np.array([float(r[name]) for r in shear_rows])
-    good = se > 0
-    sp, se = sp[good], se[good]
-    if sp.size < 2:
+    sp = [float(r["phi"]) for r in shear_rows]
+    se = [float(r[name]) for r in shear_rows]
+    if sum(1 for v in se if v > 0) < 2:
         return "n/a (fewer than two shear points)"
-    inside = (ph >= sp.min()) & (ph <= sp.max())
-    if not np.any(inside):
+    res = paper.agreement(ph, eta, sp, se, rng=(0.0, np.inf))
+    if res is None:
         return "n/a (no overlap in phi)"
-    ref = np.exp(np.interp(ph[inside], sp, np.log(se)))
-    return f"{np.median(eta[inside] / ref):.2f} (phi {ph[inside].min():.2f} … {ph[inside].max():.2f})"
+    _, _, med, (lo, hi) = res
+    return f"{med:.2f} (phi {lo:.2f} … {hi:.2f})"
 
 
 def _bed_velocity(entry, h):
