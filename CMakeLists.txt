@@ -5,7 +5,7 @@
 #
 # Outputs: build/lmp, build/liblammps.so, build/python/lammps (the LAMMPS Python module with the library
 # beside it), and the test programs under build/tests.
-cmake_minimum_required(VERSION 3.16)
+cmake_minimum_required(VERSION 3.18)
 project(lubrough CXX)
 
 set(LUBROUGH_LAMMPS_VERSION "4 Feb 2025")
@@ -103,6 +103,36 @@ add_subdirectory(${LAMMPS_SOURCE_DIR}/cmake ${CMAKE_CURRENT_BINARY_DIR}/lammps)
 file(GLOB LUBROUGH_SOURCES CONFIGURE_DEPENDS ${LUBROUGH_PKG_DIR}/[^.]*.cpp)
 list(FILTER LUBROUGH_SOURCES EXCLUDE REGEX ".*plugin\\.cpp$")
 target_sources(lammps PRIVATE ${LUBROUGH_SOURCES})
+# The batched law (lubrough_batch_law.h) is vectorised only where sqrt() need not set errno and
+# floating-point operations may be evaluated speculatively (both sides of a select); neither
+# changes a result (IEEE arithmetic either way; LAMMPS runs without floating-point traps). With
+# AVX2 (4 doubles per instruction; no FMA, so no contraction either) where the build machine has
+# it: LUBROUGH_AVX2=AUTO (default) detects it, ON forces it, OFF keeps SSE2 (2 doubles). The
+# results are bitwise the same either way.
+set(LUBROUGH_AVX2 AUTO CACHE STRING "Vectorise pair lubrough's batched law with AVX2 (AUTO, ON, OFF)")
+set(LUBROUGH_SIMD_FLAGS "")
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set(LUBROUGH_SIMD_FLAGS -fno-math-errno -fno-trapping-math)
+  if(LUBROUGH_AVX2 STREQUAL "AUTO")
+    include(CheckCXXSourceRuns)
+    set(CMAKE_REQUIRED_FLAGS "-mavx2")
+    check_cxx_source_runs("
+      #include <immintrin.h>
+      int main() {
+        if (!__builtin_cpu_supports(\"avx2\")) return 1;
+        double o[4];
+        _mm256_storeu_pd(o, _mm256_add_pd(_mm256_set1_pd(1.0), _mm256_set1_pd(1.0)));
+        return o[3] == 2.0 ? 0 : 1;
+      }" LUBROUGH_HOST_AVX2)
+    unset(CMAKE_REQUIRED_FLAGS)
+  endif()
+  if(LUBROUGH_AVX2 STREQUAL "ON" OR (LUBROUGH_AVX2 STREQUAL "AUTO" AND LUBROUGH_HOST_AVX2))
+    list(APPEND LUBROUGH_SIMD_FLAGS -mavx2)
+  endif()
+  set_source_files_properties(${LUBROUGH_PKG_DIR}/pair_lubrough.cpp TARGET_DIRECTORY lammps
+    PROPERTIES COMPILE_OPTIONS "${LUBROUGH_SIMD_FLAGS}")
+endif()
+message(STATUS "LubRough: batched law compiled with '${LUBROUGH_SIMD_FLAGS}'")
 target_include_directories(lammps PRIVATE ${LUBROUGH_PKG_DIR})
 target_link_libraries(lammps PRIVATE Eigen3::Eigen)
 

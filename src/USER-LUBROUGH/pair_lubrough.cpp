@@ -84,6 +84,8 @@ PairLubrough::PairLubrough(LAMMPS *lmp) :
 
   law.set_derived();
   plain_kernel = 0;
+  scalar_kernel = 0;
+  batch = new LubRough::PairBatch;
   split_now = 1;
   split_step = -1;
   set_history_layout();
@@ -105,6 +107,7 @@ PairLubrough::~PairLubrough()
 {
   delete[] svector;
   delete[] pvector;
+  delete batch;
   pvector = nullptr;
   memory->destroy(vsplit);
   memory->destroy(kstiff);
@@ -293,6 +296,13 @@ void PairLubrough::fill_coeffs(LubRough::PairInput &in, int itype, int jtype) co
 
 template <int EFF> void PairLubrough::eval(int history_update)
 {
+  // steps that advance the history evaluate the pairs in batches (bitwise the same forces)
+  if constexpr (LubRough::BatchLaw<EFF>::available) {
+    if (history_update && !scalar_kernel) {
+      eval_batch<EFF>();
+      return;
+    }
+  }
   using Law = LubRough::PairLaw<EFF>;
   constexpr bool lubn = Law::lubn;
   constexpr bool tangential = Law::tangential;
@@ -416,6 +426,271 @@ template <int EFF> void PairLubrough::eval(int history_update)
   }
 
   accumulate(w, cnt, umin, history_update);
+}
+
+/* ----------------------------------------------------------------------
+   the force loop of eval() on steps that advance the history, the law
+   evaluated in batches (LubRough::BatchLaw): the neighbor loop gathers the
+   pairs in range into a batch; a full batch is evaluated (several pairs per
+   instruction), its slow lanes by the scalar law, and its forces, torques,
+   history, split virial and counters are scattered in neighbor order, so
+   that every sum is accumulated in the order of eval()
+------------------------------------------------------------------------- */
+
+template <int EFF> void PairLubrough::eval_batch()
+{
+  using Law = LubRough::PairLaw<EFF>;
+  using Batch = LubRough::BatchLaw<EFF>;
+  constexpr int B = LubRough::BATCH;
+  constexpr bool lubn = Law::lubn;
+  constexpr bool tangential = Law::tangential;
+  constexpr bool rot = Law::rot;
+
+  double **x = atom->x;
+  double **v = atom->v;
+  double **f = atom->f;
+  double **omega = atom->omega;
+  double **torque = atom->torque;
+  double *radius = atom->radius;
+  int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const int ntp = atom->ntypes + 1;
+  const int newton_pair = force->newton_pair;
+  const LubRough::LawStep step{update->dt, 1};
+  const LubRough::LawSettings &s = law;
+  const LubRough::HistoryLayout &hl = hlayout;
+  const int nhist = hl.size;
+  const bool split = split_now;
+
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+  int **firsttouch = fix_history->firstflag;
+  double **firsthistory = fix_history->firstvalue;
+
+  double w[NPART][9];
+  std::memset(w, 0, sizeof(w));
+  double **vs = (split && peratom_split) ? vsplit : nullptr;
+  double cnt[NCOUNT] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  double umin = umin_ratio;
+
+  LubRough::PairBatch &b = *batch;
+  int bi[B], bj[B];
+  int *bt[B];
+  double *bh[B];
+  b.n = 0;
+
+  // the split virial, the counters and the global virial of one pair, as in eval()
+  auto tally_pair = [&](const LubRough::PairForces &o, int k, int i, int j, bool jown, double wgt) {
+    const double l[3] = {b.dx[k], b.dy[k], b.dz[k]};
+    if (split) {
+      if (EFF & CONTACT) tally_split(w, vs, i, j, jown, wgt, l, CONTACT_NORMAL, o.fn_con * o.n);
+      tally_split(w, vs, i, j, jown, wgt, l, LUB_NORMAL, o.fn_lub * o.n);
+      if (tangential) {
+        tally_split(w, vs, i, j, jown, wgt, l, CONTACT_TANGENTIAL, o.ftc);
+        tally_split(w, vs, i, j, jown, wgt, l, LUB_TANGENTIAL, o.ft - o.ftc);
+      }
+    }
+    count_pair(cnt, umin, o, wgt, b.hc[k], lubn, split);
+    if (evflag)
+      ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, o.fi.x, o.fi.y, o.fi.z, l[0], l[1], l[2]);
+  };
+
+  auto flush = [&]() {
+    Batch::evaluate(s, step.dt, b);
+    for (int k = 0; k < b.n; k++) {
+      const int i = bi[k], j = bj[k];
+      double *hp = bh[k];
+      LubRough::PairForces o;
+      if (b.slow[k] != 0.0) {
+        // a pair without history, or a gap step the batch does not take: the scalar law
+        LubRough::PairInput in;
+        in.del = {b.dx[k], b.dy[k], b.dz[k]};
+        in.v = {b.vx[k], b.vy[k], b.vz[k]};
+        in.wi = {b.wix[k], b.wiy[k], b.wiz[k]};
+        in.wj = {b.wjx[k], b.wjy[k], b.wjz[k]};
+        in.r = b.r[k];
+        in.un = b.un[k];
+        in.ri = b.ri[k];
+        in.rj = b.rj[k];
+        in.kn = b.kn[k];
+        in.kt = b.kt[k];
+        in.mu = b.mu[k];
+        in.hc = b.hc[k];
+        int t = *bt[k];
+        Law::evaluate(s, hl, step, in, hp, t, o);
+        *bt[k] = t;
+      } else {
+        // a lane of the batch: its results straight from the arrays
+        hp[hl.u] = b.hu[k];
+        hp[hl.q] = b.hq[k];
+        if (tangential) {
+          hp[hl.ft] = b.hfx[k];
+          hp[hl.ft + 1] = b.hfy[k];
+          hp[hl.ft + 2] = b.hfz[k];
+        }
+        if (Law::roll) {
+          hp[hl.mr] = b.hmx[k];
+          hp[hl.mr + 1] = b.hmy[k];
+          hp[hl.mr + 2] = b.hmz[k];
+        }
+        if (Law::twist) hp[hl.tw] = b.htw[k];
+        const double fx = b.fx[k], fy = b.fy[k], fz = b.fz[k];
+        f[i][0] += fx;
+        f[i][1] += fy;
+        f[i][2] += fz;
+        if (tangential || rot) {
+          torque[i][0] += b.tix[k];
+          torque[i][1] += b.tiy[k];
+          torque[i][2] += b.tiz[k];
+        }
+        const bool jown = newton_pair || j < nlocal;
+        if (jown) {
+          f[j][0] -= fx;
+          f[j][1] -= fy;
+          f[j][2] -= fz;
+          if (tangential || rot) {
+            torque[j][0] += b.tjx[k];
+            torque[j][1] += b.tjy[k];
+            torque[j][2] += b.tjz[k];
+          }
+        }
+        const double wgt = jown ? 1.0 : 0.5;
+        if (!split && !evflag) {
+          // count_pair() of a lane (one solve, never floored)
+          if (b.collapsed[k] != 0.0) cnt[4] += wgt;
+          const double u = b.u[k], hc = b.hc[k];
+          if (umin == 0.0 || u < umin * hc) umin = u / hc;
+          continue;
+        }
+        o.n = {b.nx[k], b.ny[k], b.nz[k]};
+        o.u = b.u[k];
+        o.fn_lub = b.fnl[k];
+        o.fn_con = b.fnc[k];
+        o.fi = {fx, fy, fz};
+        o.stats = {1, 0, 0};
+        o.incontact = b.incontact[k] != 0.0;
+        o.collapsed = b.collapsed[k] != 0.0;
+        if (tangential) {
+          o.ft = {b.hfx[k], b.hfy[k], b.hfz[k]};
+          o.ftc = {b.fcx[k], b.fcy[k], b.fcz[k]};
+        }
+        tally_pair(o, k, i, j, jown, wgt);
+        continue;
+      }
+
+      f[i][0] += o.fi.x;
+      f[i][1] += o.fi.y;
+      f[i][2] += o.fi.z;
+      if (tangential || rot) {
+        torque[i][0] += o.ti.x;
+        torque[i][1] += o.ti.y;
+        torque[i][2] += o.ti.z;
+      }
+      const bool jown = newton_pair || j < nlocal;
+      if (jown) {
+        f[j][0] -= o.fi.x;
+        f[j][1] -= o.fi.y;
+        f[j][2] -= o.fi.z;
+        if (tangential || rot) {
+          torque[j][0] += o.tj.x;
+          torque[j][1] += o.tj.y;
+          torque[j][2] += o.tj.z;
+        }
+      }
+      tally_pair(o, k, i, j, jown, jown ? 1.0 : 0.5);
+    }
+    b.n = 0;
+  };
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const double xi = x[i][0], yi = x[i][1], zi = x[i][2];
+    const double ri = radius[i];
+    const TypeCoeff *ci = &tcoeff[type[i] * ntp];
+    const int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    int *touch = firsttouch[i];
+    double *allhistory = firsthistory[i];
+
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      double *hp = &allhistory[nhist * jj];
+
+      // the rejections of eval()
+      const double l[3] = {xi - x[j][0], yi - x[j][1], zi - x[j][2]};
+      const double rj = radius[j];
+      const double radsum = ri + rj;
+      const TypeCoeff &c = ci[type[j]];
+      const double rsq = l[0] * l[0] + l[1] * l[1] + l[2] * l[2];
+      if (rsq >= c.cutsq * radsum * radsum && !(lubn && touch[jj])) {
+        drop_pair(touch[jj], hp, nhist);
+        continue;
+      }
+      const double r = std::sqrt(rsq);
+      const double un = r - radsum;
+      const double hc = coeff_hc(c, ri, rj);
+      if (!Law::in_range(r, un, Law::range(s, ri, rj, hc), touch[jj], hp, hl)) {
+        drop_pair(touch[jj], hp, nhist);
+        continue;
+      }
+      const int k = b.n;
+      b.dx[k] = l[0];
+      b.dy[k] = l[1];
+      b.dz[k] = l[2];
+      b.vx[k] = v[i][0] - v[j][0];
+      b.vy[k] = v[i][1] - v[j][1];
+      b.vz[k] = v[i][2] - v[j][2];
+      if (tangential || rot) {
+        b.wix[k] = omega[i][0];
+        b.wiy[k] = omega[i][1];
+        b.wiz[k] = omega[i][2];
+        b.wjx[k] = omega[j][0];
+        b.wjy[k] = omega[j][1];
+        b.wjz[k] = omega[j][2];
+      }
+      b.r[k] = r;
+      b.un[k] = un;
+      b.ri[k] = ri;
+      b.rj[k] = rj;
+      b.hc[k] = hc;
+      const double kn = coeff_kn(c, ri, rj);
+      b.kn[k] = kn;
+      b.kt[k] = (tangential || rot) ? coeff_kt(c, kn) : 0.0;
+      b.mu[k] = (EFF & FRICTION) ? c.mu : 0.0;
+      const int t = touch[jj];
+      b.slow[k] = t ? 0.0 : 1.0;
+      if (t) {
+        b.hu[k] = hp[hl.u];
+        b.hq[k] = hp[hl.q];
+        if (tangential) {
+          b.hfx[k] = hp[hl.ft];
+          b.hfy[k] = hp[hl.ft + 1];
+          b.hfz[k] = hp[hl.ft + 2];
+        }
+        if (Law::roll) {
+          b.hmx[k] = hp[hl.mr];
+          b.hmy[k] = hp[hl.mr + 1];
+          b.hmz[k] = hp[hl.mr + 2];
+        }
+        if (Law::twist) b.htw[k] = hp[hl.tw];
+      } else {
+        // (the scalar law evaluates this lane; the batch's values only have to be finite)
+        b.hu[k] = un > 0.0 ? un : hc;
+        b.hq[k] = b.hfx[k] = b.hfy[k] = b.hfz[k] = 0.0;
+        b.hmx[k] = b.hmy[k] = b.hmz[k] = b.htw[k] = 0.0;
+      }
+      bi[k] = i;
+      bj[k] = j;
+      bt[k] = &touch[jj];
+      bh[k] = hp;
+      if (++b.n == B) flush();
+    }
+  }
+  if (b.n) flush();
+
+  accumulate(w, cnt, umin, 1);
 }
 
 /* ----------------------------------------------------------------------
@@ -578,7 +853,8 @@ void PairLubrough::settings(int narg, char **arg)
   // parse and check everything first: a rejected command leaves the pair style as it was.
   // A repeated pair_style command starts again from the defaults.
   double n_cut = 2.0, n_theta = 0.55, n_keps = 1.0, n_kroll = 1.0;
-  int n_effects = LUBN | CONTACT | FRICTION | LUBT | ROLL | TWIST, n_exact = 0, n_plain = 0;
+  int n_effects = LUBN | CONTACT | FRICTION | LUBT | ROLL | TWIST, n_exact = 0, n_plain = 0,
+      n_scalar = 0;
 
   const double n_eta = utils::numeric(FLERR, arg[0], false, lmp);
   if (n_eta <= 0.0)
@@ -615,12 +891,19 @@ void PairLubrough::settings(int narg, char **arg)
       else
         error->all(FLERR, "Pair style lubrough radius must be 'mean' or 'exact', got '{}'", val);
     } else if (kw == "kernel") {
-      if (val == "generic")
+      if (val == "batch") {
         n_plain = 0;
-      else if (val == "plain")
+        n_scalar = 0;
+      } else if (val == "generic") {
+        n_plain = 0;
+        n_scalar = 1;
+      } else if (val == "plain") {
         n_plain = 1;
-      else
-        error->all(FLERR, "Pair style lubrough kernel must be 'generic' or 'plain', got '{}'", val);
+        n_scalar = 1;
+      } else
+        error->all(FLERR,
+                   "Pair style lubrough kernel must be 'batch', 'generic' or 'plain', got '{}'",
+                   val);
     } else if (kw == "cutoff" || kw == "theta" || kw == "keps" || kw == "kroll") {
       const double x = utils::numeric(FLERR, val, false, lmp);
       if (kw == "cutoff") {
@@ -674,6 +957,7 @@ void PairLubrough::settings(int narg, char **arg)
   law.exact = n_exact;
   law.set_derived();
   plain_kernel = n_plain;
+  scalar_kernel = n_scalar;
 
   set_history_layout();
   if (fix_history && LubRough::HistoryLayout::key(law.effects) != old_layout) {

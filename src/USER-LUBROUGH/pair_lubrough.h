@@ -18,7 +18,7 @@ PairStyle(lubrough,PairLubrough);
 
 #include "pair.h"
 
-#include "lubrough_pair_law.h"
+#include "lubrough_batch_law.h"
 
 namespace LAMMPS_NS {
 
@@ -84,6 +84,7 @@ class PairLubrough : public Pair {
   void report_timestep();
 
   template <int EFF> void eval(int history_update);
+  template <int EFF> void eval_batch();
   void eval_plain(int history_update);
   void accumulate(const double (*)[9], const double *, double, int);
   using KernelFn = void (PairLubrough::*)(int);
@@ -102,8 +103,10 @@ class PairLubrough : public Pair {
  protected:
   LubRough::LawSettings law;          // the settings of pair_style the law reads
   LubRough::HistoryLayout hlayout;    // the per-pair history of the active effects
-  int plain_kernel;    // 1: the hand-written normal + contact kernel (benchmark reference)
-  int split_now;       // 1: this step tallies the virial split
+  int plain_kernel;     // 1: the hand-written normal + contact kernel (benchmark reference)
+  int scalar_kernel;    // 1: one pair at a time (kernel generic); 0: in batches (kernel batch)
+  LubRough::PairBatch *batch;    // the pairs of the batch being gathered
+  int split_now;                 // 1: this step tallies the virial split
 
   // per type pair input (as given by pair_coeff; 0 if mixed)
   double **kn_in, **kt_in, **mu_in, **eps_in;

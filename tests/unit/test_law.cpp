@@ -1,6 +1,7 @@
 // Unit tests of the LAMMPS-free law header against analytic results (../shared references, §2.3,
 // §4.1, §4.5) and against conservation/dissipation properties. No LAMMPS involved.
 
+#include "lubrough_batch_law.h"
 #include "lubrough_law.h"
 #include "lubrough_pair_law.h"
 #include "lubrough_shear_control.h"
@@ -8,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <vector>
 
@@ -469,4 +471,220 @@ TEST(ShearControl, JammedStrainIsBounded)
   EXPECT_LT(rate, rate0 * 1e-80);
   EXPECT_LT(strain, rate0 * c.tau * 1.01);
   EXPECT_GT(strain, rate0 * c.tau * 0.99);
+}
+
+// the batched law (lubrough_batch_law.h) against the scalar law, lane by lane, bitwise: random
+// touched pairs from deep contact to the end of the lubrication range, sticking and slipping
+// friction, zero and non-zero stored forces and moments, both radius conventions. A lane the
+// batch leaves to the scalar law (slow) must be one whose gap step the scalar law sub-steps or
+// floors; every other lane must carry the scalar law's forces, torques and history exactly.
+namespace {
+
+bool same(double a, double b)
+{
+  return std::memcmp(&a, &b, sizeof(double)) == 0;
+}
+
+template <int EFF> void batch_against_scalar(int exact, unsigned seed)
+{
+  using Law = PairLaw<EFF>;
+  LawSettings s;
+  s.eta = 1.3;
+  s.cut_lub = 2.0;
+  s.theta = 0.55;
+  s.keps_ratio = 1.0;
+  s.kroll = 1.0;
+  s.effects = EFF;
+  s.exact = exact;
+  s.set_derived();
+  const HistoryLayout h = HistoryLayout::of(EFF);
+  const double dt = 2e-4;
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<double> U(-1.0, 1.0), P(0.0, 1.0);
+  std::vector<PairInput> ins;
+  std::vector<std::vector<double>> hists;
+  PairBatch b;
+  b.n = 0;
+  int nslow = 0;
+  for (int k = 0; k < BATCH; k++) {
+    PairInput in;
+    in.ri = 1.0 + 0.1 * U(gen);
+    in.rj = 1.0 + 0.1 * U(gen);
+    in.kn = 1e4 * (1.0 + 0.5 * P(gen));
+    in.kt = 0.5 * in.kn;
+    in.mu = 0.5;
+    in.hc = 1e-3 * (in.ri + in.rj);
+    // gaps from deep contact (u_n < 0) to the lubrication range 2 abar, on a log scale near h_c
+    const double abar = 0.5 * (in.ri + in.rj);
+    const double un = (k % 4 == 0) ? -in.hc * P(gen) : in.hc * std::pow(10.0, 3.5 * P(gen) - 1.0);
+    in.un = std::fmin(un, 1.9 * abar);
+    in.r = in.ri + in.rj + in.un;
+    Vec3 d{U(gen), U(gen), U(gen)};
+    d = (in.r / norm(d)) * d;
+    in.del = d;
+    const double vs = (k % 3 == 0) ? 1e-3 : 1.0;    // slow approach or fast shear
+    in.v = {vs * U(gen), vs * U(gen), vs * U(gen)};
+    in.wi = {U(gen), U(gen), U(gen)};
+    in.wj = {U(gen), U(gen), U(gen)};
+    // a stored state near the present gap; zero stored force/moment on some lanes
+    std::vector<double> hist(h.size, 0.0);
+    if (h.u >= 0) {
+      hist[h.u] = std::fmax(in.un, 0.0) + in.hc * (0.05 + 2.0 * P(gen));
+      hist[h.q] = 1e-2 * U(gen);
+    }
+    const double fscale = (k % 5 == 0) ? 0.0 : ((k % 2) ? 1e-3 : 10.0);    // stick / slip
+    if (h.ft >= 0)
+      for (int m = 0; m < 3; m++) hist[h.ft + m] = fscale * U(gen);
+    if (h.mr >= 0)
+      for (int m = 0; m < 3; m++) hist[h.mr + m] = fscale * U(gen);
+    if (h.tw >= 0) hist[h.tw] = fscale * U(gen);
+    ins.push_back(in);
+    hists.push_back(hist);
+    b.dx[k] = in.del.x;
+    b.dy[k] = in.del.y;
+    b.dz[k] = in.del.z;
+    b.vx[k] = in.v.x;
+    b.vy[k] = in.v.y;
+    b.vz[k] = in.v.z;
+    b.wix[k] = in.wi.x;
+    b.wiy[k] = in.wi.y;
+    b.wiz[k] = in.wi.z;
+    b.wjx[k] = in.wj.x;
+    b.wjy[k] = in.wj.y;
+    b.wjz[k] = in.wj.z;
+    b.r[k] = in.r;
+    b.un[k] = in.un;
+    b.ri[k] = in.ri;
+    b.rj[k] = in.rj;
+    b.kn[k] = in.kn;
+    b.kt[k] = in.kt;
+    b.mu[k] = in.mu;
+    b.hc[k] = in.hc;
+    b.hu[k] = h.u >= 0 ? hist[h.u] : 0.0;
+    b.hq[k] = h.q >= 0 ? hist[h.q] : 0.0;
+    b.hfx[k] = h.ft >= 0 ? hist[h.ft] : 0.0;
+    b.hfy[k] = h.ft >= 0 ? hist[h.ft + 1] : 0.0;
+    b.hfz[k] = h.ft >= 0 ? hist[h.ft + 2] : 0.0;
+    b.hmx[k] = h.mr >= 0 ? hist[h.mr] : 0.0;
+    b.hmy[k] = h.mr >= 0 ? hist[h.mr + 1] : 0.0;
+    b.hmz[k] = h.mr >= 0 ? hist[h.mr + 2] : 0.0;
+    b.htw[k] = h.tw >= 0 ? hist[h.tw] : 0.0;
+    b.slow[k] = 0.0;
+    b.n++;
+  }
+  BatchLaw<EFF>::evaluate(s, dt, b);
+  int ncontact = 0, nslip = 0;
+  for (int k = 0; k < b.n; k++) {
+    std::vector<double> hist = hists[k];
+    int touch = 1;
+    PairForces o;
+    Law::evaluate(s, h, {dt, 1}, ins[k], hist.data(), touch, o);
+    const bool scalar_slow = o.stats.nsub != 1 || o.stats.floored;
+    ASSERT_EQ(b.slow[k] != 0.0, scalar_slow) << "lane " << k;
+    if (scalar_slow) {
+      nslow++;
+      continue;
+    }
+    ncontact += o.incontact;
+    const double cap = ins[k].mu * o.fn_con;
+    if (o.incontact && norm(o.ftc) >= cap * (1.0 - 1e-12)) nslip++;
+    EXPECT_TRUE(same(b.u[k], o.u)) << "lane " << k;
+    EXPECT_TRUE(same(b.fnl[k], o.fn_lub)) << "lane " << k;
+    EXPECT_TRUE(same(b.fnc[k], o.fn_con)) << "lane " << k;
+    EXPECT_TRUE(same(b.fx[k], o.fi.x) && same(b.fy[k], o.fi.y) && same(b.fz[k], o.fi.z))
+        << "lane " << k << ": " << b.fx[k] << " vs " << o.fi.x;
+    EXPECT_EQ(b.incontact[k] != 0.0, o.incontact != 0) << "lane " << k;
+    EXPECT_EQ(b.collapsed[k] != 0.0, o.collapsed != 0) << "lane " << k;
+    if (Law::tangential || Law::rot) {
+      EXPECT_TRUE(same(b.tix[k], o.ti.x) && same(b.tiy[k], o.ti.y) && same(b.tiz[k], o.ti.z))
+          << "lane " << k << ": " << b.tix[k] << " vs " << o.ti.x;
+      EXPECT_TRUE(same(b.tjx[k], o.tj.x) && same(b.tjy[k], o.tj.y) && same(b.tjz[k], o.tj.z))
+          << "lane " << k;
+    }
+    if (Law::tangential) {
+      EXPECT_TRUE(same(b.fcx[k], o.ftc.x) && same(b.fcy[k], o.ftc.y) && same(b.fcz[k], o.ftc.z))
+          << "lane " << k;
+      EXPECT_TRUE(same(b.hfx[k], hist[h.ft]) && same(b.hfy[k], hist[h.ft + 1]) &&
+                  same(b.hfz[k], hist[h.ft + 2]))
+          << "lane " << k;
+    }
+    EXPECT_TRUE(same(b.hu[k], hist[h.u]) && same(b.hq[k], hist[h.q])) << "lane " << k;
+    if (Law::roll)
+      EXPECT_TRUE(same(b.hmx[k], hist[h.mr]) && same(b.hmy[k], hist[h.mr + 1]) &&
+                  same(b.hmz[k], hist[h.mr + 2]))
+          << "lane " << k;
+    if (Law::twist) EXPECT_TRUE(same(b.htw[k], hist[h.tw])) << "lane " << k;
+  }
+  // the draw covers the cases: most lanes in the batch, contacts, and (with friction) slip
+  EXPECT_LT(nslow, BATCH / 4);
+  if (Law::contact) EXPECT_GT(ncontact, 4);
+  if (Law::fric) EXPECT_GT(nslip, 0);
+}
+
+}    // namespace
+
+TEST(BatchLaw, BitwiseTheScalarLaw)
+{
+  for (unsigned seed = 1; seed <= 20; seed++) {
+    for (int exact = 0; exact <= 1; exact++) {
+      batch_against_scalar<ALL_EFFECTS>(exact, seed);
+      batch_against_scalar<ALL_EFFECTS & ~ROLL>(exact, seed);
+      batch_against_scalar<ALL_EFFECTS & ~TWIST>(exact, seed);
+      batch_against_scalar<LUBN | CONTACT>(exact, seed);
+      batch_against_scalar<LUBN | CONTACT | FRICTION>(exact, seed);
+      batch_against_scalar<LUBN | CONTACT | LUBT>(exact, seed);
+      batch_against_scalar<LUBN | LUBT | ROLL | TWIST>(exact, seed);
+    }
+  }
+}
+
+// a lane whose gap step has no positive root at the full step is left to the scalar law
+TEST(BatchLaw, FailedStepIsLeftToTheScalarLaw)
+{
+  LawSettings s;
+  s.eta = 1.0;
+  s.theta = 0.5;
+  s.effects = LUBN | CONTACT;
+  s.set_derived();
+  const HistoryLayout h = HistoryLayout::of(s.effects);
+  PairBatch b;
+  b.n = 1;
+  // a fast separation from a tiny gap: the trapezoidal step overshoots to a negative gap
+  PairInput in;
+  in.ri = in.rj = 1.0;
+  in.kn = 1e6;
+  in.kt = 5e5;
+  in.mu = 0.5;
+  in.hc = 2e-3;
+  in.un = 1e-2;
+  in.r = 2.0 + in.un;
+  in.del = {in.r, 0.0, 0.0};
+  in.v = {-50.0, 0.0, 0.0};
+  in.wi = in.wj = {0.0, 0.0, 0.0};
+  std::vector<double> hist(h.size, 0.0);
+  hist[h.u] = 1e-6;
+  hist[h.q] = -1e3;
+  int touch = 1;
+  PairForces o;
+  std::vector<double> hs = hist;
+  PairLaw<LUBN | CONTACT>::evaluate(s, h, {1e-3, 1}, in, hs.data(), touch, o);
+  b.dx[0] = in.del.x;
+  b.dy[0] = in.del.y;
+  b.dz[0] = in.del.z;
+  b.vx[0] = in.v.x;
+  b.vy[0] = b.vz[0] = 0.0;
+  b.r[0] = in.r;
+  b.un[0] = in.un;
+  b.ri[0] = in.ri;
+  b.rj[0] = in.rj;
+  b.kn[0] = in.kn;
+  b.kt[0] = in.kt;
+  b.mu[0] = in.mu;
+  b.hc[0] = in.hc;
+  b.hu[0] = hist[h.u];
+  b.hq[0] = hist[h.q];
+  b.slow[0] = 0.0;
+  ASSERT_TRUE(o.stats.nsub > 1 || o.stats.floored) << "the case no longer needs sub-steps";
+  BatchLaw<LUBN | CONTACT>::evaluate(s, 1e-3, b);
+  EXPECT_NE(b.slow[0], 0.0);
 }

@@ -1,0 +1,83 @@
+"""The batched kernel (pair_style lubrough ... kernel batch, the default: the pairs in range
+gathered into batches and the law evaluated several pairs per instruction) against the kernel
+that evaluates one pair at a time (kernel generic): the same trajectories (x, v, omega), forces,
+torques, split virial, per-atom split and counters to the last bit, with newton on and off, on 1
+and 2 ranks, both radius conventions and two effect sets, in a sheared Lees-Edwards box where
+pairs come into range, touch, slip and leave. The thermo lines every 10 steps exercise the steps
+that tally the split; the steps between them the path that does not. The scalar law itself is
+checked against analytic references by test_pair_two_spheres.py; the batched law against it
+lane by lane in the unit tests (BatchLaw.BitwiseTheScalarLaw)."""
+
+import numpy as np
+import pytest
+
+from lubrough_testing import random_packing, read_dump, run_lmp, shear_velocities, write_data
+
+COLS = ["x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "fx", "fy", "fz", "tqx", "tqy", "tqz"]
+
+INPUT = """
+units           lj
+atom_style      sphere
+atom_modify     map array
+comm_modify     vel yes
+newton          ${newton}
+read_data       ${data}
+pair_style      lubrough 1.0 ${effects} ${kernel}
+pair_coeff      1 1 kn 1e4 ktratio 0.5 mu 0.5 eps 1e-2
+neighbor        0.3 bin
+neigh_modify    every 1 delay 0 check yes
+timestep        1e-3
+fix             integrate all nve/sphere
+fix             shear all deform 1 xy erate 1.0 remap v flip yes units box
+compute         W all pair lubrough
+compute         S all lubrough/stress
+group           half id 1:150
+compute         SH half lubrough/stress
+thermo_style    custom step c_W[2] c_W[11] c_W[23] c_W[32] c_W[37] c_W[38] c_W[41] c_S[2][4] c_S[3][5] c_SH[1][2] c_SH[2][2] c_SH[4][5] pxy
+thermo_modify   norm no format float %.17g lost error
+thermo          10
+run             400
+write_dump      all custom final.dump id x y z vx vy vz omegax omegay omegaz fx fy fz tqx tqy tqz modify format float %.17g
+"""
+NCOL = 14
+
+
+@pytest.fixture(scope="module")
+def packing(tmp_path_factory):
+    d = tmp_path_factory.mktemp("pack")
+    L, x, r = random_packing(300, 0.33, seed=23)
+    write_data(d / "data.pack", L, x, r, v=shear_velocities(x, 1.0, 0.3, seed=7))
+    return d / "data.pack"
+
+
+def _run(tmp_path, packing, kernel, newton, nprocs, effects):
+    d = tmp_path / f"{kernel}_{newton}_{nprocs}"
+    d.mkdir()
+    (d / "in.batch").write_text(INPUT)
+    log = run_lmp(d / "in.batch", nprocs, {"data": packing, "newton": newton, "effects": effects,
+                                           "kernel": "kernel " + kernel}, cwd=d)
+    rows = []
+    for line in log.splitlines():
+        parts = line.split()
+        if len(parts) == NCOL and parts[0].isdigit():
+            rows.append([float(p) for p in parts])
+    dump = read_dump(d / "final.dump")
+    dump.update({"wx": dump["omegax"], "wy": dump["omegay"], "wz": dump["omegaz"]})
+    return np.array(rows), dump
+
+
+@pytest.mark.parametrize("newton,nprocs,effects", [
+    ("on", 1, ""), ("off", 1, "radius exact"), ("on", 2, ""),
+    ("on", 1, "rolling no twisting no"),
+])
+def test_batch_kernel_equals_generic(tmp_path, packing, newton, nprocs, effects):
+    gen, gdump = _run(tmp_path, packing, "generic", newton, nprocs, effects)
+    bat, bdump = _run(tmp_path, packing, "batch", newton, nprocs, effects)
+    assert gen.shape == bat.shape and gen.shape[0] == 41
+    # the run did something: pairs in range, contacts, contact and lubrication stresses
+    assert gen[-1, 5] > 500 and gen[1:, 6].max() > 0
+    assert np.abs(gen[1:, 1]).max() > 0 and np.abs(gen[1:, 3]).max() > 0
+    # bitwise: the same numbers printed at 17 digits
+    np.testing.assert_array_equal(gen, bat)
+    for c in COLS:
+        np.testing.assert_array_equal(gdump[c], bdump[c], err_msg=c)
