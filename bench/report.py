@@ -112,15 +112,20 @@ def section_before_after(suffix):
         return []
     col = "pair_inclusive_instructions_per_particle_step"
     old = {r["effects"]: r for r in before}
-    lines = ["### This round's kernel: before and after", "",
-             "The law of one pair is now `LubRough::PairLaw` (lubrough_pair_law.h); the force loop "
+    lines = ["### The kernel: before (the issue's kernel) and after", "",
+             "Two rounds of changes against the kernel the issue measured (commit b74b1a0). Round 5: "
+             "the law of one pair is `LubRough::PairLaw` (lubrough_pair_law.h); the force loop "
              "tallies the four 3x3 split virials and the pvector counters only on steps that tally "
              "energy or virial (LAMMPS' eflag/vflag: thermo, compute pair, compute lubrough/stress), "
              "rolling and twisting share one ln(a/u), the viscous prefactors and the per type pair "
-             "coefficients are derived once. Trajectories are bitwise those of the previous kernel. "
-             "Instructions per particle-step of the pair style's compute(), libm calls included "
-             "(inclusive), and of the pair style's own functions (exclusive), same command and packing "
-             "(the before build is commit b74b1a0):", "",
+             "coefficients are derived once. Round 6: `kernel batch` (the default) gathers the pairs "
+             "in range into batches of 64 and evaluates the law of a batch in structure-of-arrays "
+             "form (`LubRough::BatchLaw`, lubrough_batch_law.h), 4 pairs per instruction with AVX2 "
+             "(both sides of each branch computed and selected per pair), the two logarithms in a "
+             "scalar loop between the two vector passes. Trajectories are bitwise those of the "
+             "issue's kernel. Instructions per particle-step of the pair style's compute(), libm "
+             "calls included (inclusive), and of the pair style's own functions (exclusive), same "
+             "command and packing (the before build is commit b74b1a0):", "",
              "| effects | inclusive before | inclusive after | after / before | exclusive before | exclusive after | after / before |",
              "|---|---|---|---|---|---|---|"]
     for r in after:

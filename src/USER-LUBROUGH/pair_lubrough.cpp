@@ -613,6 +613,14 @@ template <int EFF> void PairLubrough::eval_batch()
     const int jnum = numneigh[i];
     int *touch = firsttouch[i];
     double *allhistory = firsthistory[i];
+    // i's velocities once (the batch's stores could alias them for the compiler)
+    const double vix = v[i][0], viy = v[i][1], viz = v[i][2];
+    double wix = 0.0, wiy = 0.0, wiz = 0.0;
+    if (tangential || rot) {
+      wix = omega[i][0];
+      wiy = omega[i][1];
+      wiz = omega[i][2];
+    }
 
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
@@ -639,16 +647,18 @@ template <int EFF> void PairLubrough::eval_batch()
       b.dx[k] = l[0];
       b.dy[k] = l[1];
       b.dz[k] = l[2];
-      b.vx[k] = v[i][0] - v[j][0];
-      b.vy[k] = v[i][1] - v[j][1];
-      b.vz[k] = v[i][2] - v[j][2];
+      const double *vj = v[j];
+      b.vx[k] = vix - vj[0];
+      b.vy[k] = viy - vj[1];
+      b.vz[k] = viz - vj[2];
       if (tangential || rot) {
-        b.wix[k] = omega[i][0];
-        b.wiy[k] = omega[i][1];
-        b.wiz[k] = omega[i][2];
-        b.wjx[k] = omega[j][0];
-        b.wjy[k] = omega[j][1];
-        b.wjz[k] = omega[j][2];
+        const double *wj = omega[j];
+        b.wix[k] = wix;
+        b.wiy[k] = wiy;
+        b.wiz[k] = wiz;
+        b.wjx[k] = wj[0];
+        b.wjy[k] = wj[1];
+        b.wjz[k] = wj[2];
       }
       b.r[k] = r;
       b.un[k] = un;
