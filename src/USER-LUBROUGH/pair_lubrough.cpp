@@ -267,6 +267,34 @@ LUBROUGH_INLINE void count_pair(double *cnt, double &umin, const LubRough::PairF
   if (lubn && (umin == 0.0 || o.u < umin * hc)) umin = o.u / hc;
 }
 
+/* the force of a pair on i (and -f on j) and its torques, j's only where j is owned or newton is
+   on (jown) */
+
+template <bool TORQUE>
+LUBROUGH_INLINE void add_pair_forces(double **f, double **torque, int i, int j, bool jown,
+                                     const LubRough::Vec3 &fi, const LubRough::Vec3 &ti,
+                                     const LubRough::Vec3 &tj)
+{
+  f[i][0] += fi.x;
+  f[i][1] += fi.y;
+  f[i][2] += fi.z;
+  if (TORQUE) {
+    torque[i][0] += ti.x;
+    torque[i][1] += ti.y;
+    torque[i][2] += ti.z;
+  }
+  if (jown) {
+    f[j][0] -= fi.x;
+    f[j][1] -= fi.y;
+    f[j][2] -= fi.z;
+    if (TORQUE) {
+      torque[j][0] += tj.x;
+      torque[j][1] += tj.y;
+      torque[j][2] += tj.z;
+    }
+  }
+}
+
 /* forget the state of a pair that left the range */
 
 LUBROUGH_INLINE void drop_pair(int &touch, double *hist, int n)
@@ -286,6 +314,45 @@ void PairLubrough::fill_coeffs(LubRough::PairInput &in, int itype, int jtype) co
   in.kt = coeff_kt(c, in.kn);
   in.mu = c.mu;
   in.hc = coeff_hc(c, in.ri, in.rj);
+}
+
+/* ----------------------------------------------------------------------
+   what one pair adds to the split virial (l (x) f per part, weighted as
+   ev_tally_xyz does globally), to the counters and to the global virial
+------------------------------------------------------------------------- */
+
+template <int EFF>
+void PairLubrough::tally_pair(Tallies &t, const LubRough::PairForces &o, const double *l, int i,
+                              int j, bool jown, double hc)
+{
+  constexpr bool lubn = EFF & LUBN;
+  constexpr bool tangential = LubRough::PairLaw<EFF>::tangential;
+  const double wgt = jown ? 1.0 : 0.5;
+  if (t.split) {
+    if (EFF & CONTACT) tally_split(t.w, t.vs, i, j, jown, wgt, l, CONTACT_NORMAL, o.fn_con * o.n);
+    if (lubn) tally_split(t.w, t.vs, i, j, jown, wgt, l, LUB_NORMAL, o.fn_lub * o.n);
+    if (tangential) {
+      tally_split(t.w, t.vs, i, j, jown, wgt, l, CONTACT_TANGENTIAL, o.ftc);
+      tally_split(t.w, t.vs, i, j, jown, wgt, l, LUB_TANGENTIAL, o.ft - o.ftc);
+    }
+  }
+  count_pair(t.cnt, t.umin, o, wgt, hc, lubn, t.split);
+  if (evflag)
+    ev_tally_xyz(i, j, atom->nlocal, force->newton_pair, 0.0, 0.0, o.fi.x, o.fi.y, o.fi.z, l[0],
+                 l[1], l[2]);
+}
+
+/* the rank-local tallies of a force loop, empty */
+
+PairLubrough::Tallies PairLubrough::new_tallies() const
+{
+  Tallies t;
+  std::memset(t.w, 0, sizeof(t.w));
+  t.vs = (split_now && peratom_split) ? vsplit : nullptr;
+  for (int m = 0; m < NCOUNT; m++) t.cnt[m] = 0.0;
+  t.umin = umin_ratio;
+  t.split = split_now;
+  return t;
 }
 
 /* ----------------------------------------------------------------------
@@ -322,7 +389,6 @@ template <int EFF> void PairLubrough::eval(int history_update)
   const LubRough::LawSettings &s = law;
   const LubRough::HistoryLayout &hl = hlayout;
   const int nhist = hl.size;
-  const bool split = split_now;
 
   const int inum = list->inum;
   const int *ilist = list->ilist;
@@ -331,11 +397,7 @@ template <int EFF> void PairLubrough::eval(int history_update)
   int **firsttouch = fix_history->firstflag;
   double **firsthistory = fix_history->firstvalue;
 
-  double w[NPART][9];
-  std::memset(w, 0, sizeof(w));
-  double **vs = (split && peratom_split) ? vsplit : nullptr;
-  double cnt[NCOUNT] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-  double umin = umin_ratio;
+  Tallies tl = new_tallies();
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
@@ -388,44 +450,13 @@ template <int EFF> void PairLubrough::eval(int history_update)
       Law::evaluate(s, hl, step, in, hp, t, o);
       touch[jj] = t;
 
-      f[i][0] += o.fi.x;
-      f[i][1] += o.fi.y;
-      f[i][2] += o.fi.z;
-      if (tangential || rot) {
-        torque[i][0] += o.ti.x;
-        torque[i][1] += o.ti.y;
-        torque[i][2] += o.ti.z;
-      }
       const bool jown = newton_pair || j < nlocal;
-      if (jown) {
-        f[j][0] -= o.fi.x;
-        f[j][1] -= o.fi.y;
-        f[j][2] -= o.fi.z;
-        if (tangential || rot) {
-          torque[j][0] += o.tj.x;
-          torque[j][1] += o.tj.y;
-          torque[j][2] += o.tj.z;
-        }
-      }
-
-      // split virial l (x) f per part, weighted as ev_tally_xyz does globally
-      const double wgt = jown ? 1.0 : 0.5;
-      if (split) {
-        if (EFF & CONTACT) tally_split(w, vs, i, j, jown, wgt, l, CONTACT_NORMAL, o.fn_con * o.n);
-        if (lubn) tally_split(w, vs, i, j, jown, wgt, l, LUB_NORMAL, o.fn_lub * o.n);
-        if (tangential) {
-          tally_split(w, vs, i, j, jown, wgt, l, CONTACT_TANGENTIAL, o.ftc);
-          tally_split(w, vs, i, j, jown, wgt, l, LUB_TANGENTIAL, o.ft - o.ftc);
-        }
-      }
-      count_pair(cnt, umin, o, wgt, in.hc, lubn, split);
-
-      if (evflag)
-        ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, o.fi.x, o.fi.y, o.fi.z, l[0], l[1], l[2]);
+      add_pair_forces<tangential || rot>(f, torque, i, j, jown, o.fi, o.ti, o.tj);
+      tally_pair<EFF>(tl, o, l, i, j, jown, in.hc);
     }
   }
 
-  accumulate(w, cnt, umin, history_update);
+  accumulate(tl.w, tl.cnt, tl.umin, history_update);
 }
 
 /* ----------------------------------------------------------------------
@@ -469,33 +500,13 @@ template <int EFF> void PairLubrough::eval_batch()
   int **firsttouch = fix_history->firstflag;
   double **firsthistory = fix_history->firstvalue;
 
-  double w[NPART][9];
-  std::memset(w, 0, sizeof(w));
-  double **vs = (split && peratom_split) ? vsplit : nullptr;
-  double cnt[NCOUNT] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-  double umin = umin_ratio;
+  Tallies tl = new_tallies();
 
   LubRough::PairBatch &b = *batch;
   int bi[B], bj[B];
   int *bt[B];
   double *bh[B];
   b.n = 0;
-
-  // the split virial, the counters and the global virial of one pair, as in eval()
-  auto tally_pair = [&](const LubRough::PairForces &o, int k, int i, int j, bool jown, double wgt) {
-    const double l[3] = {b.dx[k], b.dy[k], b.dz[k]};
-    if (split) {
-      if (EFF & CONTACT) tally_split(w, vs, i, j, jown, wgt, l, CONTACT_NORMAL, o.fn_con * o.n);
-      tally_split(w, vs, i, j, jown, wgt, l, LUB_NORMAL, o.fn_lub * o.n);
-      if (tangential) {
-        tally_split(w, vs, i, j, jown, wgt, l, CONTACT_TANGENTIAL, o.ftc);
-        tally_split(w, vs, i, j, jown, wgt, l, LUB_TANGENTIAL, o.ft - o.ftc);
-      }
-    }
-    count_pair(cnt, umin, o, wgt, b.hc[k], lubn, split);
-    if (evflag)
-      ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, o.fi.x, o.fi.y, o.fi.z, l[0], l[1], l[2]);
-  };
 
   auto flush = [&]() {
     Batch::evaluate(s, step.dt, b);
@@ -536,39 +547,24 @@ template <int EFF> void PairLubrough::eval_batch()
           hp[hl.mr + 2] = b.hmz[k];
         }
         if (Law::twist) hp[hl.tw] = b.htw[k];
-        const double fx = b.fx[k], fy = b.fy[k], fz = b.fz[k];
-        f[i][0] += fx;
-        f[i][1] += fy;
-        f[i][2] += fz;
+        o.fi = {b.fx[k], b.fy[k], b.fz[k]};
         if (tangential || rot) {
-          torque[i][0] += b.tix[k];
-          torque[i][1] += b.tiy[k];
-          torque[i][2] += b.tiz[k];
+          o.ti = {b.tix[k], b.tiy[k], b.tiz[k]};
+          o.tj = {b.tjx[k], b.tjy[k], b.tjz[k]};
         }
         const bool jown = newton_pair || j < nlocal;
-        if (jown) {
-          f[j][0] -= fx;
-          f[j][1] -= fy;
-          f[j][2] -= fz;
-          if (tangential || rot) {
-            torque[j][0] += b.tjx[k];
-            torque[j][1] += b.tjy[k];
-            torque[j][2] += b.tjz[k];
-          }
-        }
-        const double wgt = jown ? 1.0 : 0.5;
+        add_pair_forces<tangential || rot>(f, torque, i, j, jown, o.fi, o.ti, o.tj);
         if (!split && !evflag) {
           // count_pair() of a lane (one solve, never floored)
-          if (b.collapsed[k] != 0.0) cnt[4] += wgt;
+          if (b.collapsed[k] != 0.0) tl.cnt[4] += jown ? 1.0 : 0.5;
           const double u = b.u[k], hc = b.hc[k];
-          if (umin == 0.0 || u < umin * hc) umin = u / hc;
+          if (tl.umin == 0.0 || u < tl.umin * hc) tl.umin = u / hc;
           continue;
         }
         o.n = {b.nx[k], b.ny[k], b.nz[k]};
         o.u = b.u[k];
         o.fn_lub = b.fnl[k];
         o.fn_con = b.fnc[k];
-        o.fi = {fx, fy, fz};
         o.stats = {1, 0, 0};
         o.incontact = b.incontact[k] != 0.0;
         o.collapsed = b.collapsed[k] != 0.0;
@@ -576,30 +572,15 @@ template <int EFF> void PairLubrough::eval_batch()
           o.ft = {b.hfx[k], b.hfy[k], b.hfz[k]};
           o.ftc = {b.fcx[k], b.fcy[k], b.fcz[k]};
         }
-        tally_pair(o, k, i, j, jown, wgt);
+        const double l[3] = {b.dx[k], b.dy[k], b.dz[k]};
+        tally_pair<EFF>(tl, o, l, i, j, jown, b.hc[k]);
         continue;
       }
 
-      f[i][0] += o.fi.x;
-      f[i][1] += o.fi.y;
-      f[i][2] += o.fi.z;
-      if (tangential || rot) {
-        torque[i][0] += o.ti.x;
-        torque[i][1] += o.ti.y;
-        torque[i][2] += o.ti.z;
-      }
       const bool jown = newton_pair || j < nlocal;
-      if (jown) {
-        f[j][0] -= o.fi.x;
-        f[j][1] -= o.fi.y;
-        f[j][2] -= o.fi.z;
-        if (tangential || rot) {
-          torque[j][0] += o.tj.x;
-          torque[j][1] += o.tj.y;
-          torque[j][2] += o.tj.z;
-        }
-      }
-      tally_pair(o, k, i, j, jown, jown ? 1.0 : 0.5);
+      add_pair_forces<tangential || rot>(f, torque, i, j, jown, o.fi, o.ti, o.tj);
+      const double l[3] = {b.dx[k], b.dy[k], b.dz[k]};
+      tally_pair<EFF>(tl, o, l, i, j, jown, b.hc[k]);
     }
     b.n = 0;
   };
@@ -700,7 +681,7 @@ template <int EFF> void PairLubrough::eval_batch()
   }
   if (b.n) flush();
 
-  accumulate(w, cnt, umin, 1);
+  accumulate(tl.w, tl.cnt, tl.umin, 1);
 }
 
 /* ----------------------------------------------------------------------

@@ -85,6 +85,17 @@ class PairLubrough : public Pair {
 
   template <int EFF> void eval(int history_update);
   template <int EFF> void eval_batch();
+  // the rank-local tallies of a force loop: split virial, counters, smallest u/h_c
+  struct Tallies {
+    double w[NPART][9];
+    double **vs;    // per-atom split, or nullptr
+    double cnt[NCOUNT];
+    double umin;
+    int split;
+  };
+  Tallies new_tallies() const;
+  template <int EFF>
+  void tally_pair(Tallies &, const LubRough::PairForces &, const double *, int, int, bool, double);
   void eval_plain(int history_update);
   void accumulate(const double (*)[9], const double *, double, int);
   using KernelFn = void (PairLubrough::*)(int);

@@ -96,7 +96,7 @@ PAIR_STYLE_ERRORS = [
     ("eta_negative", "pair_style lubrough -2.5", "viscosity eta must be > 0, got -2.5"),
     ("theta_zero", "pair_style lubrough 1.0 theta 0", "theta must be in (0,1], got 0"),
     ("kernel_bad_value", "pair_style lubrough 1.0 kernel fast",
-     "kernel must be 'generic' or 'plain', got 'fast'"),
+     "kernel must be 'batch', 'generic' or 'plain', got 'fast'"),
     ("kernel_plain_with_tangential_effects", "pair_style lubrough 1.0 kernel plain",
      "kernel plain computes normal lubrication and asperity"),
     ("kernel_plain_without_contact",

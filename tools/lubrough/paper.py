@@ -207,9 +207,11 @@ def shear_section(outdir):
     core = sum(w * n for w, n in walls)
     lines += ["", f"Cost of these runs: {sum(w for w, _ in walls) / 3600:.2f} h of wall time summed over "
               f"the points, {core / 3600:.2f} core-hours (points of N > 1000 ran on 2 ranks).", ""]
-    # a plot of the campaign's largest N per rolling convention against the paper's fits
+    # a plot of the campaign's largest N that has at least two phi, per rolling convention,
+    # against the paper's fits
     for rolling in ("yes", "no"):
         Ns = sorted({N for (rol, N, _) in table if rol == rolling})
+        Ns = [N for N in Ns if sum(1 for (rol, n, _) in table if rol == rolling and n == N) >= 2]
         if not Ns:
             continue
         N = Ns[-1]
