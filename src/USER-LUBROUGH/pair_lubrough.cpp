@@ -510,6 +510,8 @@ template <int EFF> void PairLubrough::eval_batch()
 
   auto flush = [&]() {
     Batch::evaluate(s, step.dt, b);
+    // the counters the lanes update, in registers (tl escapes into tally_pair)
+    double umin = tl.umin, ncollapsed = 0.0;
     for (int k = 0; k < b.n; k++) {
       const int i = bi[k], j = bj[k];
       double *hp = bh[k];
@@ -547,20 +549,21 @@ template <int EFF> void PairLubrough::eval_batch()
           hp[hl.mr + 2] = b.hmz[k];
         }
         if (Law::twist) hp[hl.tw] = b.htw[k];
-        o.fi = {b.fx[k], b.fy[k], b.fz[k]};
-        if (tangential || rot) {
-          o.ti = {b.tix[k], b.tiy[k], b.tiz[k]};
-          o.tj = {b.tjx[k], b.tjy[k], b.tjz[k]};
-        }
+        const LubRough::Vec3 fi{b.fx[k], b.fy[k], b.fz[k]};
         const bool jown = newton_pair || j < nlocal;
-        add_pair_forces<tangential || rot>(f, torque, i, j, jown, o.fi, o.ti, o.tj);
+        if (tangential || rot)
+          add_pair_forces<true>(f, torque, i, j, jown, fi, {b.tix[k], b.tiy[k], b.tiz[k]},
+                                {b.tjx[k], b.tjy[k], b.tjz[k]});
+        else
+          add_pair_forces<false>(f, torque, i, j, jown, fi, fi, fi);
         if (!split && !evflag) {
           // count_pair() of a lane (one solve, never floored)
-          if (b.collapsed[k] != 0.0) tl.cnt[4] += jown ? 1.0 : 0.5;
+          if (b.collapsed[k] != 0.0) ncollapsed += jown ? 1.0 : 0.5;
           const double u = b.u[k], hc = b.hc[k];
-          if (tl.umin == 0.0 || u < tl.umin * hc) tl.umin = u / hc;
+          if (umin == 0.0 || u < umin * hc) umin = u / hc;
           continue;
         }
+        o.fi = fi;
         o.n = {b.nx[k], b.ny[k], b.nz[k]};
         o.u = b.u[k];
         o.fn_lub = b.fnl[k];
@@ -573,15 +576,22 @@ template <int EFF> void PairLubrough::eval_batch()
           o.ftc = {b.fcx[k], b.fcy[k], b.fcz[k]};
         }
         const double l[3] = {b.dx[k], b.dy[k], b.dz[k]};
+        tl.umin = umin;
         tally_pair<EFF>(tl, o, l, i, j, jown, b.hc[k]);
+        umin = tl.umin;
         continue;
       }
 
       const bool jown = newton_pair || j < nlocal;
       add_pair_forces<tangential || rot>(f, torque, i, j, jown, o.fi, o.ti, o.tj);
       const double l[3] = {b.dx[k], b.dy[k], b.dz[k]};
+      tl.umin = umin;
       tally_pair<EFF>(tl, o, l, i, j, jown, b.hc[k]);
+      umin = tl.umin;
     }
+    // (a sum of halves and ones: exact in any order)
+    tl.cnt[4] += ncollapsed;
+    tl.umin = umin;
     b.n = 0;
   };
 
