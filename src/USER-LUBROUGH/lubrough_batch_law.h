@@ -132,12 +132,12 @@ template <int EFF> struct BatchLaw {
   // the batch evaluates the normal lubrication element; kernels without it stay scalar
   static constexpr bool available = Law::lubn;
 
-  /* pass 1: unit normal, the gap step of the normal element, the normal forces */
-  static void normal(const LawSettings &s, double dt, PairBatch &b)
+  /* pass 1: unit normal, the gap step of the normal element, the normal forces (EXACT: the
+     setting radius exact, outside the loop so that the default pays nothing for it) */
+  template <bool EXACT> static void normal(const LawSettings &s, double dt, PairBatch &b)
   {
     const int n = b.n;
     const double theta = s.theta, keps_ratio = s.keps_ratio, nu_fac = s.nu_fac;
-    const int exact = s.exact;
 #pragma omp simd
     for (int k = 0; k < n; k++) {
       const double ri = b.ri[k], rj = b.rj[k], r = b.r[k], un = b.un[k], hc = b.hc[k];
@@ -149,10 +149,14 @@ template <int EFF> struct BatchLaw {
       const double keps = contact ? keps_ratio * kn : 0.0;
       const double umin = GAP_FLOOR * hc;
       // squeeze_resistance()
-      const double rstar = ri * rj / radsum;
-      const double a = 0.5 * radsum;
-      const double nu_exact = nu_fac * rstar * rstar, nu_mean = nu_fac * a * a;
-      const double nu = exact ? nu_exact : nu_mean;
+      double nu;
+      if (EXACT) {
+        const double rstar = ri * rj / radsum;
+        nu = nu_fac * rstar * rstar;
+      } else {
+        const double a = 0.5 * radsum;
+        nu = nu_fac * a * a;
+      }
       // normal_step(): step_once() with the status correction
       const double pu = b.hu[k], pq = b.hq[k];
       const double haskeps = detail::truth(keps > 0.0);
@@ -190,6 +194,7 @@ template <int EFF> struct BatchLaw {
   /* pass 2 (scalar): ln(1 + 2a/u) of the tangential resistance, ln(a/u) of the rotational ones */
   static void logs(PairBatch &b)
   {
+    if (!lubt && !rot) return;
     for (int k = 0; k < b.n; k++) {
       if (b.slow[k] != 0.0) continue;
       const double abar = 0.5 * (b.ri[k] + b.rj[k]), u = b.u[k];
@@ -199,12 +204,11 @@ template <int EFF> struct BatchLaw {
   }
 
   /* pass 3: tangential and rotational elements, torques */
-  static void rest(const LawSettings &s, double dt, PairBatch &b)
+  template <bool EXACT> static void rest(const LawSettings &s, double dt, PairBatch &b)
   {
     if (!tangential && !rot) return;
     const int n = b.n;
     const double nut_fac = s.nut_fac, rot_fac = s.rot_fac, kroll = s.kroll;
-    const int exact = s.exact;
 #pragma omp simd
     for (int k = 0; k < n; k++) {
       const double ri = b.ri[k], rj = b.rj[k], r = b.r[k], un = b.un[k], u = b.u[k];
@@ -227,12 +231,8 @@ template <int EFF> struct BatchLaw {
         const double vtz = g * ((b.vz[k] - undot * nz) - (wsx * ny - wsy * nx));
         double nut = 0.0;
         if (lubt) {
-          nut = nut_fac * (-2.0 * abar + (2.0 * abar + u) * b.lt[k]);
-          const double lam = rj / ri;
-          const double g2ya = 4.0 * lam * (2.0 + lam + 2.0 * lam * lam) /
-              (15.0 * (1.0 + lam) * (1.0 + lam) * (1.0 + lam));
-          const double nut_exact = nut * (6.0 * ri * g2ya / abar);
-          nut = exact ? nut_exact : nut;
+          nut = nut_fac * tangential_factor_from_log(abar, u, b.lt[k]);
+          if (EXACT) nut *= two_sphere_sliding_factor(ri, rj, abar);
         }
         double fpx = b.hfx[k], fpy = b.hfy[k], fpz = b.hfz[k];
         detail::batch_rotate(fpx, fpy, fpz, nx, ny, nz);
@@ -289,15 +289,12 @@ template <int EFF> struct BatchLaw {
                      omz = b.wjz[k] - b.wiz[k];
         const double omw = omx * nx + omy * ny + omz * nz;
         const double lg = b.lg[k];
-        const bool near = !(u >= abar);
-        const double cfac = rot_fac * abar * abar;
         if (roll) {
-          const double cnear = cfac * (1.5 * abar + 0.126 * u) * lg;
-          const double c = near ? cnear : 0.0;
+          const double c = rolling_coeff_log(rot_fac, abar, u, lg);
           const double orx = omx - omw * nx, ory = omy - omw * ny, orz = omz - omw * nz;
           double mpx = b.hmx[k], mpy = b.hmy[k], mpz = b.hmz[k];
           detail::batch_rotate(mpx, mpy, mpz, nx, ny, nz);
-          const double mf = c / (c + krot * dt);
+          const double mf = maxwell_factor(c, krot, dt);
           const double kd = krot * dt;
           mrx = mf * (mpx + kd * orx);
           mry = mf * (mpy + kd * ory);
@@ -307,9 +304,8 @@ template <int EFF> struct BatchLaw {
           b.hmz[k] = mrz;
         }
         if (twist) {
-          const double cnear = cfac * u * lg;
-          const double c = near ? cnear : 0.0;
-          tw = (c / (c + krot * dt)) * (b.htw[k] + krot * dt * omw);
+          const double c = twisting_coeff_log(rot_fac, abar, u, lg);
+          tw = maxwell_factor(c, krot, dt) * (b.htw[k] + krot * dt * omw);
           b.htw[k] = tw;
         }
         const double mx = mrx + tw * nx, my = mry + tw * ny, mz = mrz + tw * nz;
@@ -332,9 +328,15 @@ template <int EFF> struct BatchLaw {
   /* the law of every lane that is not slow: the three passes */
   static void evaluate(const LawSettings &s, double dt, PairBatch &b)
   {
-    normal(s, dt, b);
-    logs(b);
-    rest(s, dt, b);
+    if (s.exact) {
+      normal<true>(s, dt, b);
+      logs(b);
+      rest<true>(s, dt, b);
+    } else {
+      normal<false>(s, dt, b);
+      logs(b);
+      rest<false>(s, dt, b);
+    }
   }
 };
 

@@ -105,9 +105,13 @@ inline double squeeze_coeff(double eta, double a)
 
 // tangential lubrication (Frankel-Acrivos form of the reference implementation), gap u > 0:
 // nu_t = (pi eta / 2) [-2a + (2a + u) ln(1 + 2a/u)]
+LUBROUGH_INLINE double tangential_factor_from_log(double a, double u, double lg1p)
+{
+  return -2.0 * a + (2.0 * a + u) * lg1p;    // lg1p = ln(1 + 2a/u)
+}
 LUBROUGH_INLINE double tangential_log_factor(double a, double u)
 {
-  return -2.0 * a + (2.0 * a + u) * std::log1p(2.0 * a / u);
+  return tangential_factor_from_log(a, u, std::log1p(2.0 * a / u));
 }
 LUBROUGH_INLINE double tangential_coeff(double eta, double a, double u)
 {

@@ -73,16 +73,20 @@ LUBROUGH_INLINE double squeeze_resistance(const LawSettings &s, double ri, doubl
   return s.nu_fac * a * a;
 }
 
+// the factor of the exact two-sphere sliding resistance over the mean-radius one, 6 r_i g2(Y_A)/a
+LUBROUGH_INLINE double two_sphere_sliding_factor(double ri, double rj, double abar)
+{
+  const double lam = rj / ri;
+  const double g2ya =
+      4.0 * lam * (2.0 + lam + 2.0 * lam * lam) / (15.0 * (1.0 + lam) * (1.0 + lam) * (1.0 + lam));
+  return 6.0 * ri * g2ya / abar;
+}
+
 LUBROUGH_INLINE double tangential_resistance(const LawSettings &s, double ri, double rj, double u)
 {
   const double abar = 0.5 * (ri + rj);
   double nut = s.nut_fac * tangential_log_factor(abar, u);
-  if (s.exact) {
-    const double lam = rj / ri;
-    const double g2ya = 4.0 * lam * (2.0 + lam + 2.0 * lam * lam) /
-        (15.0 * (1.0 + lam) * (1.0 + lam) * (1.0 + lam));
-    nut *= 6.0 * ri * g2ya / abar;
-  }
+  if (s.exact) nut *= two_sphere_sliding_factor(ri, rj, abar);
   return nut;
 }
 

@@ -83,8 +83,7 @@ PairLubrough::PairLubrough(LAMMPS *lmp) :
   std::memset(wsplit, 0, sizeof(wsplit));
 
   law.set_derived();
-  plain_kernel = 0;
-  scalar_kernel = 0;
+  kernel_mode = KERNEL_BATCH;
   batch = new LubRough::PairBatch;
   split_now = 1;
   split_step = -1;
@@ -184,7 +183,7 @@ void PairLubrough::compute(int eflag, int vflag)
 
   if (neighbor->ago == 0) check_box_width();
 
-  if (plain_kernel)
+  if (kernel_mode == KERNEL_PLAIN)
     eval_plain(update->setupflag == 0);
   else
     (this->*kernel_table[law.effects])(update->setupflag == 0);
@@ -250,6 +249,13 @@ LUBROUGH_INLINE void tally_split(double (*w)[9], double **vs, int i, int j, bool
   }
 }
 
+/* the smallest u/h_c seen (0: none yet) */
+
+LUBROUGH_INLINE void track_gap(double &umin, double u, double hc)
+{
+  if (umin == 0.0 || u < umin * hc) umin = u / hc;
+}
+
 /* the counters of pvector: pairs, contacts, extra sub-steps, fallbacks (read on tallied steps
    only), collapsed and floored gaps (summed over the run for finish()), smallest u/h_c */
 
@@ -264,7 +270,7 @@ LUBROUGH_INLINE void count_pair(double *cnt, double &umin, const LubRough::PairF
   }
   if (o.collapsed) cnt[4] += wgt;
   if (o.stats.floored) cnt[5] += wgt;
-  if (lubn && (umin == 0.0 || o.u < umin * hc)) umin = o.u / hc;
+  if (lubn) track_gap(umin, o.u, hc);
 }
 
 /* the force of a pair on i (and -f on j) and its torques, j's only where j is owned or newton is
@@ -365,7 +371,7 @@ template <int EFF> void PairLubrough::eval(int history_update)
 {
   // steps that advance the history evaluate the pairs in batches (bitwise the same forces)
   if constexpr (LubRough::BatchLaw<EFF>::available) {
-    if (history_update && !scalar_kernel) {
+    if (history_update && kernel_mode == KERNEL_BATCH) {
       eval_batch<EFF>();
       return;
     }
@@ -521,8 +527,10 @@ template <int EFF> void PairLubrough::eval_batch()
         LubRough::PairInput in;
         in.del = {b.dx[k], b.dy[k], b.dz[k]};
         in.v = {b.vx[k], b.vy[k], b.vz[k]};
-        in.wi = {b.wix[k], b.wiy[k], b.wiz[k]};
-        in.wj = {b.wjx[k], b.wjy[k], b.wjz[k]};
+        if (tangential || rot) {
+          in.wi = {b.wix[k], b.wiy[k], b.wiz[k]};
+          in.wj = {b.wjx[k], b.wjy[k], b.wjz[k]};
+        }
         in.r = b.r[k];
         in.un = b.un[k];
         in.ri = b.ri[k];
@@ -559,8 +567,7 @@ template <int EFF> void PairLubrough::eval_batch()
         if (!split && !evflag) {
           // count_pair() of a lane (one solve, never floored)
           if (b.collapsed[k] != 0.0) ncollapsed += jown ? 1.0 : 0.5;
-          const double u = b.u[k], hc = b.hc[k];
-          if (umin == 0.0 || u < umin * hc) umin = u / hc;
+          track_gap(umin, b.u[k], b.hc[k]);
           continue;
         }
         o.fi = fi;
@@ -854,8 +861,8 @@ void PairLubrough::settings(int narg, char **arg)
   // parse and check everything first: a rejected command leaves the pair style as it was.
   // A repeated pair_style command starts again from the defaults.
   double n_cut = 2.0, n_theta = 0.55, n_keps = 1.0, n_kroll = 1.0;
-  int n_effects = LUBN | CONTACT | FRICTION | LUBT | ROLL | TWIST, n_exact = 0, n_plain = 0,
-      n_scalar = 0;
+  int n_effects = LUBN | CONTACT | FRICTION | LUBT | ROLL | TWIST, n_exact = 0,
+      n_kernel = KERNEL_BATCH;
 
   const double n_eta = utils::numeric(FLERR, arg[0], false, lmp);
   if (n_eta <= 0.0)
@@ -892,16 +899,13 @@ void PairLubrough::settings(int narg, char **arg)
       else
         error->all(FLERR, "Pair style lubrough radius must be 'mean' or 'exact', got '{}'", val);
     } else if (kw == "kernel") {
-      if (val == "batch") {
-        n_plain = 0;
-        n_scalar = 0;
-      } else if (val == "generic") {
-        n_plain = 0;
-        n_scalar = 1;
-      } else if (val == "plain") {
-        n_plain = 1;
-        n_scalar = 1;
-      } else
+      if (val == "batch")
+        n_kernel = KERNEL_BATCH;
+      else if (val == "generic")
+        n_kernel = KERNEL_GENERIC;
+      else if (val == "plain")
+        n_kernel = KERNEL_PLAIN;
+      else
         error->all(FLERR,
                    "Pair style lubrough kernel must be 'batch', 'generic' or 'plain', got '{}'",
                    val);
@@ -941,7 +945,7 @@ void PairLubrough::settings(int narg, char **arg)
                "with 'contact no'");
   if (n_effects == 0)
     error->all(FLERR, "Pair style lubrough: all effects are switched off; nothing to compute");
-  if (n_plain && n_effects != (LUBN | CONTACT))
+  if (n_kernel == KERNEL_PLAIN && n_effects != (LUBN | CONTACT))
     error->all(FLERR,
                "Pair style lubrough: kernel plain computes normal lubrication and asperity "
                "contact only; add 'friction no tangential no rolling no twisting no' (and keep "
@@ -957,8 +961,7 @@ void PairLubrough::settings(int narg, char **arg)
   law.effects = n_effects;
   law.exact = n_exact;
   law.set_derived();
-  plain_kernel = n_plain;
-  scalar_kernel = n_scalar;
+  kernel_mode = n_kernel;
 
   set_history_layout();
   if (fix_history && LubRough::HistoryLayout::key(law.effects) != old_layout) {

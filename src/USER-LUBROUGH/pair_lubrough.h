@@ -114,8 +114,10 @@ class PairLubrough : public Pair {
  protected:
   LubRough::LawSettings law;          // the settings of pair_style the law reads
   LubRough::HistoryLayout hlayout;    // the per-pair history of the active effects
-  int plain_kernel;     // 1: the hand-written normal + contact kernel (benchmark reference)
-  int scalar_kernel;    // 1: one pair at a time (kernel generic); 0: in batches (kernel batch)
+  // kernel batch (default), generic (one pair at a time), plain (the hand-written normal +
+  // contact loop, a benchmark reference)
+  enum KernelMode { KERNEL_BATCH, KERNEL_GENERIC, KERNEL_PLAIN };
+  int kernel_mode;
   LubRough::PairBatch *batch;    // the pairs of the batch being gathered
   int split_now;                 // 1: this step tallies the virial split
 
