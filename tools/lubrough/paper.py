@@ -414,8 +414,8 @@ def agreement(ph, eta, shear_phi, shear_eta, phim=PHIM, rng=HEADLINE_RANGE, tol=
 
 
 def headline_section(outdir, profiles):
-    """eta_22, eta_33 from the paper-scale homogeneous shear (the largest N of each rolling
-    convention) and from the resuspension profiles ({2: [csv, ...], 3: [...]}) on one plot each
+    """eta_22, eta_33 from the paper-scale homogeneous shear (of each rolling convention the N
+    with the most phi, the largest of a tie) and from the resuspension profiles ({2: [csv, ...], 3: [...]}) on one plot each
     with the paper's fits, and whether the two methods agree within 25 % for 0.6 < phi/phi_m <
     0.95 (measured)."""
     from . import sbm
@@ -423,8 +423,11 @@ def headline_section(outdir, profiles):
     lines = ["## The paper's headline: eta_22 and eta_33 by both methods", ""]
     means = {}
     for rolling in ("yes", "no"):
+        # the N that covers the most phi (the larger N of a tie): a larger N with fewer phi would
+        # leave the resuspension profiles' range without shear points
         found = sorted(figs.glob(f"paper_shear_rolling_{rolling}_N*_mean.csv"),
-                       key=lambda f: int(f.stem.split("_N")[1].split("_")[0]))
+                       key=lambda f: (len(f.read_text().strip().splitlines()),
+                                      int(f.stem.split("_N")[1].split("_")[0])))
         if found:
             means[rolling] = found[-1]
     if not means or not (profiles.get(2) or profiles.get(3)):
