@@ -155,67 +155,97 @@ def section_before_after(suffix):
     return lines + [""]
 
 
+#: when pair lubrough's estimate of the stable step was calibrated against bench/run.py dt-limit
+#: (1.94 sqrt(m/K) instead of 0.8 sqrt(2) sqrt(m/K)): results dated before it used the old estimate
+DT_CALIBRATED = "2026-12-17 08:30"
+
+
+def before_calibration(machine):
+    """Whether a results file's machine-and-date line predates DT_CALIBRATED."""
+    import re
+    m = re.search(r"(\d{4}-\d\d-\d\d \d\d:\d\d) UTC", machine or "")
+    return bool(m) and m.group(1) < DT_CALIBRATED
+
+
 def section_dt_limit(suffix):
-    """The measured stability limit of the time step per phi (bench/run.py dt-limit) against the
-    bound and the engaged-spring estimates, by two criteria."""
+    """The measured stability limit of the time step per phi and packing (bench/run.py dt-limit)
+    against the bound and the engaged-spring estimate, by two criteria."""
     import run as benchrun
     table = benchrun.dt_limit_table("dt_limit" + suffix)
-    _, est = read("dt_estimate" + suffix)
+    machine, est = read("dt_estimate" + suffix)
     if not table:
         return []
-    estm = {float(r["phi"]): r for r in est}
+    estm = {(float(r["phi"]), float(r["kappa"]), int(r["seed"])): float(r["engaged_fixed_point"])
+            for r in est}
+    seeds = sorted({seed for _, _, seed in table})
+    nsph = sorted({r["N"] for v in table.values() for r in v["rows"].values()})
     lines = ["## The time step the physics allows", "",
-             "Sheared packings (bench/in.pack, N = 300, k_n = 1e7 eta gdot a, k_t/k_n = 0.5, mu 0.5, "
-             "eps 1e-3, cutoff 2, St = Re_p = 3e-3, full model) run 1 strain unit at time steps 2^(k/4) "
-             "times the bound (rung k), each compared with the run at dt/2 (rung k-4; the ladder goes "
-             "below rung 0 where that is needed). Two criteria: (A) the issue's: finite, and the mean "
-             "sigma_xy and sigma_yy over the strain unit and their series over its first half within "
-             "1 % of the dt/2 run; (B) statistical: finite, the series over the first 0.1 strain "
-             "within 1 % (there the two runs are still one trajectory, so the difference is the "
-             "integration error) and the means over the strain unit within 3 combined block-average "
-             "standard errors. Later the trajectories decorrelate: one contact event at a slightly "
-             "different strain moves the series by a few percent, and at phi >= 0.55 the means of a "
-             "run and its dt/2 run differ by 2-14 % even at the smallest steps (rung 0 against -4), "
-             "so criterion A cannot be met there by any step; it measures chaos, not the step. The "
-             "limit is the largest passing rung. Estimates: the bound (12 fully engaged stiffest "
-             "springs, the former printed step) and the estimate from the springs engaged at the "
-             "start of the shear, at its fixed point dt = estimate(dt) (fix lubrough/timestep 1.0 "
-             "reset no).", "",
-             "| phi | limit (A) | limit (B) | limit (B) / bound | first lost rung (dt) | A: deviation per rung k | B: early deviation, means in std. errors, per rung k | engaged estimate | limit (B) / estimate |",
-             "|---|---|---|---|---|---|---|---|---|"]
-    for phi, v in table.items():
+             f"Machine and date of the estimates: {machine}. Sheared packings (bench/in.pack, "
+             f"{len(seeds)} packings per phi (seeds {', '.join(map(str, seeds))}), N = "
+             f"{', '.join(map(str, nsph))}, "
+             "k_n = k~ eta gdot a, k_t/k_n = 0.5, mu 0.5, eps 1e-3, cutoff 2, St = Re_p = 3e-3, full "
+             "model; k~ = 1e7 unless the column says otherwise) run 1 strain unit at time steps 2^(k/4) times the bound (rung k), each compared "
+             "with the run at dt/2 (rung k-4; the ladder goes below rung 0 where that is needed). Two "
+             "criteria: (A) the issue's: finite, and the mean sigma_xy and sigma_yy over the strain "
+             "unit and their series over its first half within 1 % of the dt/2 run; (B) statistical: "
+             "finite, the series over the first 0.1 strain within 1 % (there the two runs are still "
+             "one trajectory, so the difference is the integration error) and the means over the "
+             "strain unit within 3 combined block-average standard errors. Later the trajectories "
+             "decorrelate: one contact event at a slightly different strain moves the series by a "
+             "few percent, and at phi >= 0.55 the means of a run and its dt/2 run differ by several "
+             "percent even at the smallest steps, so criterion A cannot be met there by any step; it "
+             "measures chaos, not the step. The limit is the largest passing rung (the true limit "
+             "lies below the next rung, 2^(1/4) = 1.19x higher). Estimates: the bound (12 fully "
+             "engaged stiffest springs) and the estimate pair lubrough prints from the springs "
+             "engaged at the start of the shear, at its fixed point dt = estimate(dt) (fix "
+             "lubrough/timestep 1.0 reset no, this build), and how low it goes during the "
+             "limit's run: its smallest value, refreshed every "
+             f"{benchrun.DT_EVERY} steps at the run's step (fix lubrough/timestep ... every), over the "
+             "fixed point at the start (both from the build that ran the ladder; the estimate grows "
+             "with the step through the dashpots, and the run's step is above the fixed point, so "
+             "the fall under shear is at least what the column shows).", "",
+             "| phi | k~ | seed | limit (A) | limit (B) | limit (B) / bound | first lost rung (dt) | A: deviation per rung k | B: early deviation, means in std. errors, per rung k | engaged estimate | smallest during the limit's run / at the start | limit (B) / estimate |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    ratios = {}
+    for (phi, kappa, seed), v in table.items():
         rows = v["rows"]
-        e = float(estm[phi]["engaged_fixed_point"]) if phi in estm else float("nan")
-        dt_of = {k: float(r[4]) for k, r in rows.items()}
-        bound = next((float(r[7]) for r in rows.values() if r[7]), float("nan"))
+        e = estm.get((phi, kappa, seed), float("nan"))
+        dt_of = {k: r["dt"] for k, r in rows.items()}
+        bound = next((r["estimate_bound"] for r in rows.values() if np.isfinite(r["estimate_bound"])),
+                     float("nan"))
         la = f"{dt_of[v['limit']]:.3g} (rung {v['limit']})" if v["limit"] is not None else "none"
         lb = f"{dt_of[v['limit_stat']]:.3g} (rung {v['limit_stat']})" if v["limit_stat"] is not None else "none"
         lost = f"{v['lost']} ({dt_of[v['lost']]:.3g})" if v["lost"] is not None else "none yet"
         devs = ", ".join(f"{k}: {100 * d:.2g} %" for k, d in sorted(v["devs"].items()))
         stat = ", ".join(f"{k}: {100 * d:.2g} %, {z:.1f}" for k, (z, d) in sorted(v["stat"].items()))
+        low = "n/a"
         if v["limit_stat"] is not None:
             lim = dt_of[v["limit_stat"]]
             ratio_b, ratio_e = f"{lim / bound:.2f}", f"{lim / e:.2f}"
+            if np.isfinite(e):
+                ratios[(phi, kappa, seed)] = lim / e
+            r = rows[v["limit_stat"]]
+            if np.isfinite(r["estimate_min"]) and np.isfinite(r["estimate_engaged"]):
+                low = f"{r['estimate_min'] / r['estimate_engaged']:.2f}"
         else:
             ratio_b = ratio_e = "n/a"
-        lines.append(f"| {phi} | {la} | {lb} | {ratio_b} | {lost} | {devs or 'n/a'} | {stat or 'n/a'} | "
-                     f"{e:.3g} | {ratio_e} |")
-    ratios = [dt_of_k / float(estm[phi]["engaged_fixed_point"])
-              for phi, v in table.items() if v["limit_stat"] is not None and phi in estm
-              for dt_of_k in [float(v["rows"][v["limit_stat"]][4])]]
+        lines.append(f"| {phi} | {kappa:g} | {seed} | {la} | {lb} | {ratio_b} | {lost} | {devs or 'n/a'} | "
+                     f"{stat or 'n/a'} | {e:.3g} | {low} | {ratio_e} |")
     if ratios:
-        lost = {phi: float(v["rows"][v["lost"]][4]) for phi, v in table.items() if v["lost"] is not None}
-        lost_txt = ", ".join(f"{phi}: {d:.3g}" for phi, d in lost.items())
-        spread = max(ratios) / min(ratios)
-        lines += ["", f"By criterion B the limit is {min(ratios):.2f} to {max(ratios):.2f} times the "
-                  "engaged estimate: the estimate is on the safe side at every phi measured, but "
-                  f"the ratio spreads by {spread:.2f}x, more than one factor can absorb within 1.25x "
-                  f"(1.25^2 = 1.56): the limit does not follow phi monotonically (first lost step per "
-                  f"phi: {lost_txt}), it is set by rare events of one packing. examples/in.shear uses "
-                  f"fix lubrough/timestep {benchrun.DT_FACTOR:g}, i.e. {benchrun.DT_FACTOR / max(ratios):.2f} to "
-                  f"{benchrun.DT_FACTOR / min(ratios):.2f} "
-                  "of the limit B; the margin also covers the fall of the estimate as gaps close under "
-                  "shear (it is taken at the start of the shear)."]
+        lo, hi = min(ratios.values()), max(ratios.values())
+        phis = sorted({(phi, kappa) for phi, kappa, _ in ratios})
+        per_phi = {pk: min(r for (p, k, _), r in ratios.items() if (p, k) == pk) for pk in phis}
+        tracks = lo >= 1.0 and hi <= 1.25
+        lines += ["", f"By criterion B the limit is {lo:.2f} to {hi:.2f} times the engaged estimate over "
+                  f"the {len(ratios)} runs (the smallest per phi and k~: "
+                  + ", ".join(f"{phi} ({kappa:g}): {r:.2f}" for (phi, kappa), r in per_phi.items()) + "): "
+                  + ("the estimate is on the safe side and within 1.25x of the limit at every "
+                     "packing measured." if tracks else
+                     ("the estimate is on the safe side at every packing measured, " if lo >= 1.0 else
+                      "the estimate is above the limit at some packing, ")
+                     + f"and the ratio spreads by {hi / lo:.2f}x (1.25x targeted).")
+                  + f" examples/in.shear uses fix lubrough/timestep {benchrun.DT_FACTOR:g}, i.e. "
+                  f"{benchrun.DT_FACTOR / hi:.2f} to {benchrun.DT_FACTOR / lo:.2f} of the limit B."]
     return lines + [""]
 
 
@@ -229,7 +259,11 @@ def section_inertia(suffix):
         return []
     lines = ["## Inertia and stiffness: what they cost and what they change", "",
              f"Machine and date: {machine}. `bench/run.py inertia`: examples/in.shear at its automatic "
-             f"step (fix lubrough/timestep {benchrun.DT_FACTOR:g}), N = {rows[0]['N']}, mu 0.5, cutoff 2, full model, "
+             f"step (fix lubrough/timestep {benchrun.DT_FACTOR:g}"
+             + (", with the estimate of before its calibration against the measured limit (1.94 "
+                "instead of 1.13 sqrt(m/K)): the dt column is the step each run took"
+                if before_calibration(machine) else "")
+             + f"), N = {rows[0]['N']}, mu 0.5, cutoff 2, full model, "
              f"{rows[0]['strain']} strain units with the last half averaged (5 block averages), the "
              "Stokes number St = Re_p and the stiffness k~ = k_n/(eta gdot a) varied one at a time "
              "around (3e-3, 1e7). The cost of a unit of strain scales as N/dt and dt as "
@@ -238,7 +272,7 @@ def section_inertia(suffix):
              "A value is 'within' when eta_r, eta_22 and eta_33 are all within 2 combined standard "
              "errors of the axis' converged end (St 1e-3, k~ 1e8).", "",
              "| phi | varied | St | k~ | dt | eta_r | eta_22 | eta_33 | relative cost | s per unit strain | within |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     ends = {"Rep": min, "kappa": max}
     summary = []
     for phi in sorted({float(r["phi"]) for r in rows}):
@@ -493,6 +527,7 @@ def section_accuracy(suffix, figdir):
 
 
 def section_recommendation(suffix):
+    import run as benchrun
     _, acc = read("accuracy" + suffix)
     _, sc = read("scaling" + suffix)
     _, hc = read("hardcase" + suffix)
@@ -501,7 +536,9 @@ def section_recommendation(suffix):
     if not acc:
         return []
     lines = ["## Recommended setting and findings", "",
-             "Recommended (the examples' default): dt = 0.8 x the printed stable step, k_n = 1e7 eta "
+             f"Recommended (the examples' default): dt = {benchrun.DT_FACTOR:g} x the stable step estimated "
+             "from the springs engaged (fix lubrough/timestep; the accuracy study below varies dt as a "
+             "fraction dtfrac of the fixed bound instead), k_n = 1e7 eta "
              "gdot a (3e7 from phi = 0.55 on, where 1e7 lets gaps collapse: below), theta = 0.55, "
              "lubrication cutoff 2 mean radii. All settings of one phi start from "
              "the same packing, so their trajectories are correlated and the deviations between settings "

@@ -9,7 +9,7 @@
     bench/run.py accuracy-cost [--quick]             the cost of each accuracy setting, repeated
     bench/run.py scaling [--quick]                   cost per particle-step versus N; 1 vs 2 ranks
     bench/run.py hardcase [--quick]                  cost and gap-solver sub-stepping near phi_m
-    bench/run.py dt-limit [--quick] [--phi-dt ...]   the stability limit of the time step per phi
+    bench/run.py dt-limit [--quick] [--phi-dt ..] [--dt-seeds ..]  the time step's stability limit
     bench/run.py dt-estimate [--quick]               the estimates for the dt-limit packings
     bench/run.py kernel-ab [--quick]                 full model: another build (LUBROUGH_LMP_BEFORE) vs this
     bench/run.py yade [--quick]                      the race with Yade 2023.02a (installs Debian's yade)
@@ -83,13 +83,17 @@ def run_lmp(args, cwd, fatal=True):
     return log
 
 
-def packing(n, phi):
+PACK_SEED = 9127    # bench/in.pack's default
+
+
+def packing(n, phi, seed=PACK_SEED):
     CACHE.mkdir(exist_ok=True)
-    path = CACHE / f"pack_{n}_{phi:.3f}.data"
+    tag = "" if seed == PACK_SEED else f"_s{seed}"
+    path = CACHE / f"pack_{n}_{phi:.3f}{tag}.data"
     if not path.exists():
         with tempfile.TemporaryDirectory() as d:
             run_lmp(["-in", str(HERE / "in.pack"), "-var", "N", str(n), "-var", "phi", str(phi),
-                     "-var", "out", str(path)], d)
+                     "-var", "seed", str(seed), "-var", "out", str(path)], d)
     return path
 
 
@@ -532,15 +536,52 @@ def bench_accuracy_cost(args):
 # the stability limit of the time step
 
 DT_PHIS = [0.40, 0.45, 0.50, 0.55, round(0.995 * 0.58, 4)]
-DT_HEADER = ["phi", "N", "kappa", "rung", "dt", "steps", "finite", "estimate_bound", "estimate_engaged",
-             "loop_s"]
+#: packings per phi (bench/in.pack's seed): the limit is set by rare events of a packing, so one
+#: packing per phi cannot tell the estimate's error from the scatter of the limit
+DT_SEEDS = [9127, 4711]
+DT_HEADER = ["phi", "N", "kappa", "seed", "rung", "dt", "steps", "finite", "estimate_bound",
+             "estimate_engaged", "estimate_min", "loop_s"]
+DT_EVERY = 100    # steps between the refreshed estimates of fix lubrough/timestep ... every
+
+
+def dt_rows(name):
+    """The dt-limit results as dicts (numbers converted; finite a bool)."""
+    out = []
+    for r in read_csv_rows(name, DT_HEADER):
+        d = dict(zip(DT_HEADER, r))
+        for key in ("phi", "kappa", "dt", "estimate_bound", "estimate_engaged", "estimate_min", "loop_s"):
+            d[key] = float(d[key]) if d[key] else float("nan")
+        for key in ("N", "seed", "rung", "steps"):
+            d[key] = int(d[key])
+        d["finite"] = d["finite"] == "True"
+        out.append(d)
+    return out
+
+
+def add_row_locked(name, header, row):
+    """Append one row to bench/results/<name>.csv under a lock, re-reading the file first, so that
+    two bench processes (e.g. one phi each, side by side) do not lose each other's rows."""
+    import fcntl
+    RESULTS.mkdir(exist_ok=True)
+    with open(RESULTS / f".{name}.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        rows = read_csv_rows(name, header)
+        rows.append(row)
+        write_csv(name, header, rows)
+
+
+def series_file(sdir, phi, kappa, seed, k):
+    """The stress series of one rung (the stiffness in the name only where it is not 1e7)."""
+    tag = "" if kappa == 1e7 else f"_kappa{kappa:g}"
+    return Path(sdir) / f"phi{phi}{tag}_s{seed}_k{k}.txt"
 
 
 def dtlimit_point(data, dt, kappa, strain, workdir):
     """One sheared run of bench/in.dtlimit; (finite, series array, log) where series columns are
     strain, sigma_xy, sigma_yy, sigma_zz, contacts (block averages over 0.01 strain)."""
     args = ["-in", str(HERE / "in.dtlimit"), "-var", "data", str(data), "-var", "dt", repr(dt),
-            "-var", "kappa", str(kappa), "-var", "strain", str(strain), "-var", "series", "series.txt"]
+            "-var", "kappa", str(kappa), "-var", "strain", str(strain), "-var", "series", "series.txt",
+            "-var", "fixevery", str(DT_EVERY)]
     try:
         log = run_lmp(args, workdir, fatal=False)
     except RunFailed as e:
@@ -568,67 +609,81 @@ def series_deviation(a, b, early=0.5):
     return out
 
 
+def log_number(pattern, log):
+    m = re.findall(pattern, log)
+    return m[0] if m else ""
+
+
+ENGAGED_RE = r"Fix lubrough/timestep: estimated stable step ([0-9.eE+-]+)"
+MIN_RE = r"smallest estimated stable step of this run ([0-9.eE+-]+)"
+BOUND_RE = r"bound for 12 fully engaged springs: ([0-9.eE+-]+)"
+
+
 def bench_dt_limit(args):
-    """Time steps 2^(k/4) times the bound estimate (k = 0, 1, ...) on sheared packings at each phi,
-    until a run is lost or non-finite; the stability limit is the largest dt whose run is finite
-    with stress series within 1 % of the run at dt/2 (4 rungs lower). Then, from the largest finite
-    rung down, the dt/2 rungs the comparison needs are run too (negative k where the limit is below
-    twice the bound) until a rung passes. Resumable: rows already in bench/results/dt_limit.csv
-    are kept."""
-    n, strain, kappa = (250, 0.05, 1e7) if args.quick else (300, 1.0, 1e7)
+    """Time steps 2^(k/4) times the bound estimate (k = 0, 1, ...) on sheared packings (DT_SEEDS
+    per phi), until a run is lost or non-finite; the stability limit is the largest dt whose run is
+    finite with stress series within 1 % of the run at dt/2 (4 rungs lower). Then, from the
+    largest finite rung down, the dt/2 rungs the comparison needs are run too (negative k where
+    the limit is below twice the bound) until a rung passes. Every run records the engaged-spring
+    estimate at the start of the shear (its fixed point) and the smallest estimate of the run,
+    refreshed every DT_EVERY steps at the run's step. Resumable, and safe to run side by side
+    (e.g. --phi-dt split over two processes): rows already in bench/results/dt_limit.csv are
+    kept."""
+    n, strain = (250, 0.05) if args.quick else (300, 1.0)
     name = "dt_limit" + ("_quick" if args.quick else "")
-    rows = read_csv_rows(name, DT_HEADER)
     sdir = RESULTS / (name + "_series")
     sdir.mkdir(parents=True, exist_ok=True)
     phis = [0.50] if args.quick else args.phi_dt
-    for phi in phis:
-        data = packing(n, phi)
-        done = {int(r[3]): r for r in rows if float(r[0]) == phi and int(r[1]) == n}
+    seeds = DT_SEEDS[:1] if args.quick else args.dt_seeds
+    for phi, kappa, seed in ((p, k, s) for p in phis for k in args.dt_kappa for s in seeds):
+        data = packing(n, phi, seed)
+        done = {r["rung"]: r for r in dt_rows(name)
+                if r["phi"] == phi and r["N"] == n and r["seed"] == seed and r["kappa"] == kappa}
         base = None
         for k, r in done.items():
-            base = float(r[4]) / 2.0 ** (k / 4.0)
+            base = r["dt"] / 2.0 ** (k / 4.0)
 
         def rung(k):
             nonlocal base
             with tempfile.TemporaryDirectory() as d:
                 if base is None:
                     # the bound estimate the pair prints, from a run 0 at a nominal step
-                    log = run_lmp(["-in", str(HERE / "in.dtlimit"), "-var", "data", str(data), "-var", "dt",
-                                   "1e-6", "-var", "kappa", str(kappa), "-var", "strain", "0"], d)
-                    base = float(re.search(r"bound for 12 fully engaged springs: ([0-9.eE+-]+)", log).group(1))
+                    log = run_lmp(["-in", str(HERE / "in.dtlimit"), "-var", "data", str(data), "-var",
+                                   "dt", "1e-6", "-var", "kappa", str(kappa), "-var", "strain", "0"], d)
+                    base = float(re.search(BOUND_RE, log).group(1))
                 dt = base * 2.0 ** (k / 4.0)
                 t0 = time.time()
                 finite, series, log = dtlimit_point(data, dt, kappa, strain, d)
                 wall = time.time() - t0
-                est = re.findall(r"bound for 12 fully engaged springs: ([0-9.eE+-]+)", log)
-                eng = re.findall(r"from the springs engaged: ([0-9.eE+-]+)", log)
                 if finite:
-                    np.savetxt(sdir / f"phi{phi}_k{k}.txt", series,
+                    np.savetxt(series_file(sdir, phi, kappa, seed, k), series,
                                header="strain sigma_xy sigma_yy sigma_zz contacts")
-            row = [str(x) for x in (phi, n, kappa, k, dt, round(strain / dt), finite,
-                                    est[0] if est else "", eng[0] if eng else "", round(wall, 1))]
-            rows.append(row)
-            done[k] = row
-            write_csv(name, DT_HEADER, rows)
-            print(f"phi {phi} rung {k}: dt {dt:.4g} finite {finite} ({wall:.0f} s)", flush=True)
+            row = [str(x) for x in (phi, n, kappa, seed, k, dt, round(strain / dt), finite,
+                                    log_number(BOUND_RE, log), log_number(ENGAGED_RE, log),
+                                    log_number(MIN_RE, log), round(wall, 1))]
+            add_row_locked(name, DT_HEADER, row)
+            done[k] = dict(zip(DT_HEADER, row), finite=finite, dt=dt)
+            print(f"phi {phi} kappa {kappa:g} seed {seed} rung {k}: dt {dt:.4g} finite {finite} ({wall:.0f} s)", flush=True)
 
         # up the ladder to the first lost rung
         for k in range(0, 17):
             if k not in done:
                 rung(k)
-            if done[k][6] != "True":
+            if not done[k]["finite"]:
                 break
         # down from the largest finite rung: each needs its dt/2 rung; stop at the first pass
-        finite_k = sorted((kk for kk, r in done.items() if r[6] == "True"), reverse=True)
+        # of the statistical criterion (the issue's 1 % of the means cannot pass at phi >= 0.55)
+        finite_k = sorted((kk for kk, r in done.items() if r["finite"]), reverse=True)
         for k in finite_k:
             if k - 4 not in done:
                 rung(k - 4)
-            if done[k - 4][6] != "True":
+            if not done[k - 4]["finite"]:
                 continue
-            a = np.loadtxt(sdir / f"phi{phi}_k{k}.txt", ndmin=2)
-            b = np.loadtxt(sdir / f"phi{phi}_k{k - 4}.txt", ndmin=2)
-            if series_deviation(a, b) <= 0.01:
-                print(f"phi {phi}: limit at rung {k} (dt {float(done[k][4]):.4g})", flush=True)
+            a = np.loadtxt(series_file(sdir, phi, kappa, seed, k), ndmin=2)
+            b = np.loadtxt(series_file(sdir, phi, kappa, seed, k - 4), ndmin=2)
+            z, early = statistical_deviation(a, b)
+            if early <= 0.01 and not (z >= 3.0):    # criterion B (z is nan in quick runs)
+                print(f"phi {phi} kappa {kappa:g} seed {seed}: limit at rung {k} (dt {done[k]['dt']:.4g})", flush=True)
                 break
 
 
@@ -636,19 +691,17 @@ def bench_dt_estimate(args):
     """The engaged-spring estimate at its fixed point (fix lubrough/timestep 1.0 reset no) and the
     bound, at the start of the shear of each dt-limit packing."""
     name = "dt_limit" + ("_quick" if args.quick else "")
-    rows = read_csv_rows(name, DT_HEADER)
     out = []
-    for phi, n, kappa in sorted({(float(r[0]), int(r[1]), float(r[2])) for r in rows}):
+    for phi, n, kappa, seed in sorted({(r["phi"], r["N"], r["kappa"], r["seed"]) for r in dt_rows(name)}):
         with tempfile.TemporaryDirectory() as d:
-            log = run_lmp(["-in", str(HERE / "in.dtlimit"), "-var", "data", str(packing(n, phi)),
-                           "-var", "dt", "1e-6", "-var", "kappa", str(kappa), "-var", "strain", "0",
-                           "-var", "fixdt", "1.0"], d)
-        eng = float(re.search(r"Fix lubrough/timestep: estimated stable step ([0-9.eE+-]+)", log).group(1))
-        bound = float(re.search(r"bound for 12 fully engaged springs: ([0-9.eE+-]+)", log).group(1))
-        out.append([phi, n, kappa, bound, eng])
-        print(f"phi {phi}: bound {bound:.4g}, engaged estimate {eng:.4g}")
+            log = run_lmp(["-in", str(HERE / "in.dtlimit"), "-var", "data", str(packing(n, phi, seed)),
+                           "-var", "dt", "1e-6", "-var", "kappa", str(kappa), "-var", "strain", "0"], d)
+        eng = float(re.search(ENGAGED_RE, log).group(1))
+        bound = float(re.search(BOUND_RE, log).group(1))
+        out.append([phi, n, kappa, seed, bound, eng])
+        print(f"phi {phi} seed {seed}: bound {bound:.4g}, engaged estimate {eng:.4g}")
     write_csv("dt_estimate" + ("_quick" if args.quick else ""),
-              ["phi", "N", "kappa", "bound", "engaged_fixed_point"], out)
+              ["phi", "N", "kappa", "seed", "bound", "engaged_fixed_point"], out)
 
 
 def statistical_deviation(a, b, early=0.1, nblocks=5):
@@ -674,30 +727,34 @@ def statistical_deviation(a, b, early=0.1, nblocks=5):
 
 
 def dt_limit_table(name="dt_limit"):
-    """Per phi, from bench/results/<name>.csv and its series: the limit by the issue's criterion
-    (largest finite rung whose series are within 1 % of its dt/2 rung, series_deviation) and by
-    the statistical one (statistical_deviation: means within 3 combined standard errors, the
-    first 0.1 strain within 1 %), with the deviations."""
-    rows = read_csv_rows(name, DT_HEADER)
+    """Per (phi, kappa, seed), from bench/results/<name>.csv and its series: the limit by the issue's
+    criterion (largest finite rung whose series are within 1 % of its dt/2 rung,
+    series_deviation) and by the statistical one (statistical_deviation: means within 3 combined
+    standard errors, the first 0.1 strain within 1 %), with the deviations, the first lost rung,
+    the estimate at the start of the shear and the smallest refreshed estimate of the limit's
+    run."""
+    rows = dt_rows(name)
     sdir = RESULTS / (name + "_series")
     out = {}
-    for phi in sorted({float(r[0]) for r in rows}):
-        rr = {int(r[3]): r for r in rows if float(r[0]) == phi}
+    for phi, kappa, seed in sorted({(r["phi"], r["kappa"], r["seed"]) for r in rows}):
+        rr = {r["rung"]: r for r in rows if r["phi"] == phi and r["seed"] == seed and r["kappa"] == kappa}
         devs, stat, limit, limit_stat = {}, {}, None, None
         for k, r in sorted(rr.items()):
-            if r[6] != "True" or (k - 4) not in rr or rr[k - 4][6] != "True":
+            if not r["finite"] or (k - 4) not in rr or not rr[k - 4]["finite"]:
                 continue
-            a = np.loadtxt(sdir / f"phi{phi}_k{k}.txt", ndmin=2)
-            b = np.loadtxt(sdir / f"phi{phi}_k{k - 4}.txt", ndmin=2)
+            a = np.loadtxt(series_file(sdir, phi, kappa, seed, k), ndmin=2)
+            b = np.loadtxt(series_file(sdir, phi, kappa, seed, k - 4), ndmin=2)
             devs[k] = series_deviation(a, b)
             stat[k] = statistical_deviation(a, b)
             if devs[k] <= 0.01:
                 limit = k
-            if stat[k][0] < 3.0 and stat[k][1] <= 0.01:
+            if not (stat[k][0] >= 3.0) and stat[k][1] <= 0.01:    # nan: too short for errors
                 limit_stat = k
-        lost = [k for k, r in rr.items() if r[6] != "True"]
-        out[phi] = dict(rows=rr, devs=devs, stat=stat, limit=limit, limit_stat=limit_stat,
-                        lost=min(lost) if lost else None)
+        lost = [k for k, r in rr.items() if not r["finite"]]
+        eng = [r["estimate_engaged"] for r in rr.values() if np.isfinite(r["estimate_engaged"])]
+        out[(phi, kappa, seed)] = dict(rows=rr, devs=devs, stat=stat, limit=limit, limit_stat=limit_stat,
+                                lost=min(lost) if lost else None,
+                                engaged=eng[0] if eng else float("nan"))
     return out
 
 
@@ -1021,6 +1078,10 @@ def main():
                                      "scaling", "hardcase", "dt-limit", "dt-estimate", "kernel-ab", "yade", "yade-series", "inertia", "all"])
     ap.add_argument("--phi-dt", type=float, nargs="+", default=DT_PHIS,
                     help="volume fractions of dt-limit (default: 0.40 0.45 0.50 0.55 0.995 phi_m)")
+    ap.add_argument("--dt-seeds", type=int, nargs="+", default=DT_SEEDS,
+                    help="packing seeds of dt-limit (default: %(default)s)")
+    ap.add_argument("--dt-kappa", type=float, nargs="+", default=[1e7],
+                    help="stiffnesses k_n / (eta gdot a) of dt-limit (default: %(default)s)")
     ap.add_argument("--phi", type=float, nargs="+", default=[0.50, 0.55])
     ap.add_argument("--phi-inertia", type=float, nargs="+", default=INERTIA_PHIS,
                     help="volume fractions of inertia (default: 0.50 0.45 0.55)")
