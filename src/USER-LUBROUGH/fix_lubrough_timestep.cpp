@@ -37,7 +37,7 @@ static constexpr double TOL = 1.0e-3;
 
 FixLubroughTimestep::FixLubroughTimestep(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), factor(0.0), dtmax(0.0), reset_flag(1), estimate(0.0), dtprev(0.0),
-    pair(nullptr)
+    every(0), est_now(0.0), est_min(0.0), step_min(0), warned(0), pair(nullptr)
 {
   if (narg < 4) utils::missing_cmd_args(FLERR, "fix lubrough/timestep", error);
   factor = utils::numeric(FLERR, arg[3], false, lmp);
@@ -56,8 +56,16 @@ FixLubroughTimestep::FixLubroughTimestep(LAMMPS *lmp, int narg, char **arg) :
         error->all(FLERR, "Fix lubrough/timestep max must be > 0, got {}", arg[iarg + 1]);
     } else if (kw == "reset") {
       reset_flag = utils::logical(FLERR, arg[iarg + 1], false, lmp);
+    } else if (kw == "every") {
+      every = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (every < 0)
+        error->all(FLERR,
+                   "Fix lubrough/timestep every must be >= 0 (steps between refreshed estimates; "
+                   "0: only at the setup), got {}",
+                   every);
     } else
-      error->all(FLERR, "Unknown fix lubrough/timestep keyword '{}' (expected max or reset)", kw);
+      error->all(FLERR, "Unknown fix lubrough/timestep keyword '{}' (expected max, reset or every)",
+                 kw);
     iarg += 2;
   }
   if (factor > 1.0 && comm->me == 0)
@@ -66,8 +74,9 @@ FixLubroughTimestep::FixLubroughTimestep(LAMMPS *lmp, int narg, char **arg) :
                    "estimated stable step",
                    factor);
 
+  if (every > 0) nevery = every;
   vector_flag = 1;
-  size_vector = 3;
+  size_vector = 5;
   global_freq = 1;
   extvector = 0;
 }
@@ -76,7 +85,7 @@ FixLubroughTimestep::FixLubroughTimestep(LAMMPS *lmp, int narg, char **arg) :
 
 int FixLubroughTimestep::setmask()
 {
-  return 0;
+  return every > 0 ? END_OF_STEP : 0;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -108,6 +117,9 @@ void FixLubroughTimestep::setup(int)
     dt = next;
     if (done) break;
   }
+  warned = 0;
+  est_now = est_min = 0.0;
+  step_min = update->ntimestep;
   if (estimate <= 0.0) {
     if (comm->me == 0)
       error->warning(FLERR,
@@ -117,6 +129,12 @@ void FixLubroughTimestep::setup(int)
     return;
   }
   const double old = update->dt;
+  // what the refreshed estimates of the run start from: the estimate at the step it will use
+  if (every > 0) {
+    double k2 = 0.0, m2 = 0.0;
+    const bool kept = !reset_flag || std::fabs(dt - old) <= TOL * old;
+    est_now = est_min = kept ? pair->engaged_timestep(old, k2, m2) : estimate;
+  }
   if (!reset_flag || std::fabs(dt - old) <= TOL * old) {
     if (comm->me == 0)
       utils::logmesg(lmp,
@@ -148,11 +166,55 @@ void FixLubroughTimestep::setup(int)
                    (dtmax > 0.0 && dt >= dtmax) ? ", capped by max" : "", old);
 }
 
+/* ----------------------------------------------------------------------
+   every N steps: the estimate from the springs engaged now at the step in use
+   (the step itself is not changed during a run: fix deform fixes its box
+   increments per step at its initialisation); a warning the first time it
+   falls below the step
+------------------------------------------------------------------------- */
+
+void FixLubroughTimestep::end_of_step()
+{
+  double k = 0.0, m = 0.0;
+  const double dt = update->dt;
+  const double est = pair->engaged_timestep(dt, k, m);
+  est_now = est;
+  if (est <= 0.0) return;
+  if (est_min <= 0.0 || est < est_min) {
+    est_min = est;
+    step_min = update->ntimestep;
+  }
+  if (dt > est && !warned) {
+    warned = 1;
+    if (comm->me == 0)
+      error->warning(FLERR,
+                     "Fix lubrough/timestep: at step {} the estimated stable step {:.6g} from the "
+                     "springs engaged now (stiffest sphere K = {:.6g}, mass {:.6g}) is below the "
+                     "time step {:.6g}; {}",
+                     update->ntimestep, est, k, m, dt,
+                     reset_flag ? "the setup of the next run sets the step again"
+                                : "a smaller time step or factor is safer");
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixLubroughTimestep::post_run()
+{
+  if (every <= 0 || est_min <= 0.0 || comm->me != 0) return;
+  utils::logmesg(lmp,
+                 "Fix lubrough/timestep: smallest estimated stable step of this run {:.6g} at "
+                 "step {} (refreshed every {} steps; time step {:.6g} = {:.3g} x it)\n",
+                 est_min, step_min, every, update->dt, update->dt / est_min);
+}
+
 /* ---------------------------------------------------------------------- */
 
 double FixLubroughTimestep::compute_vector(int n)
 {
   if (n == 0) return update->dt;
   if (n == 1) return estimate;
-  return dtprev;
+  if (n == 2) return dtprev;
+  if (n == 3) return est_now;
+  return est_min;
 }

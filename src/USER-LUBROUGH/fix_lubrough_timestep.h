@@ -26,6 +26,8 @@ class FixLubroughTimestep : public Fix {
   int setmask() override;
   void init() override;
   void setup(int) override;
+  void end_of_step() override;
+  void post_run() override;
   double compute_vector(int) override;
   int resets() const { return reset_flag; }    // 1: sets the step at each run's setup
 
@@ -35,6 +37,11 @@ class FixLubroughTimestep : public Fix {
   int reset_flag;     // 0: only estimate and report
   double estimate;    // last estimated stable step (0: none)
   double dtprev;      // time step before the last reset
+  int every;          // > 0: the estimate is refreshed every this many steps during a run
+  double est_now;     // the last refreshed estimate (0: none)
+  double est_min;     // smallest estimate since the setup of the run, and its step
+  bigint step_min;
+  int warned;    // the time step exceeded a refreshed estimate in this run
   class PairLubrough *pair;
 };
 

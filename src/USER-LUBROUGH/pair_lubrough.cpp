@@ -43,8 +43,7 @@ using namespace LAMMPS_NS;
 using LubRough::Vec3;
 
 static constexpr double DT_SAFETY = 0.4;            // Gershgorin bound for 12 contacts, Verlet
-static constexpr double DT_SAFETY_ENGAGED = 0.8;    // measured: see engaged_timestep()
-static constexpr double DT_ENGAGED = 1.4142135623730951 * DT_SAFETY_ENGAGED;
+static constexpr double DT_ENGAGED = 1.94;          // measured: see engaged_timestep()
 static constexpr double BIG = 1.0e300;
 
 static const char cite_pair_lubrough[] =
@@ -1288,10 +1287,15 @@ static const auto range_tests =
    the stable step from the springs engaged: per sphere, K_i = sum over its
    pairs in range of the step stiffnesses (normal + 3.5 tangential + 2.5
    rotational / r_i^2, LubRough::sphere_stiffness), and
-   dt = DT_ENGAGED min_i sqrt(m_i / K_i). DT_ENGAGED: Verlet is stable for
-   omega dt < 2; Gershgorin bounds omega^2 by 2 K_i / m_i, i.e.
-   dt < sqrt(2) sqrt(m/K); the factor below is that bound, measured against
-   the stability limit of sheared packings (bench/run.py dt-limit)
+   dt = DT_ENGAGED min_i sqrt(m_i / K_i). Verlet is stable for omega dt < 2
+   and Gershgorin bounds omega^2 by 2 K_i / m_i, so sqrt(2) sqrt(m/K) is a
+   strict bound; the modes of a packing do not load a sphere's springs all at
+   once. Measured (bench/run.py dt-limit, doc/performance.md): the largest
+   step L whose sheared stresses agree with the run at half the step is
+   L = 1.95 ... 2.53 sqrt(m/K(L)) over 12 dense packings (phi 0.40 ... 0.577,
+   k~ 1e4 ... 1e7; K at the start of the shear, at the step L). DT_ENGAGED is
+   the lowest, so the fixed point dt = estimate(dt) that fix lubrough/timestep
+   iterates to is at or below L on all of them
 ------------------------------------------------------------------------- */
 
 double PairLubrough::engaged_timestep(double dt, double &kmax, double &mass)

@@ -2,8 +2,9 @@
 from its newest restart file (lubrough.sweep's checkpoints) must give the series of an uncut run:
 the same samples up to the restart's step (bit for bit: the same code on the same state), the
 same time steps after it (none lost, none twice), the stresses of the first samples after the
-restart to 1e-3 (a resumed run starts from the full-step velocities of the restart file, where the
-running step had its half-step ones: a small kick, not a new trajectory), and means within the
+restart to 3e-3 of their scale (a resumed run starts from the full-step velocities of the restart
+file, where the running step had its half-step ones: a small kick, proportional to the step, not
+a new trajectory), and means within the
 statistical error. A restart file cut while it was written is set aside and the one
 before it used. And the input's own errors: a restart beyond the end of the run."""
 
@@ -79,7 +80,9 @@ def test_resumed_point_equals_uncut_run(uncut, tmp_path):
     first = ~before & (a[:, 0] <= resumed_at + 2 * (a[1, 0] - a[0, 0]))
     assert first.sum() == 2
     scale = np.abs(a[:, 1:]).max(axis=0)
-    assert np.all(np.abs(a[first, 1:] - b[first, 1:]) <= 1e-3 * scale)
+    # the kick grows with the step: 1.6e-3 of the scale at the examples' step of 0.8 x the estimate
+    # calibrated against the measured limit (below 1e-3 at the former, 1.9x smaller step)
+    assert np.all(np.abs(a[first, 1:] - b[first, 1:]) <= 3e-3 * scale)
     for q in ("etar", "eta22", "eta33"):
         err = np.hypot(float(uncut[q + "_err"]), float(row[q + "_err"]))
         assert abs(float(uncut[q]) - float(row[q])) <= 3.0 * err + 1e-9 * abs(float(uncut[q])), q

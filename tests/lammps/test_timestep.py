@@ -55,7 +55,8 @@ def logged_estimate(lmp_cmds, logfile):
 
 
 def independent_estimate(gap, dt):
-    """sqrt(2) x 0.8 x sqrt(m / K), K = k_n' + 3.5 k_t' + 2.5 k_r' / a^2 (reference formulas of
+    """1.94 x sqrt(m / K) (the documented calibration of the estimate against the measured limit),
+    K = k_n' + 3.5 k_t' + 2.5 k_r' / a^2 (reference formulas of
     model.md: squeeze 3/2 pi eta a^2 / u, tangential pi eta/2 [-2a + (2a+u) ln(1 + 2a/u)],
     rolling pi eta a^2 (3/2 a + 0.126 u) ln(a/u), twisting pi eta a^2 u ln(a/u))."""
     a = 1.0
@@ -77,7 +78,7 @@ def independent_estimate(gap, dt):
     c = max(math.pi * ETA * a * a * (1.5 * a + 0.126 * u) * lg, math.pi * ETA * a * a * u * lg)
     kr_eff = series(kt * a * a, c / dt) if c > 0 else 0.0
     K = kn_eff + 3.5 * kt_eff + 2.5 * kr_eff / (a * a)
-    return math.sqrt(2.0) * 0.8 * math.sqrt(m / K)
+    return 1.94 * math.sqrt(m / K)
 
 
 @pytest.mark.parametrize("gap,dt", [(0.5, 1e-3), (0.05, 1e-3), (0.05, 1e-4), (1.5, 1e-3),
@@ -139,7 +140,9 @@ def test_no_pair_engaged_warns_and_keeps_the_step(tmp_path):
     ("3", "factor must be in (0,2]"),
     ("0.8 max 0", "max must be > 0"),
     ("0.8 max -1e-3", "max must be > 0"),
-    ("0.8 every 10", "Unknown fix lubrough/timestep keyword 'every'"),
+    ("0.8 every -1", "every must be >= 0"),
+    ("0.8 every 2.5", "Expected integer"),
+    ("0.8 often 10", "Unknown fix lubrough/timestep keyword 'often'"),
     ("0.8 reset maybe", "Expected boolean"),
     ("", "Illegal fix lubrough/timestep command: missing argument"),
 ])
@@ -168,3 +171,59 @@ def test_reset_no_keeps_the_step_and_the_warning(tmp_path):
     _, _, text = logged_estimate(two_spheres(0.05, 1e-1, "fix dts all lubrough/timestep 0.8"),
                                  str(tmp_path / "log2"))
     assert "exceeds the estimated stable step" not in text
+
+
+def test_every_refreshes_the_estimate_during_the_run(tmp_path):
+    """every N: the estimate at the step in use from the springs engaged now (the two spheres
+    approach, so it falls as the gap closes), its smallest value over the run, and the step left
+    as it is during the run."""
+    cmds = two_spheres(0.5, 1e-4, "fix dts all lubrough/timestep 1.0 reset no every 100")
+    lmp = new_lmp(str(tmp_path / "log"))
+    for c in cmds.splitlines():
+        lmp.command(c)
+    lmp.command("velocity all set NULL 0 0")
+    lmp.command("set atom 2 vx -2.0")
+    lmp.command("run 0 post no")
+    start = lmp.extract_fix("dts", 0, 1, 4)
+    assert start == pytest.approx(independent_estimate(0.5, 1e-4), rel=1e-6)
+    lmp.command("run 1000 post no")
+    x = lmp.numpy.extract_atom("x")
+    gap = float(x[1][0] - x[0][0]) - 2.0
+    assert 0.2 < gap < 0.45    # the spheres approached
+    now, low = lmp.extract_fix("dts", 0, 1, 3), lmp.extract_fix("dts", 0, 1, 4)
+    # the tracked gap differs from the distance by the spring's deflection F/k_n ~ 1e-5
+    assert now == pytest.approx(independent_estimate(gap, 1e-4), rel=1e-3)
+    assert low == now < 0.95 * start    # approaching: the last refresh is the smallest
+    assert lmp.get_thermo("dt") == 1e-4
+    lmp.close()
+    text = open(tmp_path / "log").read()
+    assert "smallest estimated stable step of this run" in text
+    assert "is below the time step" not in text
+
+
+def fixed_point(gap):
+    dt = 1e-3
+    for _ in range(60):
+        dt = independent_estimate(gap, dt)
+    return dt
+
+
+def test_every_warns_once_when_the_step_exceeds_the_estimate(tmp_path):
+    """A step 10 % above the estimate's fixed point (static spheres, reset no): one warning, at
+    the first refresh, that names the estimate at that step and the step."""
+    dt = 1.1 * fixed_point(0.05)
+    cmds = two_spheres(0.05, dt, "fix dts all lubrough/timestep 0.8 reset no every 10")
+    lmp = new_lmp(str(tmp_path / "log"))
+    for c in cmds.splitlines():
+        lmp.command(c)
+    lmp.command("run 50 post no")
+    assert lmp.get_thermo("dt") == dt
+    lmp.close()
+    text = open(tmp_path / "log").read()
+    warnings = re.findall(r"WARNING: Fix lubrough/timestep: at step (\d+) the estimated stable step "
+                          r"([0-9.eE+-]+) .* is below the time step ([0-9.eE+-]+)", text)
+    assert len(warnings) == 1, text
+    step, est, used = warnings[0]
+    assert int(step) == 10 and float(used) == pytest.approx(dt, rel=1e-5)
+    # the estimate at the step in use (it grows with the step, more slowly than the step)
+    assert float(est) == pytest.approx(independent_estimate(0.05, dt), rel=1e-5) and float(est) < dt
