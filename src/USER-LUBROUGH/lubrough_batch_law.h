@@ -19,7 +19,8 @@
    batch does not handle is marked slow and left to the scalar law: a pair
    not tracked yet (no history), a gap step without a positive root (it is
    sub-stepped) and a gap at the floor. The two logarithms are taken in a
-   scalar loop between the two SIMD passes (libm's, as the scalar law).
+   SIMD pass of their own between the two others (LubRough::log_pos, which
+   the scalar law uses too).
    Only steps that advance the history are batched (setup and single() use
    the scalar law).
 ------------------------------------------------------------------------- */
@@ -191,14 +192,18 @@ template <int EFF> struct BatchLaw {
     }
   }
 
-  /* pass 2 (scalar): ln(1 + 2a/u) of the tangential resistance, ln(a/u) of the rotational ones */
+  /* pass 2: ln(1 + 2a/u) of the tangential resistance, ln(a/u) of the rotational ones (LubRough::
+     log_pos, in vector lanes) */
   static void logs(PairBatch &b)
   {
     if (!lubt && !rot) return;
-    for (int k = 0; k < b.n; k++) {
-      if (b.slow[k] != 0.0) continue;
+    const int n = b.n;
+    // every lane (a slow lane's gap may be anything: its value is not used, and log_pos
+    // neither branches nor traps)
+#pragma omp simd
+    for (int k = 0; k < n; k++) {
       const double abar = 0.5 * (b.ri[k] + b.rj[k]), u = b.u[k];
-      if (lubt) b.lt[k] = std::log1p(2.0 * abar / u);
+      if (lubt) b.lt[k] = tangential_log(abar, u);
       if (rot) b.lg[k] = gap_log(abar, u);
     }
   }

@@ -18,6 +18,8 @@
 #define LUBROUGH_LAW_H
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 // the force loops call these laws once per pair and step: inline them whatever the compiler's
 // size heuristics say (one template instantiation per set of effects makes those loops large)
@@ -103,15 +105,72 @@ inline double squeeze_coeff(double eta, double a)
   return 1.5 * PI * eta * a * a;
 }
 
+/* ----------------------------------------------------------------------
+   natural logarithm of a positive, finite, normal double, without branches
+   or library calls so that the batched law can evaluate it in vector lanes
+   (std::log is a libm call per pair). x = 2^e m with m in [sqrt(1/2),
+   sqrt(2)), f = m - 1 (exact), s = f/(2+f), and
+   ln m = 2 atanh(s) = f - s (f - 2 s^2 P(s^2)), P the Taylor series of
+   atanh(s)/s - 1 over s^2 (1/3, 1/5, ..., 1/21: its remainder is below
+   1e-16 relative for s^2 <= 0.0295); e ln 2 is added in two parts, the
+   first exact. Within 1.25 ulp of the exact logarithm for every normal
+   positive x (glibc's std::log: 0.5 ulp; the two agree bit for bit on 97 %
+   of random arguments; tests/unit/test_law.cpp: LogPos). The one-pair and
+   the batched laws both use it, so that they stay bitwise the same.
+------------------------------------------------------------------------- */
+
+LUBROUGH_INLINE double log_pos(double x)
+{
+  std::uint64_t b;
+  std::memcpy(&b, &x, sizeof b);
+  // the mantissa as a double in [1, 2) and the biased exponent as a double (2^52 + E - 2^52)
+  const std::uint64_t mb = (b & 0x000fffffffffffffULL) | 0x3ff0000000000000ULL;
+  const std::uint64_t eb = (b >> 52) | 0x4330000000000000ULL;
+  double m, eraw;
+  std::memcpy(&m, &mb, sizeof m);
+  std::memcpy(&eraw, &eb, sizeof eraw);
+  double e = (eraw - 4503599627370496.0) - 1023.0;
+  const bool big = m > 1.4142135623730951;
+  m = big ? 0.5 * m : m;
+  e = big ? e + 1.0 : e;
+  const double f = m - 1.0;
+  const double s = f / (2.0 + f);
+  const double z = s * s;
+  const double p = 1.0 / 3.0 +
+      z *
+          (1.0 / 5.0 +
+           z *
+               (1.0 / 7.0 +
+                z *
+                    (1.0 / 9.0 +
+                     z *
+                         (1.0 / 11.0 +
+                          z *
+                              (1.0 / 13.0 +
+                               z *
+                                   (1.0 / 15.0 +
+                                    z * (1.0 / 17.0 + z * (1.0 / 19.0 + z / 21.0))))))));
+  const double r = 2.0 * z * p;
+  constexpr double LN2_HI = 6.93147180369123816490e-01;    // ln 2, 32 significant bits
+  constexpr double LN2_LO = 1.90821492927058770002e-10;    // ln 2 - LN2_HI
+  return e * LN2_HI + ((f - s * (f - r)) + e * LN2_LO);
+}
+
 // tangential lubrication (Frankel-Acrivos form of the reference implementation), gap u > 0:
 // nu_t = (pi eta / 2) [-2a + (2a + u) ln(1 + 2a/u)]
+// ln(1 + 2a/u) (1 + 2a/u > 1.8 in the lubrication range, where rounding 1 + 2a/u first costs
+// less than an ulp of the logarithm)
+LUBROUGH_INLINE double tangential_log(double a, double u)
+{
+  return log_pos(1.0 + 2.0 * a / u);
+}
 LUBROUGH_INLINE double tangential_factor_from_log(double a, double u, double lg1p)
 {
   return -2.0 * a + (2.0 * a + u) * lg1p;    // lg1p = ln(1 + 2a/u)
 }
 LUBROUGH_INLINE double tangential_log_factor(double a, double u)
 {
-  return tangential_factor_from_log(a, u, std::log1p(2.0 * a / u));
+  return tangential_factor_from_log(a, u, tangential_log(a, u));
 }
 LUBROUGH_INLINE double tangential_coeff(double eta, double a, double u)
 {
@@ -122,7 +181,7 @@ LUBROUGH_INLINE double tangential_coeff(double eta, double a, double u)
 // once for the two, rot_fac = pi eta
 LUBROUGH_INLINE double gap_log(double a, double u)
 {
-  return (u >= a) ? 0.0 : std::log(a / u);
+  return (u >= a) ? 0.0 : log_pos(a / u);
 }
 LUBROUGH_INLINE double rolling_coeff_log(double rot_fac, double a, double u, double lg)
 {

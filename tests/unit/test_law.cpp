@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -219,6 +221,47 @@ TEST(NormalStep, DissipatesOverCycle)
 }
 
 // references.md §2.3: nu_t / (eta a) at u/a = 0.1 ... 1e-4
+// log_pos against the exact logarithm (long double logl, 64-bit mantissa on x86): over the whole
+// normal range, the mantissas around the switch at sqrt(1/2), near 1 and the law's range of a/u and
+// 1 + 2a/u; and exactly 0 at 1, exactly ln 2 at 2
+TEST(LogPos, WithinAnUlpAndAQuarterOfTheExactLogarithm)
+{
+  std::mt19937_64 gen(20261217);
+  std::uniform_real_distribution<double> expo(-700.0, 700.0), mant(0.5, 2.0), near1(-1e-3, 1e-3),
+      lawrange(std::log(0.4), std::log(1e13));
+  double worst = 0.0;
+  for (int i = 0; i < 400000; i++) {
+    double x;
+    switch (i % 4) {
+      case 0:
+        x = std::exp(expo(gen));
+        break;
+      case 1:
+        x = mant(gen);
+        break;
+      case 2:
+        x = 1.0 + near1(gen);
+        break;
+      default:
+        x = std::exp(lawrange(gen));
+        break;
+    }
+    const double got = LubRough::log_pos(x);
+    const long double exact = logl(static_cast<long double>(x));
+    const double ulp = std::nextafter(std::fabs(static_cast<double>(exact)), INFINITY) -
+        std::fabs(static_cast<double>(exact));
+    const double err = static_cast<double>(fabsl(static_cast<long double>(got) - exact)) / ulp;
+    worst = std::max(worst, err);
+    ASSERT_LE(err, 1.25) << "x = " << x;
+  }
+  EXPECT_GT(worst, 0.3);    // the sample reaches the rounding error (the test can fail)
+  EXPECT_EQ(LubRough::log_pos(1.0), 0.0);
+  EXPECT_EQ(LubRough::log_pos(2.0), std::log(2.0));
+  EXPECT_EQ(LubRough::log_pos(0.5), -std::log(2.0));
+  EXPECT_NEAR(LubRough::log_pos(DBL_MAX), std::log(DBL_MAX), 1e-13);
+  EXPECT_NEAR(LubRough::log_pos(DBL_MIN), std::log(DBL_MIN), 1e-13);
+}
+
 TEST(Coefficients, TangentialTable)
 {
   const double ua[4] = {1e-1, 1e-2, 1e-3, 1e-4};
