@@ -1,8 +1,9 @@
 """Every scene style gives the same outputs on 1 and 2 MPI ranks (relative 1e-10).
 
 One small sheared suspension uses them all: fix lubrough/floor (affine), lubrough/buoyancy,
-lubrough/drag (fraction of the pair viscosity, rotation), compute lubrough/stress (global and
-per bin) and compute lubrough/phi, with pair lubrough. The 2-rank runs cut the box along y
+lubrough/drag (fraction of the pair viscosity, rotation), lubrough/timestep (estimate refreshed
+during the run), compute lubrough/stress (global and per bin) and compute lubrough/phi, with pair
+lubrough. The 2-rank runs cut the box along y
 (through the Lees-Edwards boundary) and along x.
 """
 
@@ -44,13 +45,14 @@ compute sm mobile lubrough/stress
 compute phi all lubrough/phi z 5
 compute phy all lubrough/phi y 5
 timestep 0.002
+fix dts all lubrough/timestep 1.0 reset no every 25
 thermo 50
 thermo_style custom step ke c_s[9][2]
 fix as all ave/time 100 1 100 c_s[*] c_sm[*] mode vector file s.txt format " %.17g"
 fix ab all ave/time 100 1 100 c_sb[*] mode vector file sb.txt format " %.17g"
 fix ap all ave/time 100 1 100 c_phi[*] c_phy[*] mode vector file phi.txt format " %.17g"
 run 300
-print "VALUES $(f_b[1]:%.17g) $(f_b[2]:%.17g) $(f_b[3]:%.17g) $(f_d[1]:%.17g) $(f_d[2]:%.17g) $(f_d[3]:%.17g) $(f_d[4]:%.17g) $(f_fl[1]:%.17g) $(f_fl[2]:%.17g) $(f_fl[3]:%.17g) $(f_fl[4]:%.17g) $(f_fl[5]:%.17g) $(f_fl[6]:%.17g) $(ke:%.17g)"
+print "VALUES $(f_b[1]:%.17g) $(f_b[2]:%.17g) $(f_b[3]:%.17g) $(f_d[1]:%.17g) $(f_d[2]:%.17g) $(f_d[3]:%.17g) $(f_d[4]:%.17g) $(f_fl[1]:%.17g) $(f_fl[2]:%.17g) $(f_fl[3]:%.17g) $(f_fl[4]:%.17g) $(f_fl[5]:%.17g) $(f_fl[6]:%.17g) $(ke:%.17g) $(f_dts[4]:%.17g) $(f_dts[5]:%.17g)"
 """
 
 
@@ -88,8 +90,10 @@ def compare(a, b, what):
 @pytest.mark.parametrize("px,py,newton", [(1, 2, "on"), (2, 1, "off")])
 def test_one_vs_two_ranks(px, py, newton):
     ref = outputs(1, 1, 1, newton)
-    # the scene is not trivial: forces on the floor, contacts, stresses
+    # the scene is not trivial: forces on the floor, contacts, stresses, the refreshed stable-step
+    # estimate (fix lubrough/timestep every: a reduction over the ranks)
     assert abs(ref["values"][0][8]) > 1e-3
+    assert ref["values"][0][-1] > 0.0 and ref["values"][0][-2] >= ref["values"][0][-1]
     two = outputs(2, px, py, newton)
     for key in ref:
         compare(two[key], ref[key], key)
