@@ -121,9 +121,11 @@ def section_before_after(suffix):
              "coefficients are derived once. Round 6: `kernel batch` (the default) gathers the pairs "
              "in range into batches of 64 and evaluates the law of a batch in structure-of-arrays "
              "form (`LubRough::BatchLaw`, lubrough_batch_law.h), 4 pairs per instruction with AVX2 "
-             "(both sides of each branch computed and selected per pair), the two logarithms in a "
-             "scalar loop between the two vector passes. Trajectories are bitwise those of the "
-             "issue's kernel. Instructions per particle-step of the pair style's compute(), libm "
+             "(both sides of each branch computed and selected per pair). Round 7: the two "
+             "logarithms (tangential and rotational resistances) by the package's branch-free "
+             "`LubRough::log_pos` (within 1.25 ulp), in a vector pass of their own instead of two "
+             "libm calls per pair; kernel batch stays bitwise kernel generic, the trajectories differ "
+             "from the issue's kernel in the last bits (below). Instructions per particle-step of the pair style's compute(), libm "
              "calls included (inclusive), and of the pair style's own functions (exclusive), same "
              "command and packing (the before build is commit b74b1a0):", "",
              "| effects | inclusive before | inclusive after | after / before | exclusive before | exclusive after | after / before |",
@@ -152,6 +154,14 @@ def section_before_after(suffix):
                   + ("" if len(same) == len(bit) else
                      " (different: " + ", ".join(r["effects"] for r in bit if r["identical"] != "True") + ")")
                   + "."]
+        if "dev_f" in bit[0]:
+            lines += ["", "| effects | identical | x | v | omega | f | torque |", "|---|---|---|---|---|---|---|"]
+            lines += [f"| {r['effects']} | {r['identical']} | {r['dev_x']} | {r['dev_v']} | {r['dev_omega']} | "
+                      f"{r['dev_f']} | {r['dev_torque']} |" for r in bit]
+            lines += ["", "The largest difference of each quantity between the two builds over its largest "
+                      "magnitude (positions over the largest coordinate). The law of a pair differs in the "
+                      "last bit of its logarithms; what grows over the 200 steps is the packing's own "
+                      "sensitivity (a position difference dx changes a stiff element's force by k_n dx)."]
     return lines + [""]
 
 
@@ -272,7 +282,7 @@ def section_inertia(suffix):
              "A value is 'within' when eta_r, eta_22 and eta_33 are all within 2 combined standard "
              "errors of the axis' converged end (St 1e-3, k~ 1e8).", "",
              "| phi | varied | St | k~ | dt | eta_r | eta_22 | eta_33 | relative cost | s per unit strain | within |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     ends = {"Rep": min, "kappa": max}
     summary = []
     for phi in sorted({float(r["phi"]) for r in rows}):

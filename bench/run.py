@@ -25,6 +25,7 @@ median are reported per particle-step. Raw results go to bench/results/<name>.cs
 
 import argparse
 import csv
+import io
 import json
 import math
 import os
@@ -251,9 +252,20 @@ def bench_kernel_ab(args):
                 args_ = bench_args(small, style, COEFF, 200 if not args.quick else 20, 10, 1e-5)
                 with_build(exe, lambda: run_lmp(args_ + ["-var", "dump", f"{tag}_final"], d))
                 texts.append((Path(d) / f"{tag}_final").read_text())
-            same.append([label, style, texts[0] == texts[1]])
-            print(f"{label:45s} final state {'identical' if texts[0] == texts[1] else 'DIFFERS'}")
-    write_csv("kernel_ab_bitwise" + ("_quick" if args.quick else ""), ["effects", "pair_style", "identical"], same)
+            # the largest difference of each quantity over its largest magnitude (x: over the box)
+            a, b = (np.loadtxt(io.StringIO(t), skiprows=9, ndmin=2) for t in texts)
+            devs = []
+            for cols in ((1, 2, 3), (4, 5, 6), (7, 8, 9), (10, 11, 12), (13, 14, 15)):
+                ref = b[:, list(cols)]
+                scale = max(float(np.max(np.abs(ref))), 1e-300)
+                devs.append(float(np.max(np.abs(a[:, list(cols)] - ref))) / scale)
+            same.append([label, style, texts[0] == texts[1]] + [f"{d:.3g}" for d in devs])
+            print(f"{label:45s} final state {'identical' if texts[0] == texts[1] else 'DIFFERS'}; "
+                  f"largest relative difference x {devs[0]:.2g}, v {devs[1]:.2g}, omega {devs[2]:.2g}, "
+                  f"f {devs[3]:.2g}, torque {devs[4]:.2g}")
+    write_csv("kernel_ab_bitwise" + ("_quick" if args.quick else ""),
+              ["effects", "pair_style", "identical", "dev_x", "dev_v", "dev_omega", "dev_f", "dev_torque"],
+              same)
 
     times = {"before": [], "after": []}
     for _ in range(args.repeats):
@@ -422,14 +434,14 @@ def bench_inertia(args):
     and the stiffness k~ = k_n/(eta gdot a) change one at a time around (St 3e-3, k~ 1e7), at
     examples/in.shear's automatic step (fix lubrough/timestep 0.8), N = 1000, the last half of 1.5
     strain units averaged (block-averaged errors). Cheapest points first, one phi after the other
-    (phi 0.50, the examples' default, first); resumable: rows already in inertia.csv are kept."""
+    (phi 0.50, the examples' default, first); resumable, and safe to run side by side (one phi per
+    process): rows already in inertia.csv are kept."""
     base = dict(INERTIA_BASE)
     axes, phis = INERTIA_AXES, args.phi_inertia
     if args.quick:
         base.update({"N": 250, "strain": 0.02})
         axes, phis = {"Rep": [1e-2, 3e-3]}, phis[:1]
     name = "inertia" + ("_quick" if args.quick else "")
-    rows = read_csv_rows(name, INERTIA_HEADER)
     for phi in phis:
         points = {}
         for axis, values in axes.items():
@@ -444,12 +456,12 @@ def bench_inertia(args):
             order = [k for k in order if (k[0], float(k[1])) in wanted]
         for axis, val in order:
             p = points[(axis, val)]
+            rows = read_csv_rows(name, INERTIA_HEADER)    # another process may have added rows
             have = [r for r in rows if float(r[0]) == phi and float(r[5]) == p["Rep"]
                     and float(r[6]) == p["kappa"] and int(r[3]) == p["N"]]
             if have:
                 if not any(r[1] == axis and float(r[2]) == val for r in have):
-                    rows.append([str(phi), axis, str(val)] + have[0][3:])
-                    write_csv(name, INERTIA_HEADER, rows)
+                    add_row_locked(name, INERTIA_HEADER, [str(phi), axis, str(val)] + have[0][3:])
                 continue
             with tempfile.TemporaryDirectory() as d:
                 _, loop, steps, atoms, log = shear_point(p, d)
@@ -467,8 +479,7 @@ def bench_inertia(args):
                     stats += [float(np.mean(sel[:, col])), float("nan")]
             row = [phi, axis, val, p["N"], p["strain"], p["Rep"], p["kappa"], dt] + stats + \
                   [loop, loop / p["strain"], loop / (steps * atoms)]
-            rows.append([str(x) for x in row])
-            write_csv(name, INERTIA_HEADER, rows)
+            add_row_locked(name, INERTIA_HEADER, [str(x) for x in row])
             print(f"phi {phi} {axis}={val}: dt {dt:.3g}, eta_r {stats[0]:.4g} +- {stats[1]:.2g}, eta_22 "
                   f"{stats[2]:.4g} +- {stats[3]:.2g}, eta_33 {stats[4]:.4g} +- {stats[5]:.2g}, "
                   f"{loop / p['strain']:.0f} s per unit strain", flush=True)
@@ -984,6 +995,16 @@ def bench_yade_series(args):
         ours = outdir / f"yade_series_{n}_{phi:.3f}_ours.txt"
         theirs = outdir / f"yade_series_{n}_{phi:.3f}_yade.txt"
         meta = outdir / f"yade_series_{n}_{phi:.3f}.json"
+        if meta.exists() and not args.series_collect:
+            # series of another time step (an earlier build's estimate) are not resumed or mixed
+            # with this step's: they are set aside (git keeps the committed ones)
+            prev = json.loads(meta.read_text()).get("dt")
+            if prev is not None and abs(prev - dt) > 1e-9 * dt:
+                for p in outdir.glob(f"yade_series_{n}_{phi:.3f}_*"):
+                    p.unlink()
+                meta.unlink()
+                print(f"bench yade-series: N {n} phi {phi}: the time step is {dt:.4g}, the stored "
+                      f"series were run at {prev:.4g}: they are set aside and run again", flush=True)
         for path in (ours, theirs):     # a run that finished while its bench was cut
             part = Path(f"{path}.part")
             if not path.exists() and series_complete(part, strain):
