@@ -982,7 +982,7 @@ def bench_yade_series(args):
     files yade_series_<N>_<phi>_{ours,yade}.txt in --series-dir (a finished file is kept: a rerun
     resumes with what is missing). The Yade scene's interaction count is asserted first."""
     yade = ensure_yade()
-    outdir = Path(args.series_dir or RESULTS)
+    outdir = Path(args.series_dir or RESULTS).resolve()    # the two runs have other working dirs
     outdir.mkdir(parents=True, exist_ok=True)
     n = 300 if args.quick else args.series_n
     strain = 0.002 if args.quick else args.series_strain
