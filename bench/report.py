@@ -213,9 +213,15 @@ def section_dt_limit(suffix):
              f"{benchrun.DT_EVERY} steps at the run's step (fix lubrough/timestep ... every), over the "
              "fixed point at the start (both from the build that ran the ladder; the estimate grows "
              "with the step through the dashpots, and the run's step is above the fixed point, so "
-             "the fall under shear is at least what the column shows).", "",
-             "| phi | k~ | seed | limit (A) | limit (B) | limit (B) / bound | first lost rung (dt) | A: deviation per rung k | B: early deviation, means in std. errors, per rung k | engaged estimate | smallest during the limit's run / at the start | limit (B) / estimate |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "the fall under shear is at least what the column shows), and the limit over that "
+             "smallest refreshed value (in this build's estimate).", "",
+             "| phi | k~ | seed | limit (A) | limit (B) | limit (B) / bound | first lost rung (dt) | A: deviation per rung k | B: early deviation, means in std. errors, per rung k | engaged estimate | smallest during the limit's run / at the start | limit (B) / estimate | limit (B) / smallest refreshed |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    # the ladder's refreshed estimates are at fixed steps, so they scale with the constant of the
+    # build that printed them: before the calibration it was 0.8 sqrt(2)
+    ladder_machine, _ = read("dt_limit" + suffix)
+    rescale = 1.94 / (0.8 * math.sqrt(2.0)) if before_calibration(ladder_machine) else 1.0
+    refreshed = {}
     ratios = {}
     for (phi, kappa, seed), v in table.items():
         rows = v["rows"]
@@ -237,10 +243,13 @@ def section_dt_limit(suffix):
             r = rows[v["limit_stat"]]
             if np.isfinite(r["estimate_min"]) and np.isfinite(r["estimate_engaged"]):
                 low = f"{r['estimate_min'] / r['estimate_engaged']:.2f}"
+            if np.isfinite(r["estimate_min"]):
+                refreshed[(phi, kappa, seed)] = lim / (r["estimate_min"] * rescale)
         else:
             ratio_b = ratio_e = "n/a"
+        rr = refreshed.get((phi, kappa, seed))
         lines.append(f"| {phi} | {kappa:g} | {seed} | {la} | {lb} | {ratio_b} | {lost} | {devs or 'n/a'} | "
-                     f"{stat or 'n/a'} | {e:.3g} | {low} | {ratio_e} |")
+                     f"{stat or 'n/a'} | {e:.3g} | {low} | {ratio_e} | {'n/a' if rr is None else f'{rr:.2f}'} |")
     if ratios:
         lo, hi = min(ratios.values()), max(ratios.values())
         phis = sorted({(phi, kappa) for phi, kappa, _ in ratios})
@@ -256,6 +265,12 @@ def section_dt_limit(suffix):
                      + f"and the ratio spreads by {hi / lo:.2f}x (1.25x targeted).")
                   + f" examples/in.shear uses fix lubrough/timestep {benchrun.DT_FACTOR:g}, i.e. "
                   f"{benchrun.DT_FACTOR / hi:.2f} to {benchrun.DT_FACTOR / lo:.2f} of the limit B."]
+        if refreshed:
+            lines += ["", f"During a run the estimate falls as gaps close: the limit's runs had steps "
+                      f"{min(refreshed.values()):.2f} to {max(refreshed.values()):.2f} times the smallest "
+                      "refreshed estimate of the run, so a step above a refreshed estimate (the warning "
+                      "of fix lubrough/timestep ... every) is not by itself a lost accuracy; the soft "
+                      "packings have the least room."]
     return lines + [""]
 
 

@@ -190,10 +190,12 @@ void FixLubroughTimestep::end_of_step()
       error->warning(FLERR,
                      "Fix lubrough/timestep: at step {} the estimated stable step {:.6g} from the "
                      "springs engaged now (stiffest sphere K = {:.6g}, mass {:.6g}) is below the "
-                     "time step {:.6g}; {}",
+                     "time step {:.6g}. Dense sheared "
+                     "packings have run accurately up to 1.7x above this refreshed estimate, soft "
+                     "ones (gaps collapsed) only up to 1.03x (doc/performance.md); {}",
                      update->ntimestep, est, k, m, dt,
                      reset_flag ? "the setup of the next run sets the step again"
-                                : "a smaller time step or factor is safer");
+                                : "check the run or use a smaller factor");
   }
 }
 

@@ -221,7 +221,7 @@ def test_every_warns_once_when_the_step_exceeds_the_estimate(tmp_path):
     lmp.close()
     text = open(tmp_path / "log").read()
     warnings = re.findall(r"WARNING: Fix lubrough/timestep: at step (\d+) the estimated stable step "
-                          r"([0-9.eE+-]+) .* is below the time step ([0-9.eE+-]+)", text)
+                          r"([0-9.eE+-]+) .* is below the time step ([0-9]*\.?[0-9]+(?:[eE][+-]?[0-9]+)?)", text)
     assert len(warnings) == 1, text
     step, est, used = warnings[0]
     assert int(step) == 10 and float(used) == pytest.approx(dt, rel=1e-5)
