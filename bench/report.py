@@ -265,6 +265,14 @@ def section_dt_limit(suffix):
                      + f"and the ratio spreads by {hi / lo:.2f}x (1.25x targeted).")
                   + f" examples/in.shear uses fix lubrough/timestep {benchrun.DT_FACTOR:g}, i.e. "
                   f"{benchrun.DT_FACTOR / hi:.2f} to {benchrun.DT_FACTOR / lo:.2f} of the limit B."]
+        _, cal = read("dt_calibration" + suffix)
+        if cal:
+            vals = [float(r["limit_over_sqrt_m_K"]) for r in cal]
+            lines += ["", f"The constant (bench/run.py dt-calibrate): per run, L / sqrt(m/K(L)), L the limit B "
+                      f"and K the engaged stiffness at the start of its shear at the step L, is "
+                      f"{min(vals):.3f} to {max(vals):.3f}; pair lubrough uses C = {float(cal[0]['C_build']):g} "
+                      "(dt = C min_i sqrt(m_i/K_i)), at or below the smallest, so the fixed point of fix "
+                      "lubrough/timestep is at or below every measured limit."]
         if refreshed:
             lines += ["", f"During a run the estimate falls as gaps close: the limit's runs had steps "
                       f"{min(refreshed.values()):.2f} to {max(refreshed.values()):.2f} times the smallest "

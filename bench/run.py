@@ -11,6 +11,7 @@
     bench/run.py hardcase [--quick]                  cost and gap-solver sub-stepping near phi_m
     bench/run.py dt-limit [--quick] [--phi-dt ..] [--dt-seeds ..]  the time step's stability limit
     bench/run.py dt-estimate [--quick]               the estimates for the dt-limit packings
+    bench/run.py dt-calibrate [--quick]              the estimate's constant the dt-limit runs allow
     bench/run.py kernel-ab [--quick]                 full model: another build (LUBROUGH_LMP_BEFORE) vs this
     bench/run.py yade [--quick]                      the race with Yade 2023.02a (installs Debian's yade)
     bench/run.py yade-series [--phi ..]             stress series of both codes on one packing (validation)
@@ -715,6 +716,33 @@ def bench_dt_estimate(args):
               ["phi", "N", "kappa", "seed", "bound", "engaged_fixed_point"], out)
 
 
+def bench_dt_calibrate(args):
+    """The constant of pair lubrough's estimate, dt = C sqrt(m/K(dt)), that the dt-limit runs
+    allow: per run, L / sqrt(m/K(L)) with L its limit (criterion B) and K the engaged stiffness at
+    the start of its shear at the step L (from the estimate E the pair prints at time step L and the
+    build's own C: sqrt(m/K) = E/C). C at or below the smallest keeps the fixed point of fix
+    lubrough/timestep at or below every measured limit."""
+    name = "dt_limit" + ("_quick" if args.quick else "")
+    c_build = float(re.search(r"DT_ENGAGED = ([0-9.]+);",
+                              (REPO / "src" / "USER-LUBROUGH" / "pair_lubrough.cpp").read_text()).group(1))
+    out = []
+    for (phi, kappa, seed), v in dt_limit_table(name).items():
+        if v["limit_stat"] is None:
+            continue
+        n = next(iter(v["rows"].values()))["N"]
+        lim = v["rows"][v["limit_stat"]]["dt"]
+        with tempfile.TemporaryDirectory() as d:
+            log = run_lmp(["-in", str(HERE / "in.dtlimit"), "-var", "data", str(packing(n, phi, seed)),
+                           "-var", "dt", repr(lim), "-var", "kappa", str(kappa), "-var", "strain", "0"], d)
+        est = float(re.search(r"from the springs engaged: ([0-9.eE+-]+) \(at time step", log).group(1))
+        ratio = lim / (est / c_build)
+        out.append([phi, n, kappa, seed, lim, est, c_build, ratio])
+        print(f"phi {phi} kappa {kappa:g} seed {seed}: L {lim:.4g}, L / sqrt(m/K(L)) = {ratio:.3f}")
+    write_csv("dt_calibration" + ("_quick" if args.quick else ""),
+              ["phi", "N", "kappa", "seed", "limit", "estimate_at_limit", "C_build", "limit_over_sqrt_m_K"],
+              out)
+
+
 def statistical_deviation(a, b, early=0.1, nblocks=5):
     """The statistical criterion of the dt-limit: (largest |mean_a - mean_b| over the combined
     block-average error of sigma_xy and sigma_yy over the whole strain, largest deviation of
@@ -1096,7 +1124,7 @@ def bench_hardcase(args):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("what", choices=["effects", "effects-ir", "baselines", "accuracy", "accuracy-cost",
-                                     "scaling", "hardcase", "dt-limit", "dt-estimate", "kernel-ab", "yade", "yade-series", "inertia", "all"])
+                                     "scaling", "hardcase", "dt-limit", "dt-estimate", "dt-calibrate", "kernel-ab", "yade", "yade-series", "inertia", "all"])
     ap.add_argument("--phi-dt", type=float, nargs="+", default=DT_PHIS,
                     help="volume fractions of dt-limit (default: 0.40 0.45 0.50 0.55 0.995 phi_m)")
     ap.add_argument("--dt-seeds", type=int, nargs="+", default=DT_SEEDS,
@@ -1140,8 +1168,12 @@ def main():
     if args.what in ("dt-limit", "all"):
         bench_dt_limit(args)
         bench_dt_estimate(args)
+    if args.what in ("dt-limit", "all"):
+        bench_dt_calibrate(args)
     if args.what == "dt-estimate":
         bench_dt_estimate(args)
+    if args.what == "dt-calibrate":
+        bench_dt_calibrate(args)
     if args.what == "kernel-ab":
         bench_kernel_ab(args)
     if args.what == "yade":

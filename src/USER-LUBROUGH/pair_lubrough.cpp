@@ -42,8 +42,8 @@
 using namespace LAMMPS_NS;
 using LubRough::Vec3;
 
-static constexpr double DT_SAFETY = 0.4;            // Gershgorin bound for 12 contacts, Verlet
-static constexpr double DT_ENGAGED = 1.94;          // measured: see engaged_timestep()
+static constexpr double DT_SAFETY = 0.4;      // Gershgorin bound for 12 contacts, Verlet
+static constexpr double DT_ENGAGED = 1.94;    // measured: see engaged_timestep()
 static constexpr double BIG = 1.0e300;
 
 static const char cite_pair_lubrough[] =
@@ -1292,10 +1292,11 @@ static const auto range_tests =
    strict bound; the modes of a packing do not load a sphere's springs all at
    once. Measured (bench/run.py dt-limit, doc/performance.md): the largest
    step L whose sheared stresses agree with the run at half the step is
-   L = 1.95 ... 2.53 sqrt(m/K(L)) over 12 dense packings (phi 0.40 ... 0.577,
-   k~ 1e4 ... 1e7; K at the start of the shear, at the step L). DT_ENGAGED is
-   the lowest, so the fixed point dt = estimate(dt) that fix lubrough/timestep
-   iterates to is at or below L on all of them
+   L = 1.95 ... 2.53 sqrt(m/K(L)) (bench/run.py dt-calibrate) over 12 dense
+   packings (phi 0.40 ... 0.577, k~ 1e4 ... 1e7; K at the start of the
+   shear, at the step L). DT_ENGAGED is the lowest, so the fixed point
+   dt = estimate(dt) that fix lubrough/timestep iterates to is at or below L
+   on all of them
 ------------------------------------------------------------------------- */
 
 double PairLubrough::engaged_timestep(double dt, double &kmax, double &mass)
