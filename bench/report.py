@@ -165,18 +165,6 @@ def section_before_after(suffix):
     return lines + [""]
 
 
-#: when pair lubrough's estimate of the stable step was calibrated against bench/run.py dt-limit
-#: (1.94 sqrt(m/K) instead of 0.8 sqrt(2) sqrt(m/K)): results dated before it used the old estimate
-DT_CALIBRATED = "2026-12-17 08:30"
-
-
-def before_calibration(machine):
-    """Whether a results file's machine-and-date line predates DT_CALIBRATED."""
-    import re
-    m = re.search(r"(\d{4}-\d\d-\d\d \d\d:\d\d) UTC", machine or "")
-    return bool(m) and m.group(1) < DT_CALIBRATED
-
-
 def section_dt_limit(suffix):
     """The measured stability limit of the time step per phi and packing (bench/run.py dt-limit)
     against the bound and the engaged-spring estimate, by two criteria."""
@@ -218,9 +206,9 @@ def section_dt_limit(suffix):
              "| phi | k~ | seed | limit (A) | limit (B) | limit (B) / bound | first lost rung (dt) | A: deviation per rung k | B: early deviation, means in std. errors, per rung k | engaged estimate | smallest during the limit's run / at the start | limit (B) / estimate | limit (B) / smallest refreshed |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     # the ladder's refreshed estimates are at fixed steps, so they scale with the constant of the
-    # build that printed them: before the calibration it was 0.8 sqrt(2)
+    # build that printed them
     ladder_machine, _ = read("dt_limit" + suffix)
-    rescale = 1.94 / (0.8 * math.sqrt(2.0)) if before_calibration(ladder_machine) else 1.0
+    rescale = benchrun.estimate_constant() / benchrun.estimate_constant(ladder_machine)
     refreshed = {}
     ratios = {}
     for (phi, kappa, seed), v in table.items():
@@ -293,9 +281,10 @@ def section_inertia(suffix):
     lines = ["## Inertia and stiffness: what they cost and what they change", "",
              f"Machine and date: {machine}. `bench/run.py inertia`: examples/in.shear at its automatic "
              f"step (fix lubrough/timestep {benchrun.DT_FACTOR:g}"
-             + (", with the estimate of before its calibration against the measured limit (1.94 "
-                "instead of 1.13 sqrt(m/K)): the dt column is the step each run took"
-                if before_calibration(machine) else "")
+             + (f", with the estimate of before its calibration against the measured limit "
+                f"({benchrun.estimate_constant():g} instead of {benchrun.estimate_constant(machine):.3g} "
+                "sqrt(m/K)): the dt column is the step each run took"
+                if benchrun.estimate_constant(machine) != benchrun.estimate_constant() else "")
              + f"), N = {rows[0]['N']}, mu 0.5, cutoff 2, full model, "
              f"{rows[0]['strain']} strain units with the last half averaged (5 block averages), the "
              "Stokes number St = Re_p and the stiffness k~ = k_n/(eta gdot a) varied one at a time "

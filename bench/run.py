@@ -621,6 +621,30 @@ def series_deviation(a, b, early=0.5):
     return out
 
 
+def dtlimit_setup_log(data, kappa, dt):
+    """The log of bench/in.dtlimit run for 0 strain at step dt: the estimates pair lubrough and
+    fix lubrough/timestep print at the start of the shear."""
+    with tempfile.TemporaryDirectory() as d:
+        return run_lmp(["-in", str(HERE / "in.dtlimit"), "-var", "data", str(data), "-var", "dt",
+                        repr(dt), "-var", "kappa", str(kappa), "-var", "strain", "0"], d)
+
+
+#: the constant C of pair lubrough's estimate dt = C min_i sqrt(m_i/K_i): this build's (from its
+#: source) and the one before its calibration against bench/run.py dt-limit, with the date from
+#: which results files carry the calibrated one
+C_BEFORE_CALIBRATION = 0.8 * math.sqrt(2.0)
+CALIBRATED_FROM = "2026-12-17 08:30"
+
+
+def estimate_constant(machine=None):
+    """C of the build that wrote a results file (its machine-and-date line; None: this build)."""
+    m = re.search(r"(\d{4}-\d\d-\d\d \d\d:\d\d) UTC", machine or "")
+    if m and m.group(1) < CALIBRATED_FROM:
+        return C_BEFORE_CALIBRATION
+    src = (REPO / "src" / "USER-LUBROUGH" / "pair_lubrough.cpp").read_text()
+    return float(re.search(r"DT_ENGAGED = ([0-9.]+);", src).group(1))
+
+
 def log_number(pattern, log):
     m = re.findall(pattern, log)
     return m[0] if m else ""
@@ -657,12 +681,10 @@ def bench_dt_limit(args):
 
         def rung(k):
             nonlocal base
+            if base is None:
+                # the bound estimate the pair prints, from a run 0 at a nominal step
+                base = float(re.search(BOUND_RE, dtlimit_setup_log(data, kappa, 1e-6)).group(1))
             with tempfile.TemporaryDirectory() as d:
-                if base is None:
-                    # the bound estimate the pair prints, from a run 0 at a nominal step
-                    log = run_lmp(["-in", str(HERE / "in.dtlimit"), "-var", "data", str(data), "-var",
-                                   "dt", "1e-6", "-var", "kappa", str(kappa), "-var", "strain", "0"], d)
-                    base = float(re.search(BOUND_RE, log).group(1))
                 dt = base * 2.0 ** (k / 4.0)
                 t0 = time.time()
                 finite, series, log = dtlimit_point(data, dt, kappa, strain, d)
@@ -705,9 +727,7 @@ def bench_dt_estimate(args):
     name = "dt_limit" + ("_quick" if args.quick else "")
     out = []
     for phi, n, kappa, seed in sorted({(r["phi"], r["N"], r["kappa"], r["seed"]) for r in dt_rows(name)}):
-        with tempfile.TemporaryDirectory() as d:
-            log = run_lmp(["-in", str(HERE / "in.dtlimit"), "-var", "data", str(packing(n, phi, seed)),
-                           "-var", "dt", "1e-6", "-var", "kappa", str(kappa), "-var", "strain", "0"], d)
+        log = dtlimit_setup_log(packing(n, phi, seed), kappa, 1e-6)
         eng = float(re.search(ENGAGED_RE, log).group(1))
         bound = float(re.search(BOUND_RE, log).group(1))
         out.append([phi, n, kappa, seed, bound, eng])
@@ -723,17 +743,14 @@ def bench_dt_calibrate(args):
     build's own C: sqrt(m/K) = E/C). C at or below the smallest keeps the fixed point of fix
     lubrough/timestep at or below every measured limit."""
     name = "dt_limit" + ("_quick" if args.quick else "")
-    c_build = float(re.search(r"DT_ENGAGED = ([0-9.]+);",
-                              (REPO / "src" / "USER-LUBROUGH" / "pair_lubrough.cpp").read_text()).group(1))
+    c_build = estimate_constant()
     out = []
     for (phi, kappa, seed), v in dt_limit_table(name).items():
         if v["limit_stat"] is None:
             continue
         n = next(iter(v["rows"].values()))["N"]
         lim = v["rows"][v["limit_stat"]]["dt"]
-        with tempfile.TemporaryDirectory() as d:
-            log = run_lmp(["-in", str(HERE / "in.dtlimit"), "-var", "data", str(packing(n, phi, seed)),
-                           "-var", "dt", repr(lim), "-var", "kappa", str(kappa), "-var", "strain", "0"], d)
+        log = dtlimit_setup_log(packing(n, phi, seed), kappa, lim)
         est = float(re.search(r"from the springs engaged: ([0-9.eE+-]+) \(at time step", log).group(1))
         ratio = lim / (est / c_build)
         out.append([phi, n, kappa, seed, lim, est, c_build, ratio])

@@ -129,13 +129,13 @@ void FixLubroughTimestep::setup(int)
     return;
   }
   const double old = update->dt;
+  const bool kept = !reset_flag || std::fabs(dt - old) <= TOL * old;
   // what the refreshed estimates of the run start from: the estimate at the step it will use
   if (every > 0) {
     double k2 = 0.0, m2 = 0.0;
-    const bool kept = !reset_flag || std::fabs(dt - old) <= TOL * old;
     est_now = est_min = kept ? pair->engaged_timestep(old, k2, m2) : estimate;
   }
-  if (!reset_flag || std::fabs(dt - old) <= TOL * old) {
+  if (kept) {
     if (comm->me == 0)
       utils::logmesg(lmp,
                      "Fix lubrough/timestep: estimated stable step {:.6g} from the springs engaged "
@@ -190,9 +190,8 @@ void FixLubroughTimestep::end_of_step()
       error->warning(FLERR,
                      "Fix lubrough/timestep: at step {} the estimated stable step {:.6g} from the "
                      "springs engaged now (stiffest sphere K = {:.6g}, mass {:.6g}) is below the "
-                     "time step {:.6g}. Dense sheared "
-                     "packings have run accurately up to 1.7x above this refreshed estimate, soft "
-                     "ones (gaps collapsed) only up to 1.03x (doc/performance.md); {}",
+                     "time step {:.6g} (what that means for a sheared packing: "
+                     "doc/fix_lubrough_timestep.rst, keyword every); {}",
                      update->ntimestep, est, k, m, dt,
                      reset_flag ? "the setup of the next run sets the step again"
                                 : "check the run or use a smaller factor");

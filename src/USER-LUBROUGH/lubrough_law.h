@@ -158,8 +158,8 @@ LUBROUGH_INLINE double log_pos(double x)
 
 // tangential lubrication (Frankel-Acrivos form of the reference implementation), gap u > 0:
 // nu_t = (pi eta / 2) [-2a + (2a + u) ln(1 + 2a/u)]
-// ln(1 + 2a/u) (1 + 2a/u > 1.8 in the lubrication range, where rounding 1 + 2a/u first costs
-// less than an ulp of the logarithm)
+// ln(1 + 2a/u): rounding 1 + 2a/u first adds ulp(1)/ln(1 + 2a/u) relative, about an ulp for
+// the default range (u < 2a); wider pair_style cutoffs pay a few ulp at their largest gaps
 LUBROUGH_INLINE double tangential_log(double a, double u)
 {
   return log_pos(1.0 + 2.0 * a / u);
