@@ -84,6 +84,9 @@ PairLubrough::PairLubrough(LAMMPS *lmp) :
   law.set_derived();
   kernel_mode = KERNEL_BATCH;
   batch = new LubRough::PairBatch;
+  cand_jj = nullptr;
+  cand_rsq = nullptr;
+  ncand_max = 0;
   split_now = 1;
   split_step = -1;
   set_history_layout();
@@ -106,6 +109,8 @@ PairLubrough::~PairLubrough()
   delete[] svector;
   delete[] pvector;
   delete batch;
+  memory->destroy(cand_jj);
+  memory->destroy(cand_rsq);
   pvector = nullptr;
   memory->destroy(vsplit);
   memory->destroy(kstiff);
@@ -619,21 +624,39 @@ template <int EFF> void PairLubrough::eval_batch()
       wiz = omega[i][2];
     }
 
+    // the rejection of eval() in a pass of its own, without branches: about half of the
+    // neighbors fail it, so as a branch it is mispredicted on every other pair. The neighbors
+    // that pass (in neighbor order) and their r^2, then r, go to cand_jj / cand_rsq
+    if (jnum > ncand_max) {
+      ncand_max = jnum;
+      memory->grow(cand_jj, ncand_max, "pair:cand_jj");
+      memory->grow(cand_rsq, ncand_max, "pair:cand_rsq");
+    }
+    int ncand = 0;
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
-      double *hp = &allhistory[nhist * jj];
+      const double l[3] = {xi - x[j][0], yi - x[j][1], zi - x[j][2]};
+      const double radsum = ri + radius[j];
+      const double rsq = l[0] * l[0] + l[1] * l[1] + l[2] * l[2];
+      const bool pass = !(rsq >= ci[type[j]].cutsq * radsum * radsum) | (lubn && touch[jj]);
+      cand_jj[ncand] = jj;
+      cand_rsq[ncand] = rsq;
+      ncand += pass;
+      // a tracked pair that fails (without normal lubrication only: with it, touch passes)
+      if (!lubn && !pass && touch[jj]) drop_pair(touch[jj], &allhistory[nhist * jj], nhist);
+    }
+    // their distances in vector lanes (sqrt is correctly rounded: the same r as one at a time)
+    for (int m = 0; m < ncand; m++) cand_rsq[m] = std::sqrt(cand_rsq[m]);
 
-      // the rejections of eval()
+    for (int m = 0; m < ncand; m++) {
+      const int jj = cand_jj[m];
+      const int j = jlist[jj] & NEIGHMASK;
+      double *hp = &allhistory[nhist * jj];
       const double l[3] = {xi - x[j][0], yi - x[j][1], zi - x[j][2]};
       const double rj = radius[j];
       const double radsum = ri + rj;
       const TypeCoeff &c = ci[type[j]];
-      const double rsq = l[0] * l[0] + l[1] * l[1] + l[2] * l[2];
-      if (rsq >= c.cutsq * radsum * radsum && !(lubn && touch[jj])) {
-        drop_pair(touch[jj], hp, nhist);
-        continue;
-      }
-      const double r = std::sqrt(rsq);
+      const double r = cand_rsq[m];
       const double un = r - radsum;
       const double hc = coeff_hc(c, ri, rj);
       if (!Law::in_range(r, un, Law::range(s, ri, rj, hc), touch[jj], hp, hl)) {
@@ -1675,5 +1698,6 @@ double PairLubrough::memory_usage()
   double bytes = Pair::memory_usage();
   bytes += (double) nmax_split * NSTRESS * sizeof(double);
   bytes += (double) nmax_kstiff * sizeof(double);
+  bytes += (double) ncand_max * (sizeof(int) + sizeof(double));
   return bytes;
 }

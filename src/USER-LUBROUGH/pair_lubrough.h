@@ -120,6 +120,10 @@ class PairLubrough : public Pair {
   int kernel_mode;
   LubRough::PairBatch *batch;    // the pairs of the batch being gathered
   int split_now;                 // 1: this step tallies the virial split
+  // eval_batch(): the neighbors of one atom that pass the range test, their r^2 (then r)
+  int *cand_jj;
+  double *cand_rsq;
+  int ncand_max;
 
   // per type pair input (as given by pair_coeff; 0 if mixed)
   double **kn_in, **kt_in, **mu_in, **eps_in;
