@@ -113,7 +113,7 @@ def section_before_after(suffix):
     col = "pair_inclusive_instructions_per_particle_step"
     old = {r["effects"]: r for r in before}
     lines = ["### The kernel: before (the issue's kernel) and after", "",
-             "Two rounds of changes against the kernel the issue measured (commit b74b1a0). Round 5: "
+             "The changes against the kernel the issue measured (commit b74b1a0), round by round. Round 5: "
              "the law of one pair is `LubRough::PairLaw` (lubrough_pair_law.h); the force loop "
              "tallies the four 3x3 split virials and the pvector counters only on steps that tally "
              "energy or virial (LAMMPS' eflag/vflag: thermo, compute pair, compute lubrough/stress), "
@@ -125,7 +125,11 @@ def section_before_after(suffix):
              "logarithms (tangential and rotational resistances) by the package's branch-free "
              "`LubRough::log_pos` (within 1.25 ulp), in a vector pass of their own instead of two "
              "libm calls per pair; kernel batch stays bitwise kernel generic, the trajectories differ "
-             "from the issue's kernel in the last bits (below). Instructions per particle-step of the pair style's compute(), libm "
+             "from the issue's kernel in the last bits (below). Round 8: the range test of the "
+             "batch's neighbor loop in a branch-free pass of its own (about half of the neighbors "
+             "fail it, so as a branch it was mispredicted on about every other pair; the pairs that "
+             "pass are then read a second time: more instructions, in the table, for less time, below), their "
+             "distances in a vector pass; bitwise the round-7 kernel. Instructions per particle-step of the pair style's compute(), libm "
              "calls included (inclusive), and of the pair style's own functions (exclusive), same "
              "command and packing (the before build is commit b74b1a0):", "",
              "| effects | inclusive before | inclusive after | after / before | exclusive before | exclusive after | after / before |",

@@ -32,6 +32,10 @@ def test_quick_validation_writes_report(tmp_path):
         wd = wd if wd.is_absolute() else REPO / wd
         assert not list(wd.glob("ckpt.*.restart")) and (wd / "final.restart").is_file()
     assert "## Cross-check with Yade" in text               # opt-in part: the section says so
+    # one setting for every scene: the shear at the resuspension setting, its row and its table
+    same = text.split("## One setting for every scene")[1].split("\n## ")[0]
+    assert len([l for l in same.splitlines() if l.startswith("| 150 | 0.45 |")]) == 1, same
+    assert (tmp_path / "validation" / "shear_resusp_setting_mean.csv").is_file()
     forcing = text.split("## Gradient-direction resuspension: the forcing")[1].split("\n## ")[0]
     frows = [l for l in forcing.splitlines() if l.startswith("| 200 | 0.02 |")]
     assert len(frows) == 2 and "| bed |" in frows[0] and "| suspension |" in frows[1]

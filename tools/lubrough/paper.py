@@ -239,6 +239,96 @@ def shear_section(outdir):
 
 
 # ------------------------------------------------------------------------------------------------
+# one setting for every scene: homogeneous shear at the resuspension scenes' interaction setting
+
+#: the interaction setting of examples/in.resusp.gradient and in.resusp.vorticity (their defaults):
+#: lubrication cutoff 1 mean radius, k~ 1e6, mu 0.5, rolling (and twisting) lubrication on; both
+#: they and examples/in.shear default to St = Re_p = 3e-3
+RESUSP_SETTING = dict(cutlub=1.0, kappa=1e6, mu=0.5, rolling="yes")
+
+
+def resusp_setting_file(outdir):
+    return Path(outdir) / "shear_resusp_setting.csv"
+
+
+def resusp_setting_mean(outdir):
+    return Path(outdir) / "shear_resusp_setting_mean.csv"
+
+
+def resusp_setting_points(N=1000, phis=PHIS, strain=STRAIN, seed=SEEDS[0]):
+    return [dict(phi=phi, N=N, strain=strain, seed=seed, **RESUSP_SETTING) for phi in phis]
+
+
+def run_resusp_setting(outdir, N=1000, phis=PHIS, strain=STRAIN, checkpoint=CHECKPOINT, jobs=1):
+    """examples/in.shear at the resuspension scenes' setting, one packing per phi (one rank each;
+    checkpointed and resumable as the paper-scale points)."""
+    sweep.run_points(sweep.SHEAR_INPUT, resusp_setting_points(N, phis, strain),
+                     resusp_setting_file(outdir), outputs=sweep.SHEAR_OUTPUTS, series=SERIES,
+                     series_every=sweep.SHEAR_SERIES_EVERY, derive=sweep.shear_derive,
+                     steady=STEADY, checkpoint=checkpoint, truncation=TRUNCATION, nprocs=1,
+                     jobs=jobs, runner="subprocess", progress=False)
+
+
+def resusp_setting_section(outdir):
+    """Report lines of the shear at the resuspension setting, against the paper's fits and the
+    shear at the paper's setting (N = 1000, rolling on, the same phi); writes the table of means
+    that the headline compares the resuspension profiles with."""
+    figs = Path(outdir)
+    lines = ["## One setting for every scene: homogeneous shear at the resuspension setting", "",
+             "The resuspension scenes (below) run at the reference example's interaction setting "
+             f"(cutoff {RESUSP_SETTING['cutlub']:g} mean radius, k~ {RESUSP_SETTING['kappa']:g}, mu "
+             f"{RESUSP_SETTING['mu']:g}, rolling lubrication on, St = Re_p = 3e-3), the paper-scale "
+             "shear above at the paper's (cutoff 2, k~ 1e7). So that the two measurements of eta_22 "
+             "and eta_33 compare the same suspension, examples/in.shear runs at the resuspension "
+             "setting too (part shear-resusp-setting: one packing per phi, "
+             f"{STRAIN:g} strain units, the paper-scale points' statistics and checkpoints); the "
+             "headline below compares the resuspension profiles with both. 'collapsed' is the mean "
+             "fraction of contacts with a collapsed gap (k~ 1e6 is not rigid-rough at the larger "
+             "phi); '/ cutoff 2' divides by the paper-setting point of the same phi and N.", ""]
+    rows = sweep.read_results(resusp_setting_file(figs), numeric=True) \
+        if resusp_setting_file(figs).exists() else []
+    if not rows:
+        return lines + ["(no point has finished yet)", ""]
+    ref = {}
+    if paper_file(figs, "yes").exists():
+        for r in sweep.read_results(paper_file(figs, "yes"), numeric=True):
+            ref.setdefault((int(r["N"]), round(float(r["phi"]), 4)), []).append(r)
+    lines += ["| N | phi | eta_r | eta_22 | / paper | / cutoff 2 | eta_33 | / paper | / cutoff 2 | "
+              "lambda_3 | steady (strain) | contacts | collapsed |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    means, walls = [], []
+    for r in sorted(rows, key=lambda r: (int(r["N"]), float(r["phi"]))):
+        N, phi = int(r["N"]), round(float(r["phi"]), 4)
+        er, ee, _ = combine([r], "etar")
+        e22, e22e, _ = combine([r], "eta22")
+        e33, e33e, _ = combine([r], "eta33")
+        p22 = float(corr.chevremont_eta22(phi, phim=PHIM))
+        p33 = float(corr.chevremont_eta33(phi, phim=PHIM))
+        other = ref.get((N, phi))
+        r22 = r33 = "—"
+        if other:
+            r22 = f"{e22 / combine(other, 'eta22')[0]:.2f}"
+            r33 = f"{e33 / combine(other, 'eta33')[0]:.2f}"
+        cont = 2.0 * float(r["ncontact"]) / float(r["N"])
+        coll = float(r["ncollapsed"]) / max(float(r["ncontact"]), 1e-300)
+        lines.append(f"| {N} | {phi:.2f} | {_fmt(er, ee, 4)} | {_fmt(e22, e22e)} | {e22 / p22:.2f} | "
+                     f"{r22} | {_fmt(e33, e33e)} | {e33 / p33:.2f} | {r33} | {e33 / e22:.3g} | "
+                     f"{steady_window(r):.2f} | {cont:.2f} | {coll:.2g} |")
+        means.append({"phi": phi, "N": N, "rolling": "yes", "etar": er, "eta22": e22, "eta33": e33,
+                      "etar_err": ee, "eta22_err": e22e, "eta33_err": e33e, "eta11": float("nan")})
+        walls.append(float(r["wall_s"]))
+    fit = phim_fit([m["phi"] for m in means], [m["etar"] for m in means])
+    lines += ["", f"Cost: {sum(walls) / 3600:.2f} core-hours over {len(walls)} points"
+              + (f"; phi_m from a Maron-Pierce fit of eta_r: {fit:.3f} (the paper: 0.58)." if fit else "."),
+              ""]
+    cols = list(means[0])
+    resusp_setting_mean(figs).write_text(
+        ",".join(cols) + "\n" + "".join(",".join(m[c] if c == "rolling" else repr(float(m[c])) for c in cols)
+                                        + "\n" for m in means))
+    return lines
+
+
+# ------------------------------------------------------------------------------------------------
 # the cross-check with Yade 2023.02a (bench/run.py yade-series makes the series)
 
 YADE_PHIS = (0.45, 0.50)
@@ -429,21 +519,26 @@ def headline_section(outdir, profiles):
                        key=lambda f: (len(f.read_text().strip().splitlines()),
                                       int(f.stem.split("_N")[1].split("_")[0])))
         if found:
-            means[rolling] = found[-1]
+            n = found[-1].stem.split("_N")[1].split("_")[0]
+            means[f"rolling_{rolling}"] = (found[-1], f"shear rolling {rolling} (N {n}, cutoff 2, k~ 1e7)")
+    # the shear at the resuspension scenes' own setting (the same suspension as the profiles)
+    if resusp_setting_mean(figs).exists():
+        means["resusp_setting"] = (resusp_setting_mean(figs),
+                                   "shear at the resuspension setting (cutoff 1, k~ 1e6, rolling on)")
     if not means or not (profiles.get(2) or profiles.get(3)):
         return lines + ["(needs the paper-scale shear and the resuspension profiles)", ""]
     sentences = []
     for comp in (2, 3):
         if not profiles.get(comp):
             continue
-        for rolling, src in means.items():
+        for key, (src, label) in means.items():
             cols, _ = plots.read_table(src)
             name = f"eta{comp}{comp}"
             for csvp in profiles[comp]:
                 prof = plots.read_profile(csvp)
                 ph, eta = sbm.eta_from_profile(prof.y, prof.phi, prof.Sh, prof.a)
                 res = agreement(ph, eta, cols["phi"], cols[name])
-                where = f"eta_{comp}{comp}, {Path(csvp).stem.replace('profile_', '')} vs shear rolling {rolling} ({src.stem.split('_')[-2]})"
+                where = f"eta_{comp}{comp}, {Path(csvp).stem.replace('profile_', '')} vs {label}"
                 if res is None:
                     sentences.append(f"{where}: no overlap in 0.6 < phi/phi_m < 0.95 with the shear points")
                     continue
@@ -452,10 +547,10 @@ def headline_section(outdir, profiles):
                 sentences.append(f"{where}: {verdict} within 25 % (median ratio {med:.2f}, {frac * 100:.0f} % "
                                  f"of {n} profile points within 25 %, phi {lo:.2f} … {hi:.2f})")
             try:
-                png = f"headline_{comp}{comp}_rolling_{rolling}.png"
+                png = f"headline_{comp}{comp}_{key}.png"
                 plots.plot_resuspension_vs_shear(profiles[comp], figs / png, shear=src, component=comp,
                                                  phim=PHIM)
-                lines += [f"![eta_{comp}{comp}: resuspension and homogeneous shear (rolling {rolling})]"
+                lines += [f"![eta_{comp}{comp}: resuspension and homogeneous shear ({label})]"
                           f"(validation/{png})", ""]
             except Exception as exc:   # noqa: BLE001 - a plot must not lose the text
                 lines += [f"(plot not made: {exc})", ""]
@@ -463,7 +558,8 @@ def headline_section(outdir, profiles):
               "Why they differ where they do (read with the sections above): the resuspension runs "
               "of this report use the reference example's settings (cutoff 1, k~ 1e6), the paper-scale "
               "shear the paper's (cutoff 2, k~ 1e7), and cutoff 2 raises eta_22 by ~1.5x at phi 0.45 "
-              "(issue 11); the gradient-direction bed is not sheared at the imposed rate (its velocity "
+              "(issue 11): the comparison with the shear at the resuspension setting is the one at "
+              "one setting; the gradient-direction bed is not sheared at the imposed rate (its velocity "
               "profile above), so the suspension balance does not hold there; and a profile that is "
               "still developing (the steady-profile column) gives the eta_ii(phi) of its transient.", ""]
     return lines

@@ -16,6 +16,9 @@
    where a cut left them, the extrapolation in 1/N (parts paper-shear-rolling-yes/-no); and the
    stress series of pair lubrough and Yade 2023.02a on one packing side by side (part
    yade-crosscheck: installs Debian's yade, so it runs only when named in --parts).
+5. One setting for every scene (part shear-resusp-setting): homogeneous shear at the resuspension
+   scenes' interaction setting (cutoff 1, k~ 1e6), so that the headline compares the resuspension
+   profiles with shear of the same suspension as well as with the paper-setting shear.
 Writes <out>/validation.md, the plots under <out>/validation/ and the raw tables (CSV) there;
 the sweeps resume (a re-run skips finished points). Prints the time it took.
 """
@@ -36,8 +39,8 @@ PHIM = 0.58   # the paper's jamming fraction for mu = 0.5
 
 
 PARTS = ("shear-rolling-yes", "shear-rolling-no", "shear-stress", "resusp-gradient", "resusp-vorticity",
-         "inertia", "paper-shear-rolling-yes", "paper-shear-rolling-no", "yade-crosscheck",
-         "gradient-forcing")
+         "inertia", "paper-shear-rolling-yes", "paper-shear-rolling-no", "shear-resusp-setting",
+         "yade-crosscheck", "gradient-forcing")
 #: parts that run only when named (they install Debian's yade)
 OPT_IN = ("yade-crosscheck",)
 
@@ -168,6 +171,9 @@ def run_part(outdir, c, part):
     elif part.startswith("paper-shear-rolling-"):
         paper.run(outdir, part.rsplit("-", 1)[1], c.paper_sizes, c.paper_phis, c.paper_seeds,
                   c.paper_strain, c.paper_checkpoint, c.jobs)
+    elif part == "shear-resusp-setting":
+        paper.run_resusp_setting(outdir, 150 if c.quick else 1000, c.paper_phis, c.paper_strain,
+                                 c.paper_checkpoint, c.jobs)
     elif part == "gradient-forcing":
         paper.run_forcing(outdir, c.quick)
     elif part == "yade-crosscheck":
@@ -631,6 +637,7 @@ def write_report(outdir, c, elapsed, skip_resuspension=False):
     lines += stress_section(outdir, c)
     lines += paper.shear_section(figs)
     lines += paper.yade_section(figs)
+    lines += paper.resusp_setting_section(figs)
     if not skip_resuspension:
         lines += resusp_section(outdir, c, campaign)
         profs = {comp: sorted(str(f) for f in figs.glob(f"profile_{name}_N{c.resusp_N}_Sh*.csv"))
