@@ -624,6 +624,8 @@ template <int EFF> void PairLubrough::eval_batch()
       wiz = omega[i][2];
     }
 
+    // (batches need normal lubrication, BatchLaw::available: a tracked pair stays in the loop)
+    static_assert(lubn, "the batch kernel evaluates laws with normal lubrication only");
     // the rejection of eval() in a pass of its own, without branches: about half of the
     // neighbors fail it, so as a branch it is mispredicted on every other pair. The neighbors
     // that pass (in neighbor order) and their r^2, then r, go to cand_jj / cand_rsq
@@ -638,12 +640,11 @@ template <int EFF> void PairLubrough::eval_batch()
       const double l[3] = {xi - x[j][0], yi - x[j][1], zi - x[j][2]};
       const double radsum = ri + radius[j];
       const double rsq = l[0] * l[0] + l[1] * l[1] + l[2] * l[2];
-      const bool pass = !(rsq >= ci[type[j]].cutsq * radsum * radsum) | (lubn && touch[jj]);
+      // (a tracked pair passes: nothing to forget here)
+      const bool pass = !(rsq >= ci[type[j]].cutsq * radsum * radsum) | (touch[jj] != 0);
       cand_jj[ncand] = jj;
       cand_rsq[ncand] = rsq;
       ncand += pass;
-      // a tracked pair that fails (without normal lubrication only: with it, touch passes)
-      if (!lubn && !pass && touch[jj]) drop_pair(touch[jj], &allhistory[nhist * jj], nhist);
     }
     // their distances in vector lanes (sqrt is correctly rounded: the same r as one at a time)
     for (int m = 0; m < ncand; m++) cand_rsq[m] = std::sqrt(cand_rsq[m]);

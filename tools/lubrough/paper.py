@@ -424,7 +424,8 @@ def yade_section(outdir):
                           (("wall_s_ours", "ours"), ("wall_s_yade", "Yade")) if k in meta)
         lines += [f"### N = {meta.get('N', '?')}, phi = {phi}: {so[-1]:.2f} strain units, mean over "
                   f"strain {so[cut]:.2f} … {so[-1]:.2f} (dt {meta.get('dt', float('nan')):.4g}"
-                  + (f"; wall time {walls}, run side by side" if walls else "") + ")", "",
+                  + (f"; wall time {walls}, run side by side on a machine shared with other runs: the cost "
+                     "per unit strain is the race's in doc/performance.md" if walls else "") + ")", "",
                   "| part | component | pair lubrough | si | Yade 2023.02a | si | ratio |",
                   "|---|---|---|---|---|---|---|"]
         if cut_short or ours_cut:
