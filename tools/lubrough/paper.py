@@ -551,7 +551,7 @@ def headline_section(outdir, profiles):
                 png = f"headline_{comp}{comp}_{key}.png"
                 plots.plot_resuspension_vs_shear(profiles[comp], figs / png, shear=src, component=comp,
                                                  phim=PHIM)
-                lines += [f"![eta_{comp}{comp}: resuspension and homogeneous shear ({label})]"
+                lines += [f"![eta_{comp}{comp}: resuspension and homogeneous {label}]"
                           f"(validation/{png})", ""]
             except Exception as exc:   # noqa: BLE001 - a plot must not lose the text
                 lines += [f"(plot not made: {exc})", ""]
