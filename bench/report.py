@@ -126,9 +126,10 @@ def section_before_after(suffix):
              "`LubRough::log_pos` (within 1.25 ulp), in a vector pass of their own instead of two "
              "libm calls per pair; kernel batch stays bitwise kernel generic, the trajectories differ "
              "from the issue's kernel in the last bits (below). Round 8: the range test of the "
-             "batch's neighbor loop in a branch-free pass of its own (about half of the neighbors "
-             "fail it, so as a branch it was mispredicted on about every other pair; the pairs that "
-             "pass are then read a second time: more instructions, in the table, for less time, below), their "
+             "batch's neighbor loop in a branch-free pass of its own (the neighbors within the "
+             "skin fail it, a large share in a dense packing, so as a branch its outcome was "
+             "unpredictable; the pairs that pass are then read a second time: more instructions, in "
+             "the table, for less time, below), their "
              "distances in a vector pass; bitwise the round-7 kernel. Instructions per particle-step of the pair style's compute(), libm "
              "calls included (inclusive), and of the pair style's own functions (exclusive), same "
              "command and packing (the before build is commit b74b1a0):", "",
@@ -150,6 +151,24 @@ def section_before_after(suffix):
                   f"{1e9 * float(a['pair_min_s_per_particle_step']):.0f} ns per particle-step (min; after/before "
                   f"{float(a['pair_min_s_per_particle_step']) / float(b['pair_min_s_per_particle_step']):.2f}, "
                   f"median {float(a['pair_median']) / float(b['pair_median']):.2f})."]
+    # the same comparison against other builds (bench/run.py kernel-ab --tag TAG, e.g. the
+    # previous round's kernel)
+    for path in sorted(RESULTS.glob("kernel_ab_*.csv")):
+        tag = path.stem[len("kernel_ab_"):]
+        if tag.startswith("bitwise") or tag.endswith("quick"):
+            continue
+        machine_t, ab_t = read(path.stem)
+        _, bit_t = read(f"kernel_ab_bitwise_{tag}")
+        t = {r["build"]: r for r in ab_t}
+        if set(t) != {"before", "after"}:
+            continue
+        b, a = (float(t[k]["pair_min_s_per_particle_step"]) for k in ("before", "after"))
+        bm, am = (float(t[k]["pair_median"]) for k in ("before", "after"))
+        same = sum(r["identical"] == "True" for r in bit_t)
+        lines += ["", f"Against the build tagged '{tag}' (bench/run.py kernel-ab --tag {tag}, "
+                  f"{machine_t}): before {1e9 * b:.0f} ns, after {1e9 * a:.0f} ns per particle-step "
+                  f"(min; after/before {a / b:.2f}, median {am / bm:.2f}); final states identical for "
+                  f"{same} of {len(bit_t)} effect sets."]
     _, bit = read("kernel_ab_bitwise" + suffix)
     if bit:
         same = [r["effects"] for r in bit if r["identical"] == "True"]

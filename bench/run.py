@@ -264,7 +264,8 @@ def bench_kernel_ab(args):
             print(f"{label:45s} final state {'identical' if texts[0] == texts[1] else 'DIFFERS'}; "
                   f"largest relative difference x {devs[0]:.2g}, v {devs[1]:.2g}, omega {devs[2]:.2g}, "
                   f"f {devs[3]:.2g}, torque {devs[4]:.2g}")
-    write_csv("kernel_ab_bitwise" + ("_quick" if args.quick else ""),
+    suffix = (f"_{args.tag}" if args.tag else "") + ("_quick" if args.quick else "")
+    write_csv("kernel_ab_bitwise" + suffix,
               ["effects", "pair_style", "identical", "dev_x", "dev_v", "dev_omega", "dev_f", "dev_torque"],
               same)
 
@@ -277,7 +278,7 @@ def bench_kernel_ab(args):
     for r in rows:
         print(f"{r[0]}: pair {r[4] * 1e9:.0f} ns per particle-step (median {r[5] * 1e9:.0f})")
     print(f"after / before: {rows[1][4] / rows[0][4]:.3f} (min), {rows[1][5] / rows[0][5]:.3f} (median)")
-    write_csv("kernel_ab" + ("_quick" if args.quick else ""),
+    write_csv("kernel_ab" + suffix,
               ["build", "N", "steps", "repeats", "pair_min_s_per_particle_step", "pair_median"], rows)
 
 
@@ -1161,7 +1162,7 @@ def main():
                     help="yade-series: start nothing, keep what finished and record the settings")
     ap.add_argument("--quick", action="store_true", help="small and short (a smoke test, seconds)")
     ap.add_argument("--tag", default="", help="suffix of the results file (effects-ir, e.g. 'before' "
-                    "with LUBROUGH_LMP set to another build)")
+                    "with LUBROUGH_LMP set to another build; kernel-ab, e.g. the compared build)")
     ap.add_argument("--repeats", type=int, default=None)
     args = ap.parse_args()
     if args.repeats is None:
@@ -1185,7 +1186,6 @@ def main():
     if args.what in ("dt-limit", "all"):
         bench_dt_limit(args)
         bench_dt_estimate(args)
-    if args.what in ("dt-limit", "all"):
         bench_dt_calibrate(args)
     if args.what == "dt-estimate":
         bench_dt_estimate(args)

@@ -626,9 +626,9 @@ template <int EFF> void PairLubrough::eval_batch()
 
     // (batches need normal lubrication, BatchLaw::available: a tracked pair stays in the loop)
     static_assert(lubn, "the batch kernel evaluates laws with normal lubrication only");
-    // the rejection of eval() in a pass of its own, without branches: about half of the
-    // neighbors fail it, so as a branch it is mispredicted on every other pair. The neighbors
-    // that pass (in neighbor order) and their r^2, then r, go to cand_jj / cand_rsq
+    // the rejection of eval() in a pass of its own, without branches: the neighbors within the
+    // skin fail it, a large share in a dense packing, so as a branch its outcome is unpredictable.
+    // The neighbors that pass (in neighbor order) and their r^2, then r, go to cand_jj / cand_rsq
     if (jnum > ncand_max) {
       ncand_max = jnum;
       memory->grow(cand_jj, ncand_max, "pair:cand_jj");

@@ -60,17 +60,28 @@ def restat(outdir, rolling):
                                       STEADY, truncation=TRUNCATION)
 
 
+def run_shear_points(pts, out, checkpoint=CHECKPOINT, nprocs=1, jobs=1):
+    """examples/in.shear at the points ``pts`` into the table ``out``: checkpointed series, the
+    campaign's statistics; resumes (finished points are skipped, cut ones continue)."""
+    sweep.run_points(sweep.SHEAR_INPUT, pts, out, outputs=sweep.SHEAR_OUTPUTS, series=SERIES,
+                     series_every=sweep.SHEAR_SERIES_EVERY, derive=sweep.shear_derive,
+                     steady=STEADY, checkpoint=checkpoint, truncation=TRUNCATION, nprocs=nprocs,
+                     jobs=jobs if nprocs == 1 else 1, runner="subprocess", progress=False)
+
+
+def write_means(path, rows):
+    """The table of mean viscosities per phi that plots.read_table reads (plots, headline)."""
+    cols = list(rows[0])
+    Path(path).write_text(",".join(cols) + "\n" + "".join(
+        ",".join(r[c] if c == "rolling" else repr(float(r[c])) for c in cols) + "\n" for r in rows))
+
+
 def run(outdir, rolling, sizes=SIZES, phis=PHIS, seeds=SEEDS, strain=STRAIN, checkpoint=CHECKPOINT,
         jobs=1):
     """Run (or resume) the points of every size in ``sizes``: N = 1000 on one rank, larger N on 2."""
     for N in sizes:
-        nprocs = 1 if N <= 1000 else 2
-        sweep.run_points(sweep.SHEAR_INPUT, points(N, rolling, phis, seeds, strain),
-                         paper_file(outdir, rolling), outputs=sweep.SHEAR_OUTPUTS, series=SERIES,
-                         series_every=sweep.SHEAR_SERIES_EVERY, derive=sweep.shear_derive,
-                         steady=STEADY, checkpoint=checkpoint, truncation=TRUNCATION,
-                         nprocs=nprocs,
-                         jobs=jobs if nprocs == 1 else 1, runner="subprocess", progress=False)
+        run_shear_points(points(N, rolling, phis, seeds, strain), paper_file(outdir, rolling),
+                         checkpoint, nprocs=1 if N <= 1000 else 2, jobs=jobs)
 
 
 # ------------------------------------------------------------------------------------------------
@@ -225,9 +236,7 @@ def shear_section(outdir):
         if len(rows) < 2:
             continue
         src = figs / f"paper_shear_rolling_{rolling}_N{N}_mean.csv"
-        cols = list(rows[0])
-        src.write_text(",".join(cols) + "\n" + "".join(",".join(repr(float(r[c])) if c != "rolling" else r[c]
-                                                                for c in cols) + "\n" for r in rows))
+        write_means(src, rows)
         try:
             plots.plot_viscosities(src, figs / f"paper_viscosities_rolling_{rolling}.png", phim=PHIM,
                                    components=(2, 3))
@@ -247,6 +256,11 @@ def shear_section(outdir):
 RESUSP_SETTING = dict(cutlub=1.0, kappa=1e6, mu=0.5, rolling="yes")
 
 
+def _sci(x):
+    """1e6, not 1e+06."""
+    return f"{x:g}".replace("e+0", "e").replace("e+", "e")
+
+
 def resusp_setting_file(outdir):
     return Path(outdir) / "shear_resusp_setting.csv"
 
@@ -262,11 +276,8 @@ def resusp_setting_points(N=1000, phis=PHIS, strain=STRAIN, seed=SEEDS[0]):
 def run_resusp_setting(outdir, N=1000, phis=PHIS, strain=STRAIN, checkpoint=CHECKPOINT, jobs=1):
     """examples/in.shear at the resuspension scenes' setting, one packing per phi (one rank each;
     checkpointed and resumable as the paper-scale points)."""
-    sweep.run_points(sweep.SHEAR_INPUT, resusp_setting_points(N, phis, strain),
-                     resusp_setting_file(outdir), outputs=sweep.SHEAR_OUTPUTS, series=SERIES,
-                     series_every=sweep.SHEAR_SERIES_EVERY, derive=sweep.shear_derive,
-                     steady=STEADY, checkpoint=checkpoint, truncation=TRUNCATION, nprocs=1,
-                     jobs=jobs, runner="subprocess", progress=False)
+    run_shear_points(resusp_setting_points(N, phis, strain), resusp_setting_file(outdir),
+                     checkpoint, jobs=jobs)
 
 
 def resusp_setting_section(outdir):
@@ -276,7 +287,7 @@ def resusp_setting_section(outdir):
     figs = Path(outdir)
     lines = ["## One setting for every scene: homogeneous shear at the resuspension setting", "",
              "The resuspension scenes (below) run at the reference example's interaction setting "
-             f"(cutoff {RESUSP_SETTING['cutlub']:g} mean radius, k~ {RESUSP_SETTING['kappa']:g}, mu "
+             f"(cutoff {RESUSP_SETTING['cutlub']:g} mean radius, k~ {_sci(RESUSP_SETTING['kappa'])}, mu "
              f"{RESUSP_SETTING['mu']:g}, rolling lubrication on, St = Re_p = 3e-3), the paper-scale "
              "shear above at the paper's (cutoff 2, k~ 1e7). So that the two measurements of eta_22 "
              "and eta_33 compare the same suspension, examples/in.shear runs at the resuspension "
@@ -321,10 +332,7 @@ def resusp_setting_section(outdir):
     lines += ["", f"Cost: {sum(walls) / 3600:.2f} core-hours over {len(walls)} points"
               + (f"; phi_m from a Maron-Pierce fit of eta_r: {fit:.3f} (the paper: 0.58)." if fit else "."),
               ""]
-    cols = list(means[0])
-    resusp_setting_mean(figs).write_text(
-        ",".join(cols) + "\n" + "".join(",".join(m[c] if c == "rolling" else repr(float(m[c])) for c in cols)
-                                        + "\n" for m in means))
+    write_means(resusp_setting_mean(figs), means)
     return lines
 
 
