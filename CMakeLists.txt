@@ -105,15 +105,27 @@ list(FILTER LUBROUGH_SOURCES EXCLUDE REGEX ".*plugin\\.cpp$")
 target_sources(lammps PRIVATE ${LUBROUGH_SOURCES})
 # The batched law (lubrough_batch_law.h) is vectorised only where sqrt() need not set errno and
 # floating-point operations may be evaluated speculatively (both sides of a select); neither
-# changes a result (IEEE arithmetic either way; LAMMPS runs without floating-point traps). With
-# AVX2 (4 doubles per instruction; no FMA, so no contraction either) where the build machine has
-# it: LUBROUGH_AVX2=AUTO (default) detects it, ON forces it, OFF keeps SSE2 (2 doubles). The
-# results are bitwise the same either way.
-set(LUBROUGH_AVX2 AUTO CACHE STRING "Vectorise pair lubrough's batched law with AVX2 (AUTO, ON, OFF)")
+# changes a result (IEEE arithmetic either way; LAMMPS runs without floating-point traps).
+# Contraction into fused multiply-adds is off (-ffp-contract=off), so every operation is rounded
+# as written and every vector width gives the same bits. LUBROUGH_SIMD=AUTO (default): compiled
+# for AVX2 (4 doubles per instruction) where the build machine has it, else SSE2 (2), plus (GCC,
+# x86-64) a second instance of the batched loop for AVX-512 (8) that pair lubrough calls where the
+# processor it runs on has it (so the same build runs under valgrind, which does not decode
+# AVX-512, and on machines without it); AVX2 or SSE2: that width only.
+set(LUBROUGH_SIMD AUTO CACHE STRING "Vectorise pair lubrough's batched law: AUTO, AVX2 or SSE2")
+set_property(CACHE LUBROUGH_SIMD PROPERTY STRINGS AUTO AVX2 SSE2)
+if(DEFINED LUBROUGH_AVX2 AND NOT LUBROUGH_AVX2 STREQUAL "AUTO")
+  message(FATAL_ERROR "LUBROUGH_AVX2 is replaced by LUBROUGH_SIMD (AUTO, AVX2 or SSE2): "
+    "pass -DLUBROUGH_SIMD=AVX2 instead of -DLUBROUGH_AVX2=ON, -DLUBROUGH_SIMD=SSE2 instead of OFF")
+endif()
+if(NOT LUBROUGH_SIMD MATCHES "^(AUTO|AVX2|SSE2)$")
+  message(FATAL_ERROR "LUBROUGH_SIMD is '${LUBROUGH_SIMD}': use AUTO, AVX2 or SSE2")
+endif()
 set(LUBROUGH_SIMD_FLAGS "")
+set(LUBROUGH_SIMD_WIDTH SSE2)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  set(LUBROUGH_SIMD_FLAGS -fno-math-errno -fno-trapping-math)
-  if(LUBROUGH_AVX2 STREQUAL "AUTO")
+  set(LUBROUGH_SIMD_FLAGS -fno-math-errno -fno-trapping-math -ffp-contract=off)
+  if(LUBROUGH_SIMD STREQUAL "AUTO")
     include(CheckCXXSourceRuns)
     set(CMAKE_REQUIRED_FLAGS "-mavx2")
     check_cxx_source_runs("
@@ -125,14 +137,26 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
         return o[3] == 2.0 ? 0 : 1;
       }" LUBROUGH_HOST_AVX2)
     unset(CMAKE_REQUIRED_FLAGS)
+    if(LUBROUGH_HOST_AVX2)
+      set(LUBROUGH_SIMD_WIDTH AVX2)
+    endif()
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+      list(APPEND LUBROUGH_SIMD_FLAGS -DLUBROUGH_WIDE_SIMD)
+      set(LUBROUGH_SIMD_WIDTH "${LUBROUGH_SIMD_WIDTH}+AVX512")
+    endif()
+  elseif(LUBROUGH_SIMD STREQUAL "AVX2")
+    set(LUBROUGH_SIMD_WIDTH AVX2)
   endif()
-  if(LUBROUGH_AVX2 STREQUAL "ON" OR (LUBROUGH_AVX2 STREQUAL "AUTO" AND LUBROUGH_HOST_AVX2))
+  if(LUBROUGH_SIMD_WIDTH MATCHES "^AVX2")
     list(APPEND LUBROUGH_SIMD_FLAGS -mavx2)
   endif()
   set_source_files_properties(${LUBROUGH_PKG_DIR}/pair_lubrough.cpp TARGET_DIRECTORY lammps
     PROPERTIES COMPILE_OPTIONS "${LUBROUGH_SIMD_FLAGS}")
 endif()
-message(STATUS "LubRough: batched law compiled with '${LUBROUGH_SIMD_FLAGS}'")
+# (read back by bench/run.py, which says which width a measured build used)
+set(LUBROUGH_SIMD_WIDTH ${LUBROUGH_SIMD_WIDTH} CACHE INTERNAL "vector width of the batched law")
+message(STATUS "LubRough: batched law compiled for ${LUBROUGH_SIMD_WIDTH} (+AVX512: where the "
+  "processor running it has it) with '${LUBROUGH_SIMD_FLAGS}'")
 target_include_directories(lammps PRIVATE ${LUBROUGH_PKG_DIR})
 target_link_libraries(lammps PRIVATE Eigen3::Eigen)
 

@@ -18,11 +18,13 @@
    scalar law are evaluated on both sides and selected per lane. A lane the
    batch does not handle is marked slow and left to the scalar law: a pair
    not tracked yet (no history), a gap step without a positive root (it is
-   sub-stepped) and a gap at the floor. The two logarithms are taken in a
+   sub-stepped), a gap step that changes the contact status (solved twice) and
+   a gap at the floor. The two logarithms are taken in a
    SIMD pass of their own between the two others (LubRough::log_pos, which
    the scalar law uses too).
    Only steps that advance the history are batched (setup and single() use
-   the scalar law).
+   the scalar law). The passes inline into their caller, so that a caller
+   compiled for wider vectors (LUBROUGH_WIDE_TARGET) evaluates them so.
 ------------------------------------------------------------------------- */
 
 #ifndef LUBROUGH_BATCH_LAW_H
@@ -54,7 +56,7 @@ struct PairBatch {
   // flags as doubles (0 or 1), the lane width of the rest (SSE2 selects doubles, not int64)
   double incontact[BATCH], collapsed[BATCH];
   // 1: the lane is left to the scalar law (set by the caller for pairs without history, by the
-  // normal pass for a failed or floored gap step)
+  // normal pass for a failed, floored or status-changing gap step)
   double slow[BATCH];
   // between the passes
   double undot[BATCH], lt[BATCH], lg[BATCH];
@@ -135,7 +137,8 @@ template <int EFF> struct BatchLaw {
 
   /* pass 1: unit normal, the gap step of the normal element, the normal forces (EXACT: the
      setting radius exact, outside the loop so that the default pays nothing for it) */
-  template <bool EXACT> static void normal(const LawSettings &s, double dt, PairBatch &b)
+  template <bool EXACT>
+  static LUBROUGH_INLINE void normal(const LawSettings &s, double dt, PairBatch &b)
   {
     const int n = b.n;
     const double theta = s.theta, keps_ratio = s.keps_ratio, nu_fac = s.nu_fac;
@@ -158,22 +161,19 @@ template <int EFF> struct BatchLaw {
         const double a = 0.5 * radsum;
         nu = nu_fac * a * a;
       }
-      // normal_step(): step_once() with the status correction
+      // normal_step(): the first solve of step_once()
       const double pu = b.hu[k], pq = b.hq[k];
       const double haskeps = detail::truth(keps > 0.0);
       const double status = haskeps * detail::truth(pu < hc);
-      double u1, q1, u2, q2, ok1, ok2;
-      detail::batch_solve(nu, kn, keps, hc, theta, status, un, dt, pu, pq, u1, q1, ok1);
-      detail::batch_solve(nu, kn, keps, hc, theta, 1.0 - status, un, dt, pu, pq, u2, q2, ok2);
-      const double other = detail::truth(haskeps * detail::truth(u1 < hc) != status);
-      const double u = (other != 0.0) ? u2 : u1;
-      const double q = (other != 0.0) ? q2 : q1;
-      // as step_once(): a failed first solve fails the step; a changed status keeps the second
-      const double ok = ok1 * ((1.0 - other) + other * ok2);
+      double u, q, ok;
+      detail::batch_solve(nu, kn, keps, hc, theta, status, un, dt, pu, pq, u, q, ok);
+      // a step that changes the contact status solves again with the other status
+      // (step_once()): rare, so such a lane is left to the scalar law with the failed ones
+      const double other = detail::truth(haskeps * detail::truth(u < hc) != status);
       const double fcon = keps * (hc - u);
       const double fnc = (u < hc) ? fcon : 0.0;
       const double fnl = kn * (u - un) - fnc;
-      b.slow[k] = (ok == 0.0) ? 1.0 : ((u < umin) ? 1.0 : b.slow[k]);
+      b.slow[k] = (ok * (1.0 - other) == 0.0) ? 1.0 : ((u < umin) ? 1.0 : b.slow[k]);
       b.nx[k] = nx;
       b.ny[k] = ny;
       b.nz[k] = nz;
@@ -194,7 +194,7 @@ template <int EFF> struct BatchLaw {
 
   /* pass 2: ln(1 + 2a/u) of the tangential resistance, ln(a/u) of the rotational ones (LubRough::
      log_pos, in vector lanes) */
-  static void logs(PairBatch &b)
+  static LUBROUGH_INLINE void logs(PairBatch &b)
   {
     if (!lubt && !rot) return;
     const int n = b.n;
@@ -209,7 +209,8 @@ template <int EFF> struct BatchLaw {
   }
 
   /* pass 3: tangential and rotational elements, torques */
-  template <bool EXACT> static void rest(const LawSettings &s, double dt, PairBatch &b)
+  template <bool EXACT>
+  static LUBROUGH_INLINE void rest(const LawSettings &s, double dt, PairBatch &b)
   {
     if (!tangential && !rot) return;
     const int n = b.n;
@@ -331,7 +332,7 @@ template <int EFF> struct BatchLaw {
   }
 
   /* the law of every lane that is not slow: the three passes */
-  static void evaluate(const LawSettings &s, double dt, PairBatch &b)
+  static LUBROUGH_INLINE void evaluate(const LawSettings &s, double dt, PairBatch &b)
   {
     if (s.exact) {
       normal<true>(s, dt, b);

@@ -25,11 +25,40 @@
 // size heuristics say (one template instantiation per set of effects makes those loops large)
 #if defined(__GNUC__) || defined(__clang__)
 #define LUBROUGH_INLINE inline __attribute__((always_inline))
+#define LUBROUGH_LAMBDA_INLINE __attribute__((always_inline))
 #else
 #define LUBROUGH_INLINE inline
+#define LUBROUGH_LAMBDA_INLINE
+#endif
+
+// the batched law's wide path: a function with LUBROUGH_WIDE_TARGET is compiled for AVX-512 (8
+// doubles per instruction) whatever the flags of its file, and whatever it inlines with it; it is
+// called only where the processor runs AVX-512 (LubRough::cpu_runs_wide()). CMake defines
+// LUBROUGH_WIDE_SIMD (option LUBROUGH_SIMD=AUTO); GCC on x86-64 only
+#if defined(LUBROUGH_WIDE_SIMD) && defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define LUBROUGH_HAVE_WIDE 1
+#define LUBROUGH_WIDE_TARGET \
+  __attribute__((target("avx2,avx512f,avx512dq,avx512vl,prefer-vector-width=512")))
+#else
+#define LUBROUGH_HAVE_WIDE 0
+#define LUBROUGH_WIDE_TARGET
 #endif
 
 namespace LubRough {
+
+/* does this processor (and its operating system) run the wide path? (static: its body depends on
+   LUBROUGH_WIDE_SIMD, which only some files are compiled with) */
+
+static inline bool cpu_runs_wide()
+{
+#if LUBROUGH_HAVE_WIDE
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+      __builtin_cpu_supports("avx512vl");
+#else
+  return false;
+#endif
+}
 
 static constexpr double PI = 3.14159265358979323846;
 static constexpr int MAX_SUBSTEP_LEVELS = 4;

@@ -35,6 +35,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <utility>
 #include <vector>
@@ -83,6 +84,7 @@ PairLubrough::PairLubrough(LAMMPS *lmp) :
 
   law.set_derived();
   kernel_mode = KERNEL_BATCH;
+  use_wide = 0;
   batch = new LubRough::PairBatch;
   cand_jj = nullptr;
   cand_rsq = nullptr;
@@ -277,6 +279,17 @@ LUBROUGH_INLINE void count_pair(double *cnt, double &umin, const LubRough::PairF
   if (lubn) track_gap(umin, o.u, hc);
 }
 
+/* a hint to fetch the cache line of p for writing (no effect on any result) */
+
+LUBROUGH_INLINE void lubrough_prefetch_write(const double *p)
+{
+#if defined(__GNUC__)
+  __builtin_prefetch(p, 1);
+#else
+  (void) p;
+#endif
+}
+
 /* the force of a pair on i (and -f on j) and its torques, j's only where j is owned or newton is
    on (jown) */
 
@@ -376,7 +389,10 @@ template <int EFF> void PairLubrough::eval(int history_update)
   // steps that advance the history evaluate the pairs in batches (bitwise the same forces)
   if constexpr (LubRough::BatchLaw<EFF>::available) {
     if (history_update && kernel_mode == KERNEL_BATCH) {
-      eval_batch<EFF>();
+      if (use_wide)
+        eval_batch_wide<EFF>();
+      else
+        eval_batch<EFF>();
       return;
     }
   }
@@ -480,6 +496,20 @@ template <int EFF> void PairLubrough::eval(int history_update)
 
 template <int EFF> void PairLubrough::eval_batch()
 {
+  eval_batch_body<EFF>();
+}
+
+/* the same loop with the law in AVX-512 lanes (8 pairs per instruction): the body and the
+   batch's passes inline into it and are compiled for that target; the same operations in the same
+   order, so the same bits as eval_batch() */
+
+template <int EFF> LUBROUGH_WIDE_TARGET void PairLubrough::eval_batch_wide()
+{
+  eval_batch_body<EFF>();
+}
+
+template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
+{
   using Law = LubRough::PairLaw<EFF>;
   using Batch = LubRough::BatchLaw<EFF>;
   constexpr int B = LubRough::BATCH;
@@ -518,7 +548,8 @@ template <int EFF> void PairLubrough::eval_batch()
   double *bh[B];
   b.n = 0;
 
-  auto flush = [&]() {
+  // (inlined, so that it is compiled with the target of the loop that calls it)
+  auto flush = [&]() LUBROUGH_LAMBDA_INLINE {
     Batch::evaluate(s, step.dt, b);
     // the counters the lanes update, in registers (tl escapes into tally_pair)
     double umin = tl.umin, ncollapsed = 0.0;
@@ -716,6 +747,10 @@ template <int EFF> void PairLubrough::eval_batch()
       bj[k] = j;
       bt[k] = &touch[jj];
       bh[k] = hp;
+      // j's force and torque rows are written when the batch is scattered, up to a batch later:
+      // asked for now, they are in cache by then (nothing else in the loop reads them)
+      lubrough_prefetch_write(f[j]);
+      if (tangential || rot) lubrough_prefetch_write(torque[j]);
       if (++b.n == B) flush();
     }
   }
@@ -1085,6 +1120,19 @@ void PairLubrough::coeff(int narg, char **arg)
 
 void PairLubrough::init_style()
 {
+  // the batched law's vector width: AVX-512 where the processor has it, unless the environment
+  // says LUBROUGH_SIMD=avx2 (the same results either way: for comparisons)
+  use_wide = LubRough::cpu_runs_wide() ? 1 : 0;
+  if (const char *simd = std::getenv("LUBROUGH_SIMD")) {
+    const std::string want = utils::lowercase(simd);
+    if (want == "avx2")
+      use_wide = 0;
+    else if (!want.empty() && want != "auto")
+      error->all(FLERR,
+                 "Pair style lubrough: the environment variable LUBROUGH_SIMD is '{}': use auto "
+                 "(the widest vectors this processor runs) or avx2 (no AVX-512)",
+                 simd);
+  }
   if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
     error->all(FLERR,
                "Pair style lubrough requires atom attributes radius, rmass, omega and torque "

@@ -84,7 +84,12 @@ class PairLubrough : public Pair {
   void report_timestep();
 
   template <int EFF> void eval(int history_update);
+  // the batched force loop: its body, the default build's instance and the wide one (AVX-512,
+  // chosen at run time where the processor has it: use_wide)
+  template <int EFF> void eval_batch_body();
   template <int EFF> void eval_batch();
+  template <int EFF> void eval_batch_wide();
+  int use_wide;
   // the rank-local tallies of a force loop: split virial, counters, smallest u/h_c
   struct Tallies {
     double w[NPART][9];

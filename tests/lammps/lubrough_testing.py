@@ -31,21 +31,26 @@ def per_atom(lmp, name, ncol=3):
     return arr[order]
 
 
-def run_lmp(infile, nprocs=1, variables=None, cwd=None, timeout=600):
-    """Run the lmp binary (optionally under mpirun) on an input file; return the log text."""
+def run_lmp(infile, nprocs=1, variables=None, cwd=None, timeout=600, env=None, check=True):
+    """Run the lmp binary (optionally under mpirun) on an input file, with ``env`` added to the
+    environment; return the log text (check=False: (returncode, log text, stdout + stderr))."""
     cmd = [lmp_binary(), "-in", str(infile), "-log", "log.lammps", "-nocite", "-screen", "none"]
     for k, v in (variables or {}).items():
         cmd += ["-var", k, str(v)]
     if nprocs > 1:
         mpi = os.environ.get("LUBROUGH_MPIEXEC", "mpirun")
         cmd = [mpi, "-np", str(nprocs), "--oversubscribe"] + cmd
+    extra = env or {}
     env = dict(os.environ)
     env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
     env.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
     env["OMP_NUM_THREADS"] = "1"
+    env.update(extra)
     res = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout)
     log = Path(cwd or ".") / "log.lammps"
     text = log.read_text() if log.exists() else ""
+    if not check:
+        return res.returncode, text, res.stdout + res.stderr
     assert res.returncode == 0, f"lmp failed ({res.returncode}):\n{res.stdout[-3000:]}\n{res.stderr[-3000:]}\n{text[-3000:]}"
     return text
 

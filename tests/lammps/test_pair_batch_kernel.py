@@ -2,7 +2,8 @@
 gathered into batches and the law evaluated several pairs per instruction) against the kernel
 that evaluates one pair at a time (kernel generic): the same trajectories (x, v, omega), forces,
 torques, split virial, per-atom split and counters to the last bit, with newton on and off, on 1
-and 2 ranks, both radius conventions and two effect sets, in a sheared Lees-Edwards box where
+and 2 ranks, both radius conventions, two effect sets and two vector widths of the batch (AVX-512
+where the processor has it, and the build's AVX2), in a sheared Lees-Edwards box where
 pairs come into range, touch, slip and leave. The thermo lines every 10 steps exercise the steps
 that tally the split; the steps between them the path that does not. The scalar law itself is
 checked against analytic references by test_pair_two_spheres.py; the batched law against it
@@ -50,12 +51,13 @@ def packing(tmp_path_factory):
     return d / "data.pack"
 
 
-def _run(tmp_path, packing, kernel, newton, nprocs, effects):
-    d = tmp_path / f"{kernel}_{newton}_{nprocs}"
+def _run(tmp_path, packing, kernel, newton, nprocs, effects, simd="auto"):
+    d = tmp_path / f"{kernel}_{newton}_{nprocs}_{simd}"
     d.mkdir()
     (d / "in.batch").write_text(INPUT)
     log = run_lmp(d / "in.batch", nprocs, {"data": packing, "newton": newton, "effects": effects,
-                                           "kernel": "kernel " + kernel}, cwd=d)
+                                           "kernel": "kernel " + kernel}, cwd=d,
+                  env={"LUBROUGH_SIMD": simd})
     rows = []
     for line in log.splitlines():
         parts = line.split()
@@ -66,13 +68,16 @@ def _run(tmp_path, packing, kernel, newton, nprocs, effects):
     return np.array(rows), dump
 
 
-@pytest.mark.parametrize("newton,nprocs,effects", [
-    ("on", 1, ""), ("off", 1, "radius exact"), ("on", 2, ""),
-    ("on", 1, "rolling no twisting no"),
+# simd: the batch's vector width, LUBROUGH_SIMD in the environment: auto (AVX-512 where the
+# processor has it) or avx2 (the build's own width)
+@pytest.mark.parametrize("newton,nprocs,effects,simd", [
+    ("on", 1, "", "auto"), ("off", 1, "radius exact", "auto"), ("on", 2, "", "auto"),
+    ("on", 1, "rolling no twisting no", "auto"), ("on", 1, "", "avx2"),
+    ("off", 1, "radius exact", "avx2"),
 ])
-def test_batch_kernel_equals_generic(tmp_path, packing, newton, nprocs, effects):
+def test_batch_kernel_equals_generic(tmp_path, packing, newton, nprocs, effects, simd):
     gen, gdump = _run(tmp_path, packing, "generic", newton, nprocs, effects)
-    bat, bdump = _run(tmp_path, packing, "batch", newton, nprocs, effects)
+    bat, bdump = _run(tmp_path, packing, "batch", newton, nprocs, effects, simd)
     assert gen.shape == bat.shape and gen.shape[0] == 41
     # the run did something: pairs in range, contacts, contact and lubrication stresses
     assert gen[-1, 5] > 500 and gen[1:, 6].max() > 0
@@ -81,3 +86,14 @@ def test_batch_kernel_equals_generic(tmp_path, packing, newton, nprocs, effects)
     np.testing.assert_array_equal(gen, bat)
     for c in COLS:
         np.testing.assert_array_equal(gdump[c], bdump[c], err_msg=c)
+
+
+def test_unknown_vector_width_is_an_error(tmp_path, packing):
+    d = tmp_path / "badsimd"
+    d.mkdir()
+    (d / "in.batch").write_text(INPUT)
+    rc, log, out = run_lmp(d / "in.batch", 1, {"data": packing, "newton": "on", "effects": "",
+                                              "kernel": ""}, cwd=d,
+                           env={"LUBROUGH_SIMD": "avx1024"}, check=False)
+    assert rc != 0
+    assert "LUBROUGH_SIMD is 'avx1024'" in log + out and "use auto" in log + out

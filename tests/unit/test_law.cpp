@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <random>
 #include <vector>
@@ -528,7 +529,15 @@ bool same(double a, double b)
   return std::memcmp(&a, &b, sizeof(double)) == 0;
 }
 
-template <int EFF> void batch_against_scalar(int exact, unsigned seed)
+// the batch's passes compiled for AVX-512, as pair lubrough's wide force loop compiles them (they
+// inline into this function); called only where the processor runs it
+template <int EFF>
+LUBROUGH_WIDE_TARGET void wide_evaluate(const LawSettings &s, double dt, PairBatch &b)
+{
+  BatchLaw<EFF>::evaluate(s, dt, b);
+}
+
+template <int EFF> void batch_against_scalar(int exact, unsigned seed, bool wide = false)
 {
   using Law = PairLaw<EFF>;
   LawSettings s;
@@ -615,7 +624,10 @@ template <int EFF> void batch_against_scalar(int exact, unsigned seed)
     b.slow[k] = 0.0;
     b.n++;
   }
-  BatchLaw<EFF>::evaluate(s, dt, b);
+  if (wide)
+    wide_evaluate<EFF>(s, dt, b);
+  else
+    BatchLaw<EFF>::evaluate(s, dt, b);
   int ncontact = 0, nslip = 0;
   for (int k = 0; k < b.n; k++) {
     std::vector<double> hist = hists[k];
@@ -623,8 +635,16 @@ template <int EFF> void batch_against_scalar(int exact, unsigned seed)
     PairForces o;
     Law::evaluate(s, h, {dt, 1}, ins[k], hist.data(), touch, o);
     const bool scalar_slow = o.stats.nsub != 1 || o.stats.floored;
-    ASSERT_EQ(b.slow[k] != 0.0, scalar_slow) << "lane " << k;
-    if (scalar_slow) {
+    // the batch also leaves to the scalar law a step whose first solve changes the contact
+    // status (the scalar law solves it twice)
+    const NormalParams np = Law::normal_params(s, ins[k]);
+    const NormalState prev{hists[k][h.u], hists[k][h.q]};
+    const bool status = np.keps > 0.0 && prev.u < np.hc;
+    NormalState first;
+    const bool changes = detail::theta_solve(np, np.theta, status, ins[k].un, dt, prev, first) &&
+        ((np.keps > 0.0 && first.u < np.hc) != status);
+    ASSERT_EQ(b.slow[k] != 0.0, scalar_slow || changes) << "lane " << k;
+    if (scalar_slow || changes) {
       nslow++;
       continue;
     }
@@ -670,15 +690,20 @@ TEST(BatchLaw, BitwiseTheScalarLaw)
 {
   for (unsigned seed = 1; seed <= 20; seed++) {
     for (int exact = 0; exact <= 1; exact++) {
-      batch_against_scalar<ALL_EFFECTS>(exact, seed);
-      batch_against_scalar<ALL_EFFECTS & ~ROLL>(exact, seed);
-      batch_against_scalar<ALL_EFFECTS & ~TWIST>(exact, seed);
-      batch_against_scalar<LUBN | CONTACT>(exact, seed);
-      batch_against_scalar<LUBN | CONTACT | FRICTION>(exact, seed);
-      batch_against_scalar<LUBN | CONTACT | LUBT>(exact, seed);
-      batch_against_scalar<LUBN | LUBT | ROLL | TWIST>(exact, seed);
+      for (int wide = 0; wide <= (cpu_runs_wide() ? 1 : 0); wide++) {
+        batch_against_scalar<ALL_EFFECTS>(exact, seed, wide);
+        batch_against_scalar<ALL_EFFECTS & ~ROLL>(exact, seed, wide);
+        batch_against_scalar<ALL_EFFECTS & ~TWIST>(exact, seed, wide);
+        batch_against_scalar<LUBN | CONTACT>(exact, seed, wide);
+        batch_against_scalar<LUBN | CONTACT | FRICTION>(exact, seed, wide);
+        batch_against_scalar<LUBN | CONTACT | LUBT>(exact, seed, wide);
+        batch_against_scalar<LUBN | LUBT | ROLL | TWIST>(exact, seed, wide);
+      }
     }
   }
+  if (!cpu_runs_wide())
+    std::printf("note: this processor (or this build) runs no AVX-512: the wide instance of the "
+                "batch was not exercised\n");
 }
 
 // a lane whose gap step has no positive root at the full step is left to the scalar law
