@@ -1008,10 +1008,17 @@ def run_points(input, points, out, outputs=None, series=None, series_every=None,
 
     existing = read_results(out, numeric=False)
     done = {r.get("key") for r in existing} if resume else set()
+    def same_input(name):
+        # a stored name relative to the repository (as the reports write them) is the same file
+        if name in (None, "", input_name):
+            return True
+        return (REPO / name).resolve() == (REPO / input_name).resolve()
+
     for r in existing:
-        if resume and r.get("key") in keys and r.get("input") not in (None, "", input_name):
-            print("lubrough.sweep: warning: %s: point %s was run with input %s, not %s; skipped"
-                  % (out, r.get("key"), r.get("input"), input_name), file=sys.stderr)
+        if resume and r.get("key") in keys and not same_input(r.get("input")):
+            print("lubrough.sweep: warning: %s: point %s was run with input %s, not %s; kept as "
+                  "it is (not run again)" % (out, r.get("key"), r.get("input"), input_name),
+                  file=sys.stderr)
     todo = [(p, k) for p, k in zip(points, keys) if k not in done]
     skipped = [k for k in keys if k in done]
     writer = ResultsWriter(out)
