@@ -57,9 +57,12 @@ def section_effects(suffix, out):
     rmed = off_over_plain(rows, "pair_median")
     if rmin is not None:
         lines += ["", f"Extras off against the plain kernel (`kernel plain`, no code of the other effects, the "
-                  f"same forces to the last bit): Pair time ratio {rmin:.3f} (min) and {rmed:.3f} (median). "
-                  "The timings of one setting spread by more than the 2 % in question on this shared "
-                  "machine, so the instruction counts below decide."]
+                  f"same forces to the last bit): Pair time ratio {rmin:.3f} (min) and {rmed:.3f} (median)"
+                  + (": the generic kernel is batched, the plain kernel evaluates one pair at a time, so "
+                     "the switched-off effects cost nothing (the target: not more than 2 % above the "
+                     "plain kernel)." if rmed < 0.98 else
+                     ". The timings of one setting spread by more than the 2 % in question on this "
+                     "shared machine, so the instruction counts below decide.")]
     return lines + [""]
 
 
@@ -78,10 +81,18 @@ def all_off_versus_plain(rows, column, what):
     ratio = off_over_plain(rows, column)
     if ratio is None:
         return []
-    verdict = "within" if abs(ratio - 1.0) <= 0.02 else "not within"
+    # the target bounds what the switched-off effects may cost: at most 2 % above the plain kernel
+    if abs(ratio - 1.0) <= 0.02:
+        verdict = "within 2 %"
+    elif ratio < 1.0:
+        verdict = ("below it, so the switched-off effects cost nothing (the target: not more than 2 % "
+                   "above it); the generic kernel is batched, the plain kernel evaluates one pair at a "
+                   "time")
+    else:
+        verdict = "more than 2 % above it"
     return [f"All effects but normal lubrication and contact off, against the plain kernel that has "
             f"no code of the other effects (`kernel plain`, same forces to the last bit): {what} "
-            f"ratio {ratio:.3f}, {verdict} 2 %."]
+            f"ratio {ratio:.3f}, {verdict}."]
 
 
 def section_effects_ir(suffix):
@@ -100,6 +111,16 @@ def section_effects_ir(suffix):
     lines += ["", *all_off_versus_plain(rows, "pair_instructions_per_particle_step",
                                         "instructions in the pair style")]
     return lines + [""]
+
+
+def simd_note(rows):
+    """What vector width the instruction counts of a results table were taken at."""
+    width = {r.get("simd") or "unknown" for r in rows}
+    if width == {"AVX2"}:
+        return ("the default build, counted on its AVX2 path: valgrind 3.19 does not decode "
+                "AVX-512 and hides it from the program, so pair lubrough does not take its AVX-512 "
+                "path there, which executes fewer instructions still")
+    return "the default build (vector width " + ", ".join(sorted(width)) + ")"
 
 
 def section_before_after(suffix):
@@ -130,9 +151,19 @@ def section_before_after(suffix):
              "skin fail it, a large share in a dense packing, so as a branch its outcome was "
              "unpredictable; the pairs that pass are then read a second time: more instructions, in "
              "the table, for less time, below), their "
-             "distances in a vector pass; bitwise the round-7 kernel. Instructions per particle-step of the pair style's compute(), libm "
+             "distances in a vector pass; bitwise the round-7 kernel. Round 9: the batched loop "
+             "has a second instance compiled for AVX-512, 8 pairs per instruction, which pair "
+             "lubrough calls where the processor it runs on has AVX-512 (CMake option "
+             "`LUBROUGH_SIMD`, default AUTO; LUBROUGH_SIMD=avx2 in the environment keeps the AVX2 "
+             "path; every operation rounded as written, no contraction into fused multiply-adds, so "
+             "all widths give the same bits: the final states below compare this build's AVX-512 "
+             "path with round 8's AVX2 build, and the test suite the two paths); a gap step "
+             "that changes the contact status, which the batch solved twice in every lane, is left "
+             "to the one-pair law (rare); the force and torque rows of each batched pair are "
+             "prefetched for writing when it is gathered. Instructions per particle-step of the pair style's compute(), libm "
              "calls included (inclusive), and of the pair style's own functions (exclusive), same "
-             "command and packing (the before build is commit b74b1a0):", "",
+             "command and packing (the before build is commit b74b1a0; the after build is "
+             + simd_note(after) + "):", "",
              "| effects | inclusive before | inclusive after | after / before | exclusive before | exclusive after | after / before |",
              "|---|---|---|---|---|---|---|"]
     for r in after:
@@ -148,7 +179,8 @@ def section_before_after(suffix):
         b, a = t["before"], t["after"]
         lines += ["", f"Pair time of the full model, the two builds alternating in one run "
                   f"(bench/run.py kernel-ab, N = {a['N']}, {a['repeats']} repeats; {machine}): before {1e9 * float(b['pair_min_s_per_particle_step']):.0f} ns, after "
-                  f"{1e9 * float(a['pair_min_s_per_particle_step']):.0f} ns per particle-step (min; after/before "
+                  f"{1e9 * float(a['pair_min_s_per_particle_step']):.0f} ns per particle-step"
+                  + (f" ({a['simd']})" if a.get("simd") else "") + " (min; after/before "
                   f"{float(a['pair_min_s_per_particle_step']) / float(b['pair_min_s_per_particle_step']):.2f}, "
                   f"median {float(a['pair_median']) / float(b['pair_median']):.2f})."]
     # the same comparison against other builds (bench/run.py kernel-ab --tag TAG, e.g. the
@@ -165,8 +197,12 @@ def section_before_after(suffix):
         b, a = (float(t[k]["pair_min_s_per_particle_step"]) for k in ("before", "after"))
         bm, am = (float(t[k]["pair_median"]) for k in ("before", "after"))
         same = sum(r["identical"] == "True" for r in bit_t)
+        wb, wa = (t[k].get("simd") for k in ("before", "after"))
         lines += ["", f"Against the build tagged '{tag}' (bench/run.py kernel-ab --tag {tag}, "
-                  f"{machine_t}): before {1e9 * b:.0f} ns, after {1e9 * a:.0f} ns per particle-step "
+                  f"{machine_t}): before {1e9 * b:.0f} ns"
+                  + (f" ({wb})" if wb and wb != "unknown" else "")
+                  + f", after {1e9 * a:.0f} ns" + (f" ({wa})" if wa else "")
+                  + " per particle-step "
                   f"(min; after/before {a / b:.2f}, median {am / bm:.2f}); final states identical for "
                   f"{same} of {len(bit_t)} effect sets."]
     _, bit = read("kernel_ab_bitwise" + suffix)

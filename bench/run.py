@@ -152,6 +152,38 @@ def machine():
     return f"{cpu}, {os.cpu_count()} cores, {platform.system()} {platform.release()}"
 
 
+def cpu_has_avx512():
+    """Does this processor report the AVX-512 subsets the wide path of pair lubrough needs?"""
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("flags"):
+                flags = set(line.split(":", 1)[1].split())
+                return {"avx512f", "avx512dq", "avx512vl"} <= flags
+    except OSError:
+        pass
+    return False
+
+
+def simd_width(lmp, valgrind=False):
+    """The vector width the batched law of a build runs at here: its LUBROUGH_SIMD_WIDTH (the
+    CMakeCache.txt beside its lmp; builds before that entry: AVX2 where their configure detected
+    it), with the AVX-512 path where the build has one and it is taken (the processor has it,
+    LUBROUGH_SIMD is not avx2; valgrind hides AVX-512 from the program)."""
+    cache = Path(lmp).resolve().parent / "CMakeCache.txt"
+    try:
+        text = cache.read_text()
+    except OSError:
+        return "unknown"
+    m = re.search(r"^LUBROUGH_SIMD_WIDTH:INTERNAL=(\S+)", text, re.M)
+    if not m:
+        return "AVX2" if re.search(r"^LUBROUGH_HOST_AVX2:INTERNAL=1", text, re.M) else "unknown"
+    base, _, wide = m.group(1).partition("+")
+    if wide and not valgrind and cpu_has_avx512() and \
+            os.environ.get("LUBROUGH_SIMD", "auto").lower() != "avx2":
+        return "AVX512"
+    return base
+
+
 def write_csv(name, header, rows):
     RESULTS.mkdir(exist_ok=True)
     path = RESULTS / f"{name}.csv"
@@ -194,6 +226,10 @@ def bench_effects_ir(args):
                    "-var", "steps", str(steps), "-var", "warm", str(warm), "-var", "dt", "1e-5"]
             res = subprocess.run(cmd, cwd=d, env=env, capture_output=True, text=True)
             if res.returncode != 0:
+                if "Unrecognised instruction" in res.stderr:
+                    sys.exit(f"effects-ir: valgrind cannot decode an instruction of {LMP} (valgrind "
+                             "3.19 does not decode AVX-512: was it built with -march flags that "
+                             "enable it everywhere?): count on a build without them")
                 sys.exit(f"callgrind run failed: {res.stderr[-2000:]}")
             ann = subprocess.run(["callgrind_annotate", "cg.out"], cwd=d, capture_output=True, text=True).stdout
             # inclusive: the pair style's compute() with the libm calls it makes
@@ -209,12 +245,12 @@ def bench_effects_ir(args):
                 pair += int(m.group(1).replace(",", ""))
         per = total / ((steps + warm) * n)
         rows.append([label, style, n, steps + warm, total, pair, per, pair / ((steps + warm) * n),
-                     pair_incl / ((steps + warm) * n)])
+                     pair_incl / ((steps + warm) * n), simd_width(LMP, valgrind=True)])
         print(f"{label:45s} {per:10.0f} instructions per particle-step ({pair / ((steps + warm) * n):.0f} in the pair style)")
     write_csv("effects_ir" + (f"_{args.tag}" if args.tag else "") + ("_quick" if args.quick else ""),
               ["effects", "pair_style", "N", "steps", "instructions_total", "instructions_pair",
                "instructions_per_particle_step", "pair_instructions_per_particle_step",
-               "pair_inclusive_instructions_per_particle_step"], rows)
+               "pair_inclusive_instructions_per_particle_step", "simd"], rows)
 
 
 def bench_kernel_ab(args):
@@ -274,12 +310,15 @@ def bench_kernel_ab(args):
         for tag, exe in builds:
             times[tag] += [b for _, b in with_build(
                 exe, lambda: time_point(data, "lubrough 1.0", COEFF, steps, warm, 1e-5, 1))]
-    rows = [[tag, n, steps, args.repeats, min(t), statistics.median(t)] for tag, t in times.items()]
+    width = {tag: simd_width(exe) for tag, exe in builds}
+    rows = [[tag, n, steps, args.repeats, min(t), statistics.median(t), width[tag]]
+            for tag, t in times.items()]
     for r in rows:
         print(f"{r[0]}: pair {r[4] * 1e9:.0f} ns per particle-step (median {r[5] * 1e9:.0f})")
     print(f"after / before: {rows[1][4] / rows[0][4]:.3f} (min), {rows[1][5] / rows[0][5]:.3f} (median)")
     write_csv("kernel_ab" + suffix,
-              ["build", "N", "steps", "repeats", "pair_min_s_per_particle_step", "pair_median"], rows)
+              ["build", "N", "steps", "repeats", "pair_min_s_per_particle_step", "pair_median", "simd"],
+              rows)
 
 
 def bench_baselines(args):
