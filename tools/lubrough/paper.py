@@ -222,21 +222,23 @@ def shear_section(outdir):
     # against the paper's fits
     for rolling in ("yes", "no"):
         Ns = sorted({N for (rol, N, _) in table if rol == rolling})
-        Ns = [N for N in Ns if sum(1 for (rol, n, _) in table if rol == rolling and n == N) >= 2]
+        nphi = {N: sum(1 for (rol, n, _) in table if rol == rolling and n == N) for N in Ns}
+        Ns = [N for N in Ns if nphi[N] >= 2]
         if not Ns:
             continue
-        N = Ns[-1]
-        rows = []
-        for (rol, n, p), v in sorted(table.items()):
-            if rol == rolling and n == N:
-                rows.append({"phi": p, "N": N, "rolling": rolling,
-                             **{q: v[q][0] for q in ("etar", "eta22", "eta33")},
-                             **{q + "_err": v[q][1] for q in ("etar", "eta22", "eta33")},
-                             "eta11": float("nan")})
-        if len(rows) < 2:
-            continue
+        # the means of every N with two phi or more (the headline reads the N that covers the
+        # most phi, so every table must be this run's), the plot of that N (the larger of a tie)
+        for N in Ns:
+            rows = []
+            for (rol, n, p), v in sorted(table.items()):
+                if rol == rolling and n == N:
+                    rows.append({"phi": p, "N": N, "rolling": rolling,
+                                 **{q: v[q][0] for q in ("etar", "eta22", "eta33")},
+                                 **{q + "_err": v[q][1] for q in ("etar", "eta22", "eta33")},
+                                 "eta11": float("nan")})
+            write_means(figs / f"paper_shear_rolling_{rolling}_N{N}_mean.csv", rows)
+        N = max(Ns, key=lambda n: (nphi[n], n))
         src = figs / f"paper_shear_rolling_{rolling}_N{N}_mean.csv"
-        write_means(src, rows)
         try:
             plots.plot_viscosities(src, figs / f"paper_viscosities_rolling_{rolling}.png", phim=PHIM,
                                    components=(2, 3))
