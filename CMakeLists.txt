@@ -155,8 +155,12 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
 endif()
 # (read back by bench/run.py, which says which width a measured build used)
 set(LUBROUGH_SIMD_WIDTH ${LUBROUGH_SIMD_WIDTH} CACHE INTERNAL "vector width of the batched law")
-message(STATUS "LubRough: batched law compiled for ${LUBROUGH_SIMD_WIDTH} (+AVX512: where the "
-  "processor running it has it) with '${LUBROUGH_SIMD_FLAGS}'")
+set(_wide_note "")
+if(LUBROUGH_SIMD_WIDTH MATCHES "\\+AVX512")
+  set(_wide_note " (+AVX512: where the processor running it has it)")
+endif()
+message(STATUS "LubRough: batched law compiled for ${LUBROUGH_SIMD_WIDTH}${_wide_note} with "
+  "'${LUBROUGH_SIMD_FLAGS}'")
 target_include_directories(lammps PRIVATE ${LUBROUGH_PKG_DIR})
 target_link_libraries(lammps PRIVATE Eigen3::Eigen)
 

@@ -58,12 +58,16 @@ def section_effects(suffix, out):
     if rmin is not None:
         lines += ["", f"Extras off against the plain kernel (`kernel plain`, no code of the other effects, the "
                   f"same forces to the last bit): Pair time ratio {rmin:.3f} (min) and {rmed:.3f} (median)"
-                  + (": the generic kernel is batched, the plain kernel evaluates one pair at a time, so "
-                     "the switched-off effects cost nothing (the target: not more than 2 % above the "
-                     "plain kernel)." if rmed < 0.98 else
+                  + (": " + BELOW_PLAIN + "." if rmed < 0.98 else
                      ". The timings of one setting spread by more than the 2 % in question on this "
                      "shared machine, so the instruction counts below decide.")]
     return lines + [""]
+
+
+# why the batched generic kernel with the extras off can be below the one-pair plain kernel
+BELOW_PLAIN = ("the generic kernel is batched, the plain kernel evaluates one pair at a time, so the "
+               "switched-off effects cost nothing (the target: not more than 2 % above the plain "
+               "kernel)")
 
 
 def off_over_plain(rows, column):
@@ -85,9 +89,7 @@ def all_off_versus_plain(rows, column, what):
     if abs(ratio - 1.0) <= 0.02:
         verdict = "within 2 %"
     elif ratio < 1.0:
-        verdict = ("below it, so the switched-off effects cost nothing (the target: not more than 2 % "
-                   "above it); the generic kernel is batched, the plain kernel evaluates one pair at a "
-                   "time")
+        verdict = "below it: " + BELOW_PLAIN
     else:
         verdict = "more than 2 % above it"
     return [f"All effects but normal lubrication and contact off, against the plain kernel that has "
@@ -156,8 +158,9 @@ def section_before_after(suffix):
              "lubrough calls where the processor it runs on has AVX-512 (CMake option "
              "`LUBROUGH_SIMD`, default AUTO; LUBROUGH_SIMD=avx2 in the environment keeps the AVX2 "
              "path; every operation rounded as written, no contraction into fused multiply-adds, so "
-             "all widths give the same bits: the final states below compare this build's AVX-512 "
-             "path with round 8's AVX2 build, and the test suite the two paths); a gap step "
+             "all widths give the same bits: the comparison with the build tagged 'round8' below "
+             "sets this build's AVX-512 path against round 8's AVX2 build, the test suite the two "
+             "paths of one build); a gap step "
              "that changes the contact status, which the batch solved twice in every lane, is left "
              "to the one-pair law (rare); the force and torque rows of each batched pair are "
              "prefetched for writing when it is gathered. Instructions per particle-step of the pair style's compute(), libm "

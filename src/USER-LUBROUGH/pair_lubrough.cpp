@@ -389,10 +389,14 @@ template <int EFF> void PairLubrough::eval(int history_update)
   // steps that advance the history evaluate the pairs in batches (bitwise the same forces)
   if constexpr (LubRough::BatchLaw<EFF>::available) {
     if (history_update && kernel_mode == KERNEL_BATCH) {
-      if (use_wide)
-        eval_batch_wide<EFF>();
-      else
-        eval_batch<EFF>();
+      // (a build without the wide path does not instantiate it)
+      if constexpr (LUBROUGH_HAVE_WIDE) {
+        if (use_wide) {
+          eval_batch_wide<EFF>();
+          return;
+        }
+      }
+      eval_batch<EFF>();
       return;
     }
   }
