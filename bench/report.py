@@ -329,7 +329,56 @@ def section_dt_limit(suffix):
                       "refreshed estimate of the run, so a step above a refreshed estimate (the warning "
                       "of fix lubrough/timestep ... every) is not by itself a lost accuracy; the soft "
                       "packings have the least room."]
+    lines += dt_track_lines(suffix, ratios)
     return lines + [""]
+
+
+def dt_track_lines(suffix, start_ratios):
+    """What the limit follows during a run (bench/run.py dt-track): the limit over the first,
+    median and smallest refreshed estimate of each limit run, and their spreads, at the stiff
+    packings (k~ 1e7, the examples' setting) and over all."""
+    machine, rows = read("dt_track" + suffix)
+    if not rows:
+        return []
+    lines = ["", f"### The estimate during the limit's run (bench/run.py dt-track; {machine})", "",
+             "Each limit run (criterion B) again at its step L, the estimate refreshed every "
+             "100 steps at that step and written each time (fix lubrough/timestep ... every): the "
+             "limit over the first, the median and the smallest refreshed value.", "",
+             "| phi | k~ | seed | refreshes | L / first | L / median | L / smallest |",
+             "|---|---|---|---|---|---|---|"]
+    med = {}
+    for r in rows:
+        key = (float(r["phi"]), float(r["kappa"]), int(r["seed"]))
+        lim = float(r["limit"])
+        med[key] = lim / float(r["median"])
+        lines.append(f"| {key[0]} | {key[1]:g} | {key[2]} | {r['refreshes']} | "
+                     f"{lim / float(r['first']):.2f} | {med[key]:.2f} | {lim / float(r['smallest']):.2f} |")
+
+    def spread(d):
+        return max(d.values()) / min(d.values()) if d else float("nan")
+
+    stiff = {k: v for k, v in med.items() if k[1] == 1e7}
+    stiff_start = {k: v for k, v in start_ratios.items() if k[1] == 1e7 and k in med}
+    soft = {k: v for k, v in med.items() if k[1] != 1e7}
+    text = (f"At k~ = 1e7 ({len(stiff)} runs) the limit is {min(stiff.values()):.2f} to "
+            f"{max(stiff.values()):.2f} times the median refreshed estimate, a spread of "
+            f"{spread(stiff):.2f}x, where the estimate's fixed point at the start spreads by "
+            f"{spread(stiff_start):.2f}x over the same runs" + (
+                ": the limit follows the sheared state more closely than the state the shear "
+                "starts from, whose stiffness relative to the sheared one differs between packings."
+                if spread(stiff) < spread(stiff_start) else ".") if stiff else "")
+    if soft:
+        text += (" The softer packings (" + ", ".join(f"k~ {k[1]:g}: {v:.2f}" for k, v in soft.items())
+                 + f") sit {'lower' if max(soft.values()) < min(stiff.values(), default=0) else 'elsewhere'}, "
+                 f"so over all {len(med)} runs the median spreads by {spread(med):.2f}x")
+        if spread(med) > 1.25 and spread(start_ratios) > 1.25:
+            text += (" and the fixed point at the start by "
+                     f"{spread(start_ratios):.2f}x: the ratio of limit to estimate depends on the "
+                     "stiffness, and neither statistic tracks the limit within 1.25x at every k~ "
+                     "measured.")
+        else:
+            text += "."
+    return lines + ["", text]
 
 
 def section_inertia(suffix):

@@ -12,6 +12,7 @@
     bench/run.py dt-limit [--quick] [--phi-dt ..] [--dt-seeds ..]  the time step's stability limit
     bench/run.py dt-estimate [--quick]               the estimates for the dt-limit packings
     bench/run.py dt-calibrate [--quick]              the estimate's constant the dt-limit runs allow
+    bench/run.py dt-track [--quick]                  the estimate refreshed during the limits' runs
     bench/run.py kernel-ab [--quick]                 full model: another build (LUBROUGH_LMP_BEFORE) vs this
     bench/run.py yade [--quick]                      the race with Yade 2023.02a (installs Debian's yade)
     bench/run.py yade-series [--phi ..]             stress series of both codes on one packing (validation)
@@ -800,6 +801,40 @@ def bench_dt_calibrate(args):
               out)
 
 
+DT_TRACK_HEADER = ["phi", "N", "kappa", "seed", "limit", "refreshes", "first", "median", "mean",
+                   "smallest"]
+
+
+def bench_dt_track(args):
+    """How the estimate tracks the limit during a run: each dt-limit packing's limit run (criterion
+    B) again at its step L, with the estimate refreshed every DT_EVERY steps and written each time
+    (fix lubrough/timestep ... every, its 4th value); per run the first, median, mean and smallest
+    refreshed estimate. The limit over each of them, and their spread over the packings, say
+    which statistic of the sheared state the limit follows."""
+    name = "dt_limit" + ("_quick" if args.quick else "")
+    out = []
+    for (phi, kappa, seed), v in dt_limit_table(name).items():
+        if v["limit_stat"] is None:
+            continue
+        r = v["rows"][v["limit_stat"]]
+        lim, n = r["dt"], r["N"]
+        strain = 0.05 if args.quick else 1.0
+        with tempfile.TemporaryDirectory() as d:
+            run_lmp(["-in", str(HERE / "in.dtlimit"), "-var", "data", str(packing(n, phi, seed)),
+                     "-var", "dt", repr(lim), "-var", "kappa", str(kappa), "-var", "strain", str(strain),
+                     "-var", "fixevery", str(DT_EVERY), "-var", "estimates", "1"], d)
+            est = np.loadtxt(Path(d) / "estimates.txt", comments="#", ndmin=2)[:, 1]
+        est = est[est > 0.0]    # before the first refresh the value is 0
+        if not len(est):
+            continue
+        row = [phi, n, kappa, seed, lim, len(est), est[0], float(np.median(est)), float(np.mean(est)),
+               float(est.min())]
+        out.append(row)
+        print(f"phi {phi} kappa {kappa:g} seed {seed}: L {lim:.4g}, L / median refreshed "
+              f"{lim / row[7]:.3f} ({len(est)} refreshes)", flush=True)
+    write_csv("dt_track" + ("_quick" if args.quick else ""), DT_TRACK_HEADER, out)
+
+
 def statistical_deviation(a, b, early=0.1, nblocks=5):
     """The statistical criterion of the dt-limit: (largest |mean_a - mean_b| over the combined
     block-average error of sigma_xy and sigma_yy over the whole strain, largest deviation of
@@ -1181,7 +1216,7 @@ def bench_hardcase(args):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("what", choices=["effects", "effects-ir", "baselines", "accuracy", "accuracy-cost",
-                                     "scaling", "hardcase", "dt-limit", "dt-estimate", "dt-calibrate", "kernel-ab", "yade", "yade-series", "inertia", "all"])
+                                     "scaling", "hardcase", "dt-limit", "dt-estimate", "dt-calibrate", "dt-track", "kernel-ab", "yade", "yade-series", "inertia", "all"])
     ap.add_argument("--phi-dt", type=float, nargs="+", default=DT_PHIS,
                     help="volume fractions of dt-limit (default: 0.40 0.45 0.50 0.55 0.995 phi_m)")
     ap.add_argument("--dt-seeds", type=int, nargs="+", default=DT_SEEDS,
@@ -1226,10 +1261,13 @@ def main():
         bench_dt_limit(args)
         bench_dt_estimate(args)
         bench_dt_calibrate(args)
+        bench_dt_track(args)
     if args.what == "dt-estimate":
         bench_dt_estimate(args)
     if args.what == "dt-calibrate":
         bench_dt_calibrate(args)
+    if args.what == "dt-track":
+        bench_dt_track(args)
     if args.what == "kernel-ab":
         bench_kernel_ab(args)
     if args.what == "yade":

@@ -19,7 +19,7 @@ def test_quick_benchmarks_and_report(tmp_path):
                          env=env, capture_output=True, text=True, timeout=900)
     assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]
     for name in ("effects", "effects_ir", "baselines", "scaling", "hardcase", "accuracy",
-                 "accuracy_cost", "inertia"):
+                 "accuracy_cost", "inertia", "dt_track"):
         path = tmp_path / "results" / f"{name}_quick.csv"
         rows = list(csv.reader(path.read_text().splitlines()[1:]))
         assert len(rows) > 1, name
