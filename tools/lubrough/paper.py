@@ -15,6 +15,7 @@ the transient (the report gives each point's steady window); N = 1000 from 3 ind
 
 import json
 import math
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -581,6 +582,9 @@ def headline_section(outdir, profiles):
 
 FORCING_SHORT = dict(N=200, strain=8.0, Sh=0.5)
 FORCING_LONG = dict(N=400, strain=20.0, Sh=0.5)
+#: the chosen forcing at the resuspension part's size and box (h0 = 12.8 a), so that its row can
+#: stand beside the paper's forcing in the resuspension table's geometry
+FORCING_BIG = dict(N=1000, strain=16.0, Sh=0.5)
 #: (start, eta_d / eta, dimensions of the drag): the paper's forcing from the lattice bed, the same
 #: from a suspension, stronger drags, and drags on the flow component only
 FORCINGS = (("bed", 1.0 / 30.0, "xyz"), ("suspension", 1.0 / 30.0, "xyz"), ("suspension", 1.0, "xyz"),
@@ -592,15 +596,23 @@ def forcing_file(outdir):
     return Path(outdir) / "gradient_forcing.csv"
 
 
-def forcing_profile(outdir):
-    """The time-averaged phi(y) of the long run with the chosen forcing (a profile CSV)."""
-    return Path(outdir) / f"profile_gradient_forcing_N{FORCING_LONG['N']}_Sh{FORCING_LONG['Sh']:g}.csv"
+def forcing_profile(outdir, N=None):
+    """The time-averaged phi(y) of a long run with the chosen forcing (a profile CSV): that of N,
+    or (N None) of the largest N whose profile has been written (N = 400 if none has)."""
+    if N is None:
+        have = [int(m.group(1)) for f in Path(outdir).glob("profile_gradient_forcing_N*_Sh*.csv")
+                if (m := re.match(r"profile_gradient_forcing_N(\d+)_Sh", f.name))]
+        N = max(have) if have else FORCING_LONG["N"]
+    return Path(outdir) / f"profile_gradient_forcing_N{N}_Sh{FORCING_LONG['Sh']:g}.csv"
 
 
 def forcing_points():
+    from .validate import Campaign
     pts = [dict(FORCING_SHORT, start=s, dragfrac=round(f, 10), dragdims=d) for s, f, d in FORCINGS]
     s, f, d = FORCING_CHOSEN
     pts.append(dict(FORCING_LONG, start=s, dragfrac=round(f, 10), dragdims=d))
+    pts.append(dict(FORCING_BIG, start=s, dragfrac=round(f, 10), dragdims=d,
+                    Lxz=round(Campaign.lxz(FORCING_BIG["N"]), 6)))
     return pts
 
 
@@ -625,8 +637,13 @@ def bed_summary(workdir, h0):
                                       nbins=nb, lo=2.0, hi=2.0 + 2.0 * nb, types=[1],
                                       last_fraction=0.5)
     ratio = [float(v[k] / (yc[k] - 2.0)) for k in range(nb)]
-    return {"h": h, "h_h0": h / h0, "phi_bulk": float(phi[core].mean()) if core.any() else float("nan"),
-            "vx_over_U": ratio}
+    out = {"h": h, "h_h0": h / h0, "phi_bulk": float(phi[core].mean()) if core.any() else float("nan"),
+           "vx_over_U": ratio}
+    windows = Path(workdir) / "phi.gradient.windows.txt"
+    if windows.exists():    # the steady-state test on the profile itself, as in the resuspension table
+        from .validate import _profile_steady
+        out["steady"] = _profile_steady({"windows": windows})
+    return out
 
 
 def forcing_section(outdir):
@@ -640,9 +657,9 @@ def forcing_section(outdir):
              "above the floor top; phi bulk: 3 a above the floor to 3 a below the interface; vx/U: the "
              "mean vx of the mobile spheres in slabs of 2 a from the floor up, over the second half of "
              "the dump frames, over U = gdot (y - 2 a) at the slab centre (1 = sheared at the imposed "
-             "rate).", "",
-             "| N | strain | start | eta_d / eta | dims | h / h0 | phi bulk | vx/U per slab (floor up) | wall (s) |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "rate). Steady profile: the test of the resuspension table on the windows of the second half.", "",
+             "| N | strain | start | eta_d / eta | dims | h / h0 | phi bulk | vx/U per slab (floor up) | steady profile | wall (s) |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     if not rows:
         return lines[:-3] + ["(not run yet: tools/lubrough-validate --parts gradient-forcing)", ""]
     for r in rows:
@@ -654,11 +671,11 @@ def forcing_section(outdir):
             kept.write_text(json.dumps(bed_summary(wd, float(r["h0"]))) + "\n")
         chosen = (r["start"], round(float(r["dragfrac"]), 6), r["dragdims"]) == \
             (FORCING_CHOSEN[0], round(FORCING_CHOSEN[1], 6), FORCING_CHOSEN[2])
-        if chosen and int(r["N"]) == FORCING_LONG["N"] and (wd / "phi.gradient.txt").exists():
+        if chosen and int(r["N"]) >= FORCING_LONG["N"] and (wd / "phi.gradient.txt").exists():
             # its profile, for eta_22 by the suspension balance (the headline section)
             from . import dumps
             y, phi = dumps.profile_from_ave_time(wd / "phi.gradient.txt")
-            dumps.write_profile_csv(forcing_profile(figs), y, phi, Sh=float(r["Sh"]), a=1.0,
+            dumps.write_profile_csv(forcing_profile(figs, int(r["N"])), y, phi, Sh=float(r["Sh"]), a=1.0,
                                     y_floor=2.0, component=2,
                                     label=f"gradient, sheared bed (eta_d = eta on x), Sh = {float(r['Sh']):g}")
         if not kept.exists():
@@ -666,7 +683,8 @@ def forcing_section(outdir):
         s = json.loads(kept.read_text())
         lines.append(f"| {int(r['N'])} | {float(r['strain']):g} | {r['start']} | {float(r['dragfrac']):.3g} | "
                      f"{r['dragdims']} | {s['h_h0']:.2f} | {s['phi_bulk']:.3f} | "
-                     + " ".join(f"{x:.2f}" for x in s["vx_over_U"]) + f" | {float(r['wall_s']):.0f} |")
+                     + " ".join(f"{x:.2f}" for x in s["vx_over_U"])
+                     + f" | {s.get('steady', 'not recorded')} | {float(r['wall_s']):.0f} |")
     lines += ["", "Reading the table: a drag of eta/30 toward U carries too little shear stress to shear "
               "a dense bed. In a Brinkman picture the drag's reach into a bed of viscosity eta eta_r is "
               "the length sqrt(eta eta_r / (n 6 pi eta_d a)) (n the number density): at phi 0.5 "
@@ -676,10 +694,12 @@ def forcing_section(outdir):
               "three dimensions such a drag also resists the settling (a lone sphere falls at "
               "W/(6 pi eta_d a)), so the suspended start has not formed its bed within the run; on the "
               "flow component only (dims x) the settling is left to the pair forces and gravity, as in "
-              "the vorticity scene, and the bed forms sheared. That forcing (the last row: the longer "
-              "run) is the one whose profile gives eta_22 by the suspension balance in the headline "
-              "section below; the resuspension table above still holds the paper's forcing (the "
-              "resusp-gradient part at N = 1000 has not been rerun with it).", ""]
+              "the vorticity scene, and the bed forms sheared. That forcing (the long runs) is the one "
+              f"whose profile (of the largest N run: {forcing_profile(figs).name}) gives eta_22 by the "
+              "suspension balance in the headline section below; the resuspension table above holds "
+              "the paper's forcing" + (f", and the N = {FORCING_BIG['N']} row here the chosen one in "
+                                       "the same box (h0 = 12.8 a)." if forcing_profile(figs, FORCING_BIG["N"]).exists()
+                                       else f" (the chosen one at N = {FORCING_BIG['N']} has not run yet)."), ""]
     prof = forcing_profile(figs)
     if prof.exists():
         from . import sbm
