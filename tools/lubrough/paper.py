@@ -592,8 +592,10 @@ FORCINGS = (("bed", 1.0 / 30.0, "xyz"), ("suspension", 1.0 / 30.0, "xyz"), ("sus
 FORCING_CHOSEN = ("suspension", 1.0, "x")
 
 
-def forcing_file(outdir):
-    return Path(outdir) / "gradient_forcing.csv"
+def forcing_file(outdir, big=False):
+    """The forcing study's results; the run in the resuspension table's box has a parameter (its
+    box width) that the other points do not, so it has its own file."""
+    return Path(outdir) / ("gradient_forcing_N%d.csv" % FORCING_BIG["N"] if big else "gradient_forcing.csv")
 
 
 def forcing_profile(outdir, N=None):
@@ -620,8 +622,12 @@ def run_forcing(outdir, quick=False):
     pts = forcing_points()
     if quick:
         pts = [dict(p, N=200, strain=0.02) for p in pts[:2]]
-    sweep.run_points(REPO / "examples" / "in.resusp.gradient", pts, forcing_file(outdir),
-                     outputs={"ytop": "v_ytop", "h0": "v_h0"}, runner="subprocess", progress=False)
+    for big in (False, True):
+        sel = [p for p in pts if ("Lxz" in p) == big]
+        if sel:
+            sweep.run_points(REPO / "examples" / "in.resusp.gradient", sel, forcing_file(outdir, big),
+                             outputs={"ytop": "v_ytop", "h0": "v_h0"}, runner="subprocess",
+                             progress=False)
 
 
 def bed_summary(workdir, h0):
@@ -648,7 +654,8 @@ def bed_summary(workdir, h0):
 
 def forcing_section(outdir):
     figs = Path(outdir)
-    rows = sweep.read_results(forcing_file(figs), numeric=True)
+    rows = [r for big in (False, True) if forcing_file(figs, big).exists()
+            for r in sweep.read_results(forcing_file(figs, big), numeric=True)]
     lines = ["## Gradient-direction resuspension: the forcing that shears the bed", "",
              "examples/in.resusp.gradient at Sh = 0.5 (part gradient-forcing): the start (the lattice "
              "bed at phi 0.50, or `-var start suspension`: the spheres at random at phi 0.20, the bed "
