@@ -45,19 +45,28 @@ PARTS = ("shear-rolling-yes", "shear-rolling-no", "shear-stress", "resusp-gradie
 OPT_IN = ("yade-crosscheck",)
 
 
+#: strain units of the vorticity scene (the gradient scene: --resusp-strain, 16)
+VORTICITY_STRAIN = 32.0
+
+
 class Campaign:
     """The sizes of one campaign (full or quick) and what each part runs."""
 
     def __init__(self, quick=False, N=1000, strain=2.0, strain_norolling=1.5, resusp_N=1000,
                  resusp_strain=16.0, shields=(0.5, 1.0), shields_gradient=(0.5,), jobs=1,
-                 paper_sizes=paper.SIZES, paper_phis=paper.PHIS, paper_seeds=len(paper.SEEDS)):
+                 paper_sizes=paper.SIZES, paper_phis=paper.PHIS, paper_seeds=len(paper.SEEDS),
+                 resusp_strain_vorticity=VORTICITY_STRAIN):
         self.quick = quick
         if quick:
             N, strain, strain_norolling = 150, 0.05, 0.05
             resusp_N, resusp_strain, shields, shields_gradient = 150, 0.02, (0.5,), (0.5,)
+            resusp_strain_vorticity = 0.02
         self.N, self.strain, self.strain_norolling = int(N), float(strain), float(strain_norolling)
         self.phis = [0.45, 0.50] if quick else [0.40, 0.45, 0.50, 0.55]
         self.resusp_N, self.resusp_strain = int(resusp_N), float(resusp_strain)
+        # the vorticity scene runs longer: its profile is still developing after 16 strain units
+        # at N = 1000 (the steady-profile test decides)
+        self.strain_of = {"gradient": self.resusp_strain, "vorticity": float(resusp_strain_vorticity)}
         self.shields = {"gradient": tuple(shields_gradient), "vorticity": tuple(shields)}
         # the inertia study: the vorticity scene at the Acrivos number of Sh = 0.5 and the
         # campaign's h0, Re_p raised from the viscous 3e-3 to 2e-2 and 5e-2 (small N: cheap)
@@ -109,7 +118,7 @@ def run_resusp(outdir, name, points, out, jobs):
 
 def resusp_points(c, name):
     N = c.resusp_N
-    return [{"Sh": sh, "N": N, "strain": c.resusp_strain, "kappa": 1e6, "Lxz": round(c.lxz(N), 6)}
+    return [{"Sh": sh, "N": N, "strain": c.strain_of[name], "kappa": 1e6, "Lxz": round(c.lxz(N), 6)}
             for sh in c.shields[name]]
 
 
@@ -440,7 +449,9 @@ def resusp_section(outdir, c, shear_campaign):
     lines = ["## Viscous resuspension", "",
              f"examples/in.resusp.gradient and in.resusp.vorticity: N = {c.resusp_N} mobile spheres on a "
              f"floor, box {c.lxz(c.resusp_N):.1f} a wide (h0 = 12.8 a as for N = 300 in 14 a), "
-             f"k_n = 1e6 eta gdot a, strain {c.resusp_strain:g}; phi(y) of compute lubrough/phi "
+             f"k_n = 1e6 eta gdot a, strain {c.strain_of['gradient']:g} (gradient) and "
+             f"{c.strain_of['vorticity']:g} (vorticity; where those have not run yet, the "
+             f"{c.resusp_strain:g} of the earlier runs); phi(y) of compute lubrough/phi "
              "averaged over the second half; h is where that profile falls to 1e-3 (sbm.interface_"
              "height) above the floor top; eta_ii = (1/Sh) int_y^inf phi dy' with the top 6 a "
              "removed. Steady state: the slope of the mean height of the mobile spheres over the "
@@ -458,9 +469,12 @@ def resusp_section(outdir, c, shear_campaign):
     series_plots = []
     tables = []
     for name, comp in (("gradient", 2), ("vorticity", 3)):
-        tables.append((name, comp, c.resusp_N, c.resusp_strain,
-                       resusp_results(figs, name, c.resusp_N, c.resusp_strain, c.shields[name], comp),
-                       f"N = {c.resusp_N}", True))
+        strain = c.strain_of[name]
+        res = resusp_results(figs, name, c.resusp_N, strain, c.shields[name], comp)
+        if not res and strain != c.resusp_strain:     # the longer runs have not landed yet
+            strain = c.resusp_strain
+            res = resusp_results(figs, name, c.resusp_N, strain, c.shields[name], comp)
+        tables.append((name, comp, c.resusp_N, strain, res, f"N = {c.resusp_N}", True))
     inertia = resusp_results(figs, "vorticity", c.inertia_N, c.inertia_strain, (), 3,
                              out=figs / "inertia_vorticity.csv", match=lambda r: True)
     tables.append(("vorticity", 3, c.inertia_N, c.inertia_strain, inertia,
@@ -671,13 +685,15 @@ def main(argv=None):
     ap.add_argument("--strain-norolling", type=float, default=1.5, help="shear strain, rolling off")
     ap.add_argument("--resusp-N", type=int, default=1000)
     ap.add_argument("--resusp-strain", type=float, default=16.0)
+    ap.add_argument("--resusp-strain-vorticity", type=float, default=VORTICITY_STRAIN,
+                    help="strain of the vorticity scene (default %(default)s)")
     ap.add_argument("--shields", type=float, nargs="+", default=[0.5, 1.0],
                     help="Shields numbers of the vorticity scene")
     ap.add_argument("--shields-gradient", type=float, nargs="+", default=[0.5])
     args = ap.parse_args(argv)
     c = Campaign(args.quick, args.N, args.strain, args.strain_norolling, args.resusp_N,
                  args.resusp_strain, args.shields, args.shields_gradient, args.jobs,
-                 args.paper_N, args.paper_phi, args.paper_seeds)
+                 args.paper_N, args.paper_phi, args.paper_seeds, args.resusp_strain_vorticity)
     outdir = Path(args.out)
     (outdir / "validation").mkdir(parents=True, exist_ok=True)
     parts = [p for p in args.parts.split(",") if p]
