@@ -654,11 +654,14 @@ def write_report(outdir, c, elapsed, skip_resuspension=False):
     lines += paper.resusp_setting_section(figs)
     if not skip_resuspension:
         lines += resusp_section(outdir, c, campaign)
+        # the forcing section writes the profiles of its runs first: the headline takes the
+        # largest of them
+        forcing = paper.forcing_section(figs)
         profs = {comp: sorted(str(f) for f in figs.glob(f"profile_{name}_N{c.resusp_N}_Sh*.csv"))
                  for comp, name in ((2, "gradient"), (3, "vorticity"))}
         if paper.forcing_profile(figs).exists():      # the gradient scene with a sheared bed
             profs[2].append(str(paper.forcing_profile(figs)))
-        lines += paper.forcing_section(figs)
+        lines += forcing
         lines += paper.headline_section(figs, profs)
     (outdir / "validation.md").write_text("\n".join(lines) + "\n")
     return outdir / "validation.md"
