@@ -585,6 +585,9 @@ FORCING_LONG = dict(N=400, strain=20.0, Sh=0.5)
 #: the chosen forcing at the resuspension part's size and box (h0 = 12.8 a), so that its row can
 #: stand beside the paper's forcing in the resuspension table's geometry
 FORCING_BIG = dict(N=1000, strain=16.0, Sh=0.5)
+#: the chosen forcing at the paper-scale shear's interaction setting (cutoff 2, k~ 1e7; part 3 of
+#: the issue: one setting for every scene), at N = 400 (the setting costs ~8x the resuspension one)
+FORCING_PAPER = dict(N=400, strain=20.0, Sh=0.5, cutlub=2.0, kappa=KAPPA)
 #: (start, eta_d / eta, dimensions of the drag): the paper's forcing from the lattice bed, the same
 #: from a suspension, stronger drags, and drags on the flow component only
 FORCINGS = (("bed", 1.0 / 30.0, "xyz"), ("suspension", 1.0 / 30.0, "xyz"), ("suspension", 1.0, "xyz"),
@@ -592,18 +595,30 @@ FORCINGS = (("bed", 1.0 / 30.0, "xyz"), ("suspension", 1.0 / 30.0, "xyz"), ("sus
 FORCING_CHOSEN = ("suspension", 1.0, "x")
 
 
-def forcing_file(outdir, big=False):
-    """The forcing study's results; the run in the resuspension table's box has a parameter (its
-    box width) that the other points do not, so it has its own file."""
-    return Path(outdir) / ("gradient_forcing_N%d.csv" % FORCING_BIG["N"] if big else "gradient_forcing.csv")
+#: the forcing study's groups of points: the results file of each (a group has parameters that the
+#: others lack: the box width of the resuspension table, the paper-scale interaction setting)
+FORCING_FILES = {"": "gradient_forcing.csv", "big": "gradient_forcing_N%d.csv" % FORCING_BIG["N"],
+                 "paper": "gradient_forcing_paper_setting.csv"}
 
 
-def forcing_profile(outdir, N=None):
+def forcing_group(point):
+    return "paper" if "cutlub" in point else "big" if "Lxz" in point else ""
+
+
+def forcing_file(outdir, group=""):
+    return Path(outdir) / FORCING_FILES[group]
+
+
+def forcing_profile(outdir, N=None, paper_setting=False):
     """The time-averaged phi(y) of a long run with the chosen forcing (a profile CSV): that of N,
-    or (N None) of the largest N whose profile has been written (N = 400 if none has)."""
+    or (N None) of the largest N whose profile has been written (N = 400 if none has), at the
+    resuspension setting, or (paper_setting) at the paper-scale shear's."""
+    if paper_setting:
+        return Path(outdir) / (f"profile_gradient_forcing_N{FORCING_PAPER['N']}_Sh{FORCING_PAPER['Sh']:g}"
+                               f"_cutoff{FORCING_PAPER['cutlub']:g}_k{FORCING_PAPER['kappa']:g}.csv")
     if N is None:
         have = [int(m.group(1)) for f in Path(outdir).glob("profile_gradient_forcing_N*_Sh*.csv")
-                if (m := re.match(r"profile_gradient_forcing_N(\d+)_Sh", f.name))]
+                if (m := re.fullmatch(r"profile_gradient_forcing_N(\d+)_Sh[0-9.]+\.csv", f.name))]
         N = max(have) if have else FORCING_LONG["N"]
     return Path(outdir) / f"profile_gradient_forcing_N{N}_Sh{FORCING_LONG['Sh']:g}.csv"
 
@@ -615,6 +630,7 @@ def forcing_points():
     pts.append(dict(FORCING_LONG, start=s, dragfrac=round(f, 10), dragdims=d))
     pts.append(dict(FORCING_BIG, start=s, dragfrac=round(f, 10), dragdims=d,
                     Lxz=round(Campaign.lxz(FORCING_BIG["N"]), 6)))
+    pts.append(dict(FORCING_PAPER, start=s, dragfrac=round(f, 10), dragdims=d))
     return pts
 
 
@@ -622,10 +638,10 @@ def run_forcing(outdir, quick=False):
     pts = forcing_points()
     if quick:
         pts = [dict(p, N=200, strain=0.02) for p in pts[:2]]
-    for big in (False, True):
-        sel = [p for p in pts if ("Lxz" in p) == big]
+    for group in FORCING_FILES:
+        sel = [p for p in pts if forcing_group(p) == group]
         if sel:
-            sweep.run_points(REPO / "examples" / "in.resusp.gradient", sel, forcing_file(outdir, big),
+            sweep.run_points(REPO / "examples" / "in.resusp.gradient", sel, forcing_file(outdir, group),
                              outputs={"ytop": "v_ytop", "h0": "v_h0"}, runner="subprocess",
                              progress=False)
 
@@ -654,8 +670,7 @@ def bed_summary(workdir, h0):
 
 def forcing_section(outdir):
     figs = Path(outdir)
-    rows = [r for big in (False, True) if forcing_file(figs, big).exists()
-            for r in sweep.read_results(forcing_file(figs, big), numeric=True)]
+    rows = [r for group in FORCING_FILES for r in sweep.read_results(forcing_file(figs, group), numeric=True)]
     lines = ["## Gradient-direction resuspension: the forcing that shears the bed", "",
              "examples/in.resusp.gradient at Sh = 0.5 (part gradient-forcing): the start (the lattice "
              "bed at phi 0.50, or `-var start suspension`: the spheres at random at phi 0.20, the bed "
@@ -665,12 +680,16 @@ def forcing_section(outdir):
              "mean vx of the mobile spheres in slabs of 2 a from the floor up, over the second half of "
              "the dump frames, over U = gdot (y - 2 a) at the slab centre (1 = sheared at the imposed "
              "rate). Steady profile: the test of the resuspension table on the windows of the second half.", "",
-             "| N | strain | start | eta_d / eta | dims | h / h0 | phi bulk | vx/U per slab (floor up) | steady profile | wall (s) |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+             "Setting: cutoff and k~ (the resuspension scenes' 1 and 1e6 unless the row says otherwise).", "",
+             "| N | strain | start | eta_d / eta | dims | setting | h / h0 | phi bulk | vx/U per slab (floor up) | steady profile | wall (s) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     if not rows:
         return lines[:-3] + ["(not run yet: tools/lubrough-validate --parts gradient-forcing)", ""]
     for r in rows:
-        tag = f"N{int(r['N'])}_{r['start']}_{float(r['dragfrac']):g}_{r['dragdims']}_s{float(r['strain']):g}"
+        paper_setting = "cutlub" in r and r["cutlub"] not in ("", None)
+        tag = (f"N{int(r['N'])}_{r['start']}_{float(r['dragfrac']):g}_{r['dragdims']}_s{float(r['strain']):g}"
+               + (f"_cutoff{float(r['cutlub']):g}_k{float(r['kappa']):g}" if paper_setting else ""))
+        setting = (f"{float(r['cutlub']):g}, {float(r['kappa']):g}" if paper_setting else "1, 1e6")
         kept = figs / f"forcing_{tag}.json"
         wd = Path(r["workdir"])
         wd = wd if wd.is_absolute() else REPO / wd
@@ -682,14 +701,16 @@ def forcing_section(outdir):
             # its profile, for eta_22 by the suspension balance (the headline section)
             from . import dumps
             y, phi = dumps.profile_from_ave_time(wd / "phi.gradient.txt")
-            dumps.write_profile_csv(forcing_profile(figs, int(r["N"])), y, phi, Sh=float(r["Sh"]), a=1.0,
-                                    y_floor=2.0, component=2,
-                                    label=f"gradient, sheared bed (eta_d = eta on x), Sh = {float(r['Sh']):g}")
+            dumps.write_profile_csv(forcing_profile(figs, int(r["N"]), paper_setting), y, phi,
+                                    Sh=float(r["Sh"]), a=1.0, y_floor=2.0, component=2,
+                                    label=f"gradient, sheared bed (eta_d = eta on x), Sh = {float(r['Sh']):g}"
+                                    + (f", cutoff {float(r['cutlub']):g}, k~ {float(r['kappa']):g}"
+                                       if paper_setting else ""))
         if not kept.exists():
             continue
         s = json.loads(kept.read_text())
         lines.append(f"| {int(r['N'])} | {float(r['strain']):g} | {r['start']} | {float(r['dragfrac']):.3g} | "
-                     f"{r['dragdims']} | {s['h_h0']:.2f} | {s['phi_bulk']:.3f} | "
+                     f"{r['dragdims']} | {setting} | {s['h_h0']:.2f} | {s['phi_bulk']:.3f} | "
                      + " ".join(f"{x:.2f}" for x in s["vx_over_U"])
                      + f" | {s.get('steady', 'not recorded')} | {float(r['wall_s']):.0f} |")
     lines += ["", "Reading the table: a drag of eta/30 toward U carries too little shear stress to shear "

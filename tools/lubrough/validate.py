@@ -471,9 +471,11 @@ def resusp_section(outdir, c, shear_campaign):
     for name, comp in (("gradient", 2), ("vorticity", 3)):
         strain = c.strain_of[name]
         res = resusp_results(figs, name, c.resusp_N, strain, c.shields[name], comp)
-        if not res and strain != c.resusp_strain:     # the longer runs have not landed yet
-            strain = c.resusp_strain
-            res = resusp_results(figs, name, c.resusp_N, strain, c.shields[name], comp)
+        missing = tuple(sh for sh in c.shields[name] if sh not in res)
+        if missing and strain != c.resusp_strain:     # longer runs that have not landed yet
+            tables.append((name, comp, c.resusp_N, c.resusp_strain,
+                           resusp_results(figs, name, c.resusp_N, c.resusp_strain, missing, comp),
+                           f"N = {c.resusp_N}", True))
         tables.append((name, comp, c.resusp_N, strain, res, f"N = {c.resusp_N}", True))
     inertia = resusp_results(figs, "vorticity", c.inertia_N, c.inertia_strain, (), 3,
                              out=figs / "inertia_vorticity.csv", match=lambda r: True)
@@ -659,8 +661,9 @@ def write_report(outdir, c, elapsed, skip_resuspension=False):
         forcing = paper.forcing_section(figs)
         profs = {comp: sorted(str(f) for f in figs.glob(f"profile_{name}_N{c.resusp_N}_Sh*.csv"))
                  for comp, name in ((2, "gradient"), (3, "vorticity"))}
-        if paper.forcing_profile(figs).exists():      # the gradient scene with a sheared bed
-            profs[2].append(str(paper.forcing_profile(figs)))
+        for fp in (paper.forcing_profile(figs), paper.forcing_profile(figs, paper_setting=True)):
+            if fp.exists():      # the gradient scene with a sheared bed (both settings)
+                profs[2].append(str(fp))
         lines += forcing
         lines += paper.headline_section(figs, profs)
     (outdir / "validation.md").write_text("\n".join(lines) + "\n")
