@@ -91,6 +91,44 @@ def test_failed_point_is_logged_and_retried(tmp_path):
     assert res2.ok and len(sweep.read_results(out)) == 3
 
 
+def test_point_run_by_another_process_is_not_run_here(tmp_path):
+    """A point whose work directory another process holds (the same sweep started twice) is left
+    to that process: reported as failed here, its files untouched, the other points run."""
+    out = tmp_path / "res.csv"
+    pts = sweep.grid_points({"phi": [0.4, 0.45]})
+    busy = sweep._default_workdir(out) / sweep._slug(pts[1])
+    fake = FakeRunner()
+    with sweep._PointLock(busy):
+        res = sweep.run_points("in.fake", pts, out, runner=fake, progress=False)
+    assert [c["phi"] for c in fake.calls] == [0.4]
+    assert list(res.failed) == [sweep.point_key(pts[1])]
+    assert "being run by another process (pid %d)" % os.getpid() in res.failed[sweep.point_key(pts[1])]
+    # released: a rerun runs it
+    fake2 = FakeRunner()
+    res2 = sweep.run_points("in.fake", pts, out, runner=fake2, progress=False)
+    assert [c["phi"] for c in fake2.calls] == [0.45] and res2.ok
+
+
+def test_point_finished_elsewhere_meanwhile_is_not_run_again(tmp_path):
+    """A point that another process finished after this one read the results file is skipped
+    once its lock is taken (not run twice, no second row)."""
+    out = tmp_path / "res.csv"
+    pts = sweep.grid_points({"phi": [0.4, 0.45]})
+    k2 = sweep.point_key(pts[1])
+
+    def runner(point, workdir):
+        if float(point["phi"]) == 0.4:     # meanwhile, another process records phi 0.45
+            sweep.ResultsWriter(out).append({"key": k2, "input": "in.fake", "phi": 0.45,
+                                             "eta22": 4.5, "wall_s": 0.0, "workdir": "elsewhere"})
+        calls.append(float(point["phi"]))
+        return {"eta22": 10.0 * float(point["phi"]), "wall_s": 0.0}
+
+    calls = []
+    res = sweep.run_points("in.fake", pts, out, runner=runner, progress=False)
+    assert calls == [0.4] and res.ok and k2 in res.skipped
+    assert sorted(r["phi"] for r in sweep.read_results(out)) == [0.4, 0.45]
+
+
 def test_interrupted_write_is_not_a_done_point(tmp_path):
     out = tmp_path / "res.csv"
     pts = sweep.grid_points({"phi": [0.4, 0.45]})

@@ -157,6 +157,41 @@ class PointError(RuntimeError):
         self.log_tail = log_tail
 
 
+class PointBusy(PointError):
+    """Another process is running the same point (its work directory is locked)."""
+
+
+class _PointLock:
+    """An exclusive lock on a point's work directory while it runs (fcntl, released when the
+    process ends, however it ends): a second sweep process that reaches the same point (the same
+    part started twice, say) must not write the same files at the same time."""
+
+    def __init__(self, workdir):
+        self.path = Path(workdir) / ".sweep.lock"
+        self.fh = None
+
+    def __enter__(self):
+        import fcntl
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self.fh = open(self.path, "a+")
+        try:
+            fcntl.flock(self.fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            self.fh.seek(0)
+            who = self.fh.read().strip() or "?"
+            self.fh.close()
+            raise PointBusy("point %s is being run by another process (pid %s); not run here"
+                            % (self.path.parent.name, who)) from None
+        self.fh.seek(0)
+        self.fh.truncate()
+        self.fh.write("%d\n" % os.getpid())
+        self.fh.flush()
+        return self
+
+    def __exit__(self, *exc):
+        self.fh.close()     # releases the lock
+
+
 # ================================================================================================
 # Derived quantities of in.shear
 # ================================================================================================
@@ -293,33 +328,34 @@ class ResultsWriter:
         if not self.jsonl and self.path.exists() and self.path.stat().st_size > 0:
             self.header = _csv_header(self.path)
 
-    def _ensure_newline(self):
-        if self.path.exists() and self.path.stat().st_size > 0:
-            with open(self.path, "rb") as fh:
-                fh.seek(-1, os.SEEK_END)
-                last = fh.read(1)
-            if last != b"\n":
-                with open(self.path, "a") as fh:
-                    fh.write("\n")
-
     def append(self, row):
+        """Append one row under an exclusive lock of the file (fcntl): another process appending to
+        the same file (the same sweep started twice) neither interleaves with this row nor loses
+        its own rows to a header written over them."""
+        import fcntl
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._ensure_newline()
-        if self.jsonl:
-            with open(self.path, "a") as fh:
+        with open(self.path, "a+", newline="") as fh:
+            fcntl.flock(fh, fcntl.LOCK_EX)
+            fh.seek(0, os.SEEK_END)
+            size = fh.tell()
+            if size > 0:
+                fh.seek(size - 1)
+                if fh.read(1) != "\n":      # a row cut by a crash: start on a fresh line
+                    fh.write("\n")
+            if self.jsonl:
                 fh.write(json.dumps(row, default=_json_default) + "\n")
                 fh.flush()
-            return
-        if self.header is None:
-            self.header = list(row)
-            with open(self.path, "w", newline="") as fh:
+                return
+            if size == 0:
+                self.header = list(row)
                 csv.writer(fh).writerow(self.header)
-        extra = [k for k in row if k not in self.header]
-        if extra:
-            raise SweepError("%s: the row has columns %s that the file's header lacks (mixing "
-                             "window and series modes, or other outputs?); write to another file "
-                             "or use JSON lines (.jsonl)" % (self.path, extra))
-        with open(self.path, "a", newline="") as fh:
+            elif self.header is None:     # written by another process since this one opened it
+                self.header = _csv_header(self.path)
+            extra = [k for k in row if k not in self.header]
+            if extra:
+                raise SweepError("%s: the row has columns %s that the file's header lacks (mixing "
+                                 "window and series modes, or other outputs?); write to another file "
+                                 "or use JSON lines (.jsonl)" % (self.path, extra))
             csv.writer(fh).writerow([_csv_text(row.get(k, "")) for k in self.header])
             fh.flush()
 
@@ -1027,14 +1063,20 @@ def run_points(input, points, out, outputs=None, series=None, series_every=None,
 
     def execute(p):
         wd = workdir / _slug(p)
-        if callable(runner):
-            wd.mkdir(parents=True, exist_ok=True)
-            res = dict(runner(dict(p), wd))
-            res.setdefault("workdir", str(wd))
-            return res
-        return run_point(job, p, wd, runner, nprocs, lmp, mpiexec, mpiexec_args, timeout)
+        with _PointLock(wd):
+            # another process may have finished the point since this one read the results file
+            if resume and point_key(p) in {r.get("key") for r in read_results(out, numeric=False)}:
+                return None
+            if callable(runner):
+                res = dict(runner(dict(p), wd))
+                res.setdefault("workdir", str(wd))
+                return res
+            return run_point(job, p, wd, runner, nprocs, lmp, mpiexec, mpiexec_args, timeout)
 
     def record(p, k, res=None, exc=None):
+        if exc is None and res is None:     # finished by another process meanwhile
+            skipped.append(k)
+            return
         if exc is None:
             row = {"key": k, "input": input_name}
             row.update({name: _lammps_value(v) if not isinstance(v, (int, float)) else v
