@@ -48,3 +48,5 @@ def test_quick_validation_writes_report(tmp_path):
     resusp = [l for l in text.splitlines() if l.startswith("| 150 |")]
     assert any("| gradient |" in l for l in resusp) and any("| vorticity |" in l for l in resusp)
     assert any("| 0.02 |" in l.split("| vorticity |")[1] for l in resusp if "| vorticity |" in l)
+    # the vorticity scene at the paper-scale setting (part resusp-paper-setting) has its own row
+    assert any("| vorticity (cutoff 2, k~ 1e+07) |" in l for l in resusp), resusp

@@ -18,7 +18,9 @@
    yade-crosscheck: installs Debian's yade, so it runs only when named in --parts).
 5. One setting for every scene (part shear-resusp-setting): homogeneous shear at the resuspension
    scenes' interaction setting (cutoff 1, k~ 1e6), so that the headline compares the resuspension
-   profiles with shear of the same suspension as well as with the paper-setting shear.
+   profiles with shear of the same suspension as well as with the paper-setting shear; and the
+   other way round, the resuspension scenes at the paper-scale setting (cutoff 2, k~ 1e7, N = 400):
+   the gradient scene in part gradient-forcing, the vorticity scene in part resusp-paper-setting.
 Writes <out>/validation.md, the plots under <out>/validation/ and the raw tables (CSV) there;
 the sweeps resume (a re-run skips finished points). Prints the time it took.
 """
@@ -40,7 +42,7 @@ PHIM = 0.58   # the paper's jamming fraction for mu = 0.5
 
 PARTS = ("shear-rolling-yes", "shear-rolling-no", "shear-stress", "resusp-gradient", "resusp-vorticity",
          "inertia", "paper-shear-rolling-yes", "paper-shear-rolling-no", "shear-resusp-setting",
-         "yade-crosscheck", "gradient-forcing")
+         "yade-crosscheck", "gradient-forcing", "resusp-paper-setting")
 #: parts that run only when named (they install Debian's yade)
 OPT_IN = ("yade-crosscheck",)
 
@@ -116,6 +118,23 @@ def run_resusp(outdir, name, points, out, jobs):
                      series_every="${every}", files=(), progress=False, jobs=jobs)
 
 
+#: the vorticity scene at the paper-scale shear's interaction setting (cutoff 2, k~ 1e7: part 3 of
+#: the issue, one setting for every scene; the gradient scene's is in the forcing study), at N = 400
+#: in the resuspension table's h0 (the setting costs ~8x the resuspension one)
+RESUSP_PAPER = dict(N=400, strain=16.0, Sh=0.5, cutlub=2.0, kappa=paper.KAPPA)
+RESUSP_PAPER_TAG = f"_cutoff{RESUSP_PAPER['cutlub']:g}_k{RESUSP_PAPER['kappa']:g}"
+
+
+def resusp_paper_file(outdir):
+    return outdir / "resusp_vorticity_paper_setting.csv"
+
+
+def resusp_paper_points(c):
+    if c.quick:
+        return [dict(RESUSP_PAPER, N=150, strain=0.02, Lxz=round(c.lxz(150), 6))]
+    return [dict(RESUSP_PAPER, Lxz=round(c.lxz(RESUSP_PAPER["N"]), 6))]
+
+
 def resusp_points(c, name):
     N = c.resusp_N
     return [{"Sh": sh, "N": N, "strain": c.strain_of[name], "kappa": 1e6, "Lxz": round(c.lxz(N), 6)}
@@ -174,6 +193,8 @@ def run_part(outdir, c, part):
         run_stress(outdir, c)
     elif part.startswith("shear-rolling-"):
         run_shear(outdir, c, part.rsplit("-", 1)[1])
+    elif part == "resusp-paper-setting":
+        run_resusp(outdir, "vorticity", resusp_paper_points(c), resusp_paper_file(outdir), c.jobs)
     elif part.startswith("resusp-"):
         name = part.split("-", 1)[1]
         run_resusp(outdir, name, resusp_points(c, name), resusp_file(outdir, name, c.resusp_N), c.jobs)
@@ -216,8 +237,10 @@ def drift(series_file, dt, gdot=1.0, nblocks=10):
     return float(coef[0]), float(err), data
 
 
-def resusp_results(outdir, name, N, strain, shields, comp, out=None, match=None):
-    """Rows of a resuspension table with their time-averaged profiles, written as profile CSVs."""
+def resusp_results(outdir, name, N, strain, shields, comp, out=None, match=None, tag_suffix="",
+                   label_extra=""):
+    """Rows of a resuspension table with their time-averaged profiles, written as profile CSVs
+    (``tag_suffix`` in the names of the files kept for a row: rows of another setting)."""
     out = out or resusp_file(outdir, name, N)
     res = {}
     for row in sweep.read_results(out, numeric=True) if out.exists() else []:
@@ -234,13 +257,14 @@ def resusp_results(outdir, name, N, strain, shields, comp, out=None, match=None)
         wd = Path(row["workdir"])
         if not wd.is_absolute():
             wd = REPO / wd
-        tag = f"Sh{sh:g}" if match is None else f"Rep{float(row['Rep']):g}"
+        tag = (f"Sh{sh:g}" if match is None else f"Rep{float(row['Rep']):g}") + tag_suffix
         csv = outdir / f"profile_{name}_N{N}_{tag}.csv"
         if (wd / f"phi.{name}.txt").exists():
             y, phi = dumps.profile_from_ave_time(wd / f"phi.{name}.txt")
             dumps.write_profile_csv(csv, y, phi, Sh=sh, a=1.0, y_floor=2.0, component=comp,
                                     label=f"{name}, Sh = {sh:.3g}" + (f", Re_p = {float(row['Rep']):g}"
-                                                                     if match is not None else ""))
+                                                                     if match is not None else "")
+                                    + label_extra)
         elif csv.exists():   # a checkout without the runs' work directories: the committed profile
             prof = plots.read_profile(csv)
             y, phi = np.asarray(prof.y), np.asarray(prof.phi)
@@ -481,6 +505,14 @@ def resusp_section(outdir, c, shear_campaign):
                              out=figs / "inertia_vorticity.csv", match=lambda r: True)
     tables.append(("vorticity", 3, c.inertia_N, c.inertia_strain, inertia,
                    f"inertia, N = {c.inertia_N}", False))
+    # the vorticity scene at the paper-scale setting (cutoff 2, k~ 1e7), when it has run
+    rp = resusp_paper_points(c)[0]
+    setting = f", cutoff {rp['cutlub']:g}, k~ {rp['kappa']:g}"
+    at_paper = resusp_results(figs, "vorticity", rp["N"], rp["strain"], (rp["Sh"],), 3,
+                              out=resusp_paper_file(figs), tag_suffix=RESUSP_PAPER_TAG,
+                              label_extra=setting)
+    tables.append(("vorticity", 3, rp["N"], rp["strain"], at_paper,
+                   f"N = {rp['N']}{setting}".replace(", ", "; "), True))
     for name, comp, N, strain, res, source, main in tables:
         for key, entry in sorted(res.items()):
             h, hh, h0 = _height(entry)
@@ -489,7 +521,8 @@ def resusp_section(outdir, c, shear_campaign):
             rep = float(entry["row"].get("Rep", 3e-3) or 3e-3)
             rng, vs_paper, ph, eta = _against_paper(entry)
             vs = _against_shear(ph, eta, shear_campaign.get("yes"), comp) if main else "—"
-            lines.append(f"| {N} | {strain:g} | {name} | {sh:.3g} | {A:.3g} | {rep:g} | {h0:.2f} | "
+            shown = name + (f" ({source.split('; ', 1)[1].replace('; ', ', ')})" if "cutoff" in source else "")
+            lines.append(f"| {N} | {strain:g} | {shown} | {sh:.3g} | {A:.3g} | {rep:g} | {h0:.2f} | "
                          f"{h:.2f} | {hh:.3f} | {_steady(entry, h0)} | {_profile_steady(entry)} | "
                          f"{rng} | {vs_paper} | {vs} |")
             heights.append((A, hh, rep, f"{name} direction ({source})".replace(",", ";")))
@@ -664,6 +697,10 @@ def write_report(outdir, c, elapsed, skip_resuspension=False):
         for fp in (paper.forcing_profile(figs), paper.forcing_profile(figs, paper_setting=True)):
             if fp.exists():      # the gradient scene with a sheared bed (both settings)
                 profs[2].append(str(fp))
+        rp = resusp_paper_points(c)[0]     # the vorticity scene at the paper-scale setting
+        fp = figs / f"profile_vorticity_N{rp['N']}_Sh{rp['Sh']:g}{RESUSP_PAPER_TAG}.csv"
+        if fp.exists():
+            profs[3].append(str(fp))
         lines += forcing
         lines += paper.headline_section(figs, profs)
     (outdir / "validation.md").write_text("\n".join(lines) + "\n")
