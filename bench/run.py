@@ -1106,22 +1106,26 @@ def bench_yade_series(args):
     outdir.mkdir(parents=True, exist_ok=True)
     n = 300 if args.quick else args.series_n
     strain = 0.002 if args.quick else args.series_strain
+    seed = args.series_seed
     for phi in args.phi:
-        data = packing(n, phi)
+        data = packing(n, phi, seed)
         geo = pairs_in_range(data, RACE["cutlub"])
         _, dt, _, _ = race_ours(data, 1, 1e-6, 1, 1, fixdt=DT_FACTOR)
         steps = int(round(strain / dt))
         every = max(1, int(round(0.01 / dt))) if not args.quick else 10
-        ours = outdir / f"yade_series_{n}_{phi:.3f}_ours.txt"
-        theirs = outdir / f"yade_series_{n}_{phi:.3f}_yade.txt"
-        meta = outdir / f"yade_series_{n}_{phi:.3f}.json"
+        # the bench's packing keeps the names of the first cross-checks; another one says its seed
+        stem = f"yade_series_{n}_{phi:.3f}" + ("" if seed == PACK_SEED else f"_s{seed}")
+        ours = outdir / f"{stem}_ours.txt"
+        theirs = outdir / f"{stem}_yade.txt"
+        meta = outdir / f"{stem}.json"
         if meta.exists() and not args.series_collect:
             # series of another time step (an earlier build's estimate) are not resumed or mixed
             # with this step's: they are set aside (git keeps the committed ones)
             prev = json.loads(meta.read_text()).get("dt")
             if prev is not None and abs(prev - dt) > 1e-9 * dt:
-                for p in outdir.glob(f"yade_series_{n}_{phi:.3f}_*"):
-                    p.unlink()
+                for p in (outdir.glob(f"{stem}_ours*"), outdir.glob(f"{stem}_yade*")):
+                    for q in p:
+                        q.unlink()
                 meta.unlink()
                 print(f"bench yade-series: N {n} phi {phi}: the time step is {dt:.4g}, the stored "
                       f"series were run at {prev:.4g}: they are set aside and run again", flush=True)
@@ -1131,7 +1135,7 @@ def bench_yade_series(args):
                 part.replace(path)
         if args.series_collect:         # only that, and the record of the settings
             old = json.loads(meta.read_text()) if meta.exists() else {}
-            old.update(dict(N=n, phi=phi, dt=dt, steps=steps, every=every, strain=strain,
+            old.update(dict(N=n, phi=phi, seed=seed, dt=dt, steps=steps, every=every, strain=strain,
                             pairs_in_range=geo, parameters=RACE))
             meta.write_text(json.dumps(old, indent=1) + "\n")
             continue
@@ -1176,7 +1180,7 @@ def bench_yade_series(args):
             Path(f"{path}.part").replace(path)
             walls[code] = round(ended[code], 1)
         old = json.loads(meta.read_text()) if meta.exists() else {}
-        old.update(dict(N=n, phi=phi, dt=dt, steps=steps, every=every, strain=strain,
+        old.update(dict(N=n, phi=phi, seed=seed, dt=dt, steps=steps, every=every, strain=strain,
                         pairs_in_range=geo, parameters=RACE))
         old.update({f"wall_s_{k}": v for k, v in walls.items()})
         meta.write_text(json.dumps(old, indent=1) + "\n")
@@ -1232,6 +1236,8 @@ def main():
     ap.add_argument("--series-strain", type=float, default=3.0,
                     help="strain of yade-series (default 3)")
     ap.add_argument("--series-dir", default=None, help="where yade-series writes (default bench/results)")
+    ap.add_argument("--series-seed", type=int, default=PACK_SEED,
+                    help="packing seed of yade-series (default %(default)s, the bench's packing)")
     ap.add_argument("--series-collect", action="store_true",
                     help="yade-series: start nothing, keep what finished and record the settings")
     ap.add_argument("--quick", action="store_true", help="small and short (a smoke test, seconds)")

@@ -344,15 +344,23 @@ def resusp_setting_section(outdir):
 
 YADE_PHIS = (0.45, 0.50)
 YADE_STRAIN = 3.0
+#: the bench's packing (bench/run.py PACK_SEED) at every phi, and more packings where a single one
+#: left the two codes' means 1-2 combined errors apart (phi 0.50)
+YADE_SEEDS = {0.45: (9127,), 0.50: (9127, 4711)}
 PARTS = (("NC", "contact normal"), ("SC", "contact tangential"), ("NL", "lubrication normal"),
          ("SL", "lubrication tangential"))
 
 
-def run_yade(outdir, phis=YADE_PHIS, strain=YADE_STRAIN, N=1000):
-    """Both codes' stress series on the bench packings (bench/run.py yade-series; resumes)."""
-    cmd = [sys.executable, str(REPO / "bench" / "run.py"), "yade-series", "--phi", *map(str, phis),
-           "--series-n", str(N), "--series-strain", str(strain), "--series-dir", str(outdir)]
-    subprocess.run(cmd, check=True)
+def run_yade(outdir, phis=YADE_PHIS, strain=YADE_STRAIN, N=1000, seeds=None):
+    """Both codes' stress series on the bench packings (bench/run.py yade-series; resumes): per
+    phi the packings of ``seeds`` (phi -> seeds; default YADE_SEEDS, the bench's one elsewhere)."""
+    seeds = YADE_SEEDS if seeds is None else seeds
+    for phi in phis:
+        for seed in seeds.get(phi, seeds.get(round(phi, 2), (9127,))):
+            cmd = [sys.executable, str(REPO / "bench" / "run.py"), "yade-series", "--phi", str(phi),
+                   "--series-n", str(N), "--series-strain", str(strain), "--series-dir", str(outdir),
+                   "--series-seed", str(seed)]
+            subprocess.run(cmd, check=True)
 
 
 def read_series(path):
@@ -404,6 +412,7 @@ def yade_section(outdir):
              ""]
     plt = plots._pyplot()
     shown = 0
+    pooled = {}
     for stem in stems:
         ours, ours_cut = _series_file(figs, stem, "ours")
         theirs, cut_short = _series_file(figs, stem, "yade")
@@ -414,7 +423,7 @@ def yade_section(outdir):
         meta_path = figs / f"{stem}.json"
         meta = json.loads(meta_path.read_text()) if meta_path.exists() else {}
         if "N" not in meta:
-            _, _, n_txt, phi_txt = stem.split("_")
+            n_txt, phi_txt = stem.split("_")[2:4]
             meta.update(N=int(n_txt), phi=float(phi_txt))
             raw = np.loadtxt(ours, comments="#", ndmin=2)
             if raw.shape[1] == 18 and raw.shape[0] > 1 and raw[1, 0] > 0:
@@ -431,9 +440,11 @@ def yade_section(outdir):
         cut = max(sweep.mser_truncation(tot["ours"]["xy"]), sweep.mser_truncation(tot["yade"]["xy"]))
         cut = min(cut, n // 2)
         phi = meta.get("phi", float("nan"))
+        m = re.search(r"_s(\d+)$", stem)
+        seed = int(meta.get("seed", m.group(1) if m else 9127))    # the bench's packing: no suffix
         walls = ", ".join(f"{label} {meta[k] / 60:.0f} min" for k, label in
                           (("wall_s_ours", "ours"), ("wall_s_yade", "Yade")) if k in meta)
-        lines += [f"### N = {meta.get('N', '?')}, phi = {phi}: {so[-1]:.2f} strain units, mean over "
+        lines += [f"### N = {meta.get('N', '?')}, phi = {phi}, packing {seed}: {so[-1]:.2f} strain units, mean over "
                   f"strain {so[cut]:.2f} … {so[-1]:.2f} (dt {meta.get('dt', float('nan')):.4g}"
                   + (f"; wall time {walls}, run side by side on a machine shared with other runs: the cost "
                      "per unit strain is the race's in doc/performance.md" if walls else "") + ")", "",
@@ -454,6 +465,9 @@ def yade_section(outdir):
                     _, esi, _ = sweep.inefficiency_stats(x[cut:])
                     vals.append((m, e, esi))
                 (mo, eo, so_i), (my, ey, sy_i) = vals
+                if p == "total" and c in ("xy", "yy"):
+                    pooled.setdefault((meta.get("N"), phi), {}).setdefault(c, []).append(
+                        (seed, mo, eo, my, ey))
                 ratio = mo / my if my != 0 else float("nan")
                 lines.append(f"| {label} | {c} | {_fmt(mo, eo, 4)} | {so_i:.2g} | {_fmt(my, ey, 4)} | "
                              f"{sy_i:.2g} | {ratio:.3f} |")
@@ -477,9 +491,25 @@ def yade_section(outdir):
         axes[1].set_xlabel("strain")
         axes[0].set_title(f"N = {meta.get('N', '?')}, phi = {phi}", fontsize=9)
         fig.tight_layout()
-        png = f"yade_series_{meta.get('N', 'N')}_{phi}.png"
+        png = f"yade_series_{meta.get('N', 'N')}_{phi}" + ("" if seed == 9127 else f"_s{seed}") + ".png"
         plots._save(fig, figs / png)
-        lines += [f"![stress series of both codes, phi = {phi}](validation/{png})", ""]
+        lines += [f"![stress series of both codes, phi = {phi}, packing {seed}](validation/{png})", ""]
+    for (n_, phi), comps in sorted(pooled.items(), key=lambda kv: str(kv[0])):
+        if len(comps.get("xy", [])) < 2:
+            continue
+        text = []
+        for c, vals in sorted(comps.items()):
+            k = len(vals)
+            mo = float(np.mean([v[1] for v in vals]))
+            my = float(np.mean([v[3] for v in vals]))
+            eo = math.sqrt(sum(v[2] ** 2 for v in vals)) / k
+            ey = math.sqrt(sum(v[4] ** 2 for v in vals)) / k
+            z = abs(mo - my) / math.hypot(eo, ey) if eo > 0 or ey > 0 else float("nan")
+            text.append(f"sigma_{c} {_fmt(mo, eo, 4)} (ours) against {_fmt(my, ey, 4)} (Yade), ratio "
+                        f"{mo / my:.3f}, {z:.1f} combined errors apart")
+        lines += [f"Over the {len(comps['xy'])} packings at N = {n_}, phi = {phi} (packings "
+                  + ", ".join(str(v[0]) for v in comps["xy"]) + "; the mean of their means, the error "
+                  "from their block errors): " + "; ".join(text) + ".", ""]
     if not shown:
         lines += ["(not run yet: tools/lubrough-validate --parts yade-crosscheck)", ""]
     return lines

@@ -14,7 +14,7 @@
 4. The paper at its scale (lubrough.paper): homogeneous shear at the paper's settings, N = 1000
    (3 packings), 4000 and 10^4 (2 MPI ranks), rolling on and off, checkpointed points that resume
    where a cut left them, the extrapolation in 1/N (parts paper-shear-rolling-yes/-no); and the
-   stress series of pair lubrough and Yade 2023.02a on one packing side by side (part
+   stress series of pair lubrough and Yade 2023.02a on the same packings side by side (part
    yade-crosscheck: installs Debian's yade, so it runs only when named in --parts).
 5. One setting for every scene (part shear-resusp-setting): homogeneous shear at the resuspension
    scenes' interaction setting (cutoff 1, k~ 1e6), so that the headline compares the resuspension
