@@ -108,8 +108,12 @@ RESUSP_SERIES = {"ycm": "xcm(mobile,y)", "ytop": "v_ytop"}
 RESUSP_OUTPUTS = {"ytop_end": "v_ytop", "h0": "v_h0", "Sh_used": "v_Sh"}
 
 
-def resusp_file(outdir, name, N):
-    return outdir / f"resusp_{name}_N{N}.csv"
+def resusp_file(outdir, name, N, strain=16.0):
+    """The results of a resuspension scene; runs of another strain than the first campaign's 16
+    have their own file (the statistics columns of the series grew since the 16-strain rows were
+    written)."""
+    return outdir / (f"resusp_{name}_N{N}.csv" if float(strain) == 16.0 else
+                     f"resusp_{name}_N{N}_s{float(strain):g}.csv")
 
 
 def run_resusp(outdir, name, points, out, jobs):
@@ -197,7 +201,8 @@ def run_part(outdir, c, part):
         run_resusp(outdir, "vorticity", resusp_paper_points(c), resusp_paper_file(outdir), c.jobs)
     elif part.startswith("resusp-"):
         name = part.split("-", 1)[1]
-        run_resusp(outdir, name, resusp_points(c, name), resusp_file(outdir, name, c.resusp_N), c.jobs)
+        run_resusp(outdir, name, resusp_points(c, name),
+                   resusp_file(outdir, name, c.resusp_N, c.strain_of[name]), c.jobs)
     elif part.startswith("paper-shear-rolling-"):
         paper.run(outdir, part.rsplit("-", 1)[1], c.paper_sizes, c.paper_phis, c.paper_seeds,
                   c.paper_strain, c.paper_checkpoint, c.jobs)
@@ -241,7 +246,7 @@ def resusp_results(outdir, name, N, strain, shields, comp, out=None, match=None,
                    label_extra=""):
     """Rows of a resuspension table with their time-averaged profiles, written as profile CSVs
     (``tag_suffix`` in the names of the files kept for a row: rows of another setting)."""
-    out = out or resusp_file(outdir, name, N)
+    out = out or resusp_file(outdir, name, N, strain)
     res = {}
     for row in sweep.read_results(out, numeric=True) if out.exists() else []:
         for k in RESUSP_OUTPUTS:   # series mode stores the outputs as window_<name>
