@@ -597,11 +597,12 @@ def headline_section(outdir, profiles):
             except Exception as exc:   # noqa: BLE001 - a plot must not lose the text
                 lines += [f"(plot not made: {exc})", ""]
     lines += ["Measured, for 0.6 < phi/phi_m < 0.95: " + "; ".join(sentences) + ".", "",
-              "Why they differ where they do (read with the sections above): the resuspension runs "
+              "Why they differ where they do (read with the sections above): most resuspension runs "
               "of this report use the reference example's settings (cutoff 1, k~ 1e6), the paper-scale "
               "shear the paper's (cutoff 2, k~ 1e7), and cutoff 2 raises eta_22 by ~1.5x at phi 0.45 "
-              "(issue 11): the comparison with the shear at the resuspension setting is the one at "
-              "one setting; the gradient-direction bed is not sheared at the imposed rate (its velocity "
+              "(issue 11): the comparisons at one setting are those with the shear at the resuspension "
+              "setting and, for the profiles named cutoff2_k1e+07, with the paper-setting shear rolling "
+              "yes (the resuspension scenes keep rolling on); the gradient-direction bed is not sheared at the imposed rate (its velocity "
               "profile above), so the suspension balance does not hold there; and a profile that is "
               "still developing (the steady-profile column) gives the eta_ii(phi) of its transient.", ""]
     return lines

@@ -557,9 +557,11 @@ def resusp_section(outdir, c, shear_campaign):
                   "layers."]
     lines += ["", "Reading the table: the resuspension scenes run with the settings of the reference "
               "implementation's resuspension example (lubrication cutoff 1 mean radius, k_n = 1e6 eta gdot "
-              "a), the homogeneous shear with the paper's (cutoff 2, k_n = 1e7); doc/performance.md "
+              "a) unless the direction column names another, the homogeneous shear with the paper's "
+              "(cutoff 2, k_n = 1e7); doc/performance.md "
               "measures what the cutoff and k_n change in eta_r at phi = 0.50 and 0.55, so the last column "
-              "compares two settings as well as two scenes. The gradient-direction scene shears its bed "
+              "compares two settings as well as two scenes, except in the rows at cutoff 2, k~ 1e7 "
+              "(part resusp-paper-setting), which compare one setting. The gradient-direction scene shears its bed "
               "only through the mean-field drag toward U = gdot y e_x: where the bed stays dense (phi "
               "near or above phi_m, h/h0 near 1) it is not sheared at gdot and the suspension balance, "
               "which assumes it is, does not apply there; the velocity profile of the bed is what to "
