@@ -759,15 +759,18 @@ def forcing_section(outdir):
               "the paper's forcing" + (f", and the N = {FORCING_BIG['N']} row here the chosen one in "
                                        "the same box (h0 = 12.8 a)." if forcing_profile(figs, FORCING_BIG["N"]).exists()
                                        else f" (the chosen one at N = {FORCING_BIG['N']} has not run yet)."), ""]
-    prof = forcing_profile(figs)
-    if prof.exists():
+    for prof, which in ((forcing_profile(figs), "that profile"),
+                        (forcing_profile(figs, paper_setting=True),
+                         f"the profile at the paper-scale setting ({forcing_profile(figs, paper_setting=True).name})")):
+        if not prof.exists():
+            continue
         from . import sbm
         pr = plots.read_profile(prof)
         ph, eta = sbm.eta_from_profile(pr.y - 2.0, pr.phi, pr.Sh)
         if len(ph):
             ref = corr.chevremont_eta22(ph, phim=PHIM)
             ok = (ph > 0.05) & (ph < PHIM) & (ref > 0)
-            lines += [f"eta_22 of that profile by the suspension balance: {eta.min():.3g} … {eta.max():.3g} "
+            lines += [f"eta_22 of {which} by the suspension balance: {eta.min():.3g} … {eta.max():.3g} "
                       f"over phi {ph.min():.2f} … {ph.max():.2f}; median ratio to the paper's eta_22(phi) "
                       f"{np.median(eta[ok] / ref[ok]):.2f}.", ""]
     return lines
