@@ -49,6 +49,11 @@ def _kill_after_checkpoints(workdir, n):
     proc.kill()
     proc.wait()
     assert not (workdir / "results.txt").exists()
+    # the run may have written more restart files during the sleep (one every ~0.1 s here): as if
+    # the kill had come before them, so that the cut, and the state resumed from, is the same in
+    # every run of the test
+    for _, f in sweep.checkpoints(workdir)[n:]:
+        f.unlink()
 
 
 def _series(row):
