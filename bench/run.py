@@ -629,12 +629,13 @@ def series_file(sdir, phi, kappa, seed, k):
     return Path(sdir) / f"phi{phi}{tag}_s{seed}_k{k}.txt"
 
 
-def dtlimit_point(data, dt, kappa, strain, workdir):
+def dtlimit_point(data, dt, kappa, strain, workdir, estimates=False):
     """One sheared run of bench/in.dtlimit; (finite, series array, log) where series columns are
-    strain, sigma_xy, sigma_yy, sigma_zz, contacts (block averages over 0.01 strain)."""
+    strain, sigma_xy, sigma_yy, sigma_zz, contacts (block averages over 0.01 strain). With
+    ``estimates`` the refreshed estimate is written to <workdir>/estimates.txt as well."""
     args = ["-in", str(HERE / "in.dtlimit"), "-var", "data", str(data), "-var", "dt", repr(dt),
             "-var", "kappa", str(kappa), "-var", "strain", str(strain), "-var", "series", "series.txt",
-            "-var", "fixevery", str(DT_EVERY)]
+            "-var", "fixevery", str(DT_EVERY), "-var", "estimates", "1" if estimates else "0"]
     try:
         log = run_lmp(args, workdir, fatal=False)
     except RunFailed as e:
@@ -812,17 +813,18 @@ def bench_dt_track(args):
     refreshed estimate. The limit over each of them, and their spread over the packings, say
     which statistic of the sheared state the limit follows."""
     name = "dt_limit" + ("_quick" if args.quick else "")
+    strain = 0.05 if args.quick else 1.0    # as the dt-limit runs
     out = []
     for (phi, kappa, seed), v in dt_limit_table(name).items():
         if v["limit_stat"] is None:
             continue
         r = v["rows"][v["limit_stat"]]
         lim, n = r["dt"], r["N"]
-        strain = 0.05 if args.quick else 1.0
         with tempfile.TemporaryDirectory() as d:
-            run_lmp(["-in", str(HERE / "in.dtlimit"), "-var", "data", str(packing(n, phi, seed)),
-                     "-var", "dt", repr(lim), "-var", "kappa", str(kappa), "-var", "strain", str(strain),
-                     "-var", "fixevery", str(DT_EVERY), "-var", "estimates", "1"], d)
+            finite, _, log = dtlimit_point(packing(n, phi, seed), lim, kappa, strain, d, estimates=True)
+            if not finite:
+                sys.exit(f"bench dt-track: the limit run of phi {phi} kappa {kappa:g} seed {seed} is "
+                         f"not finite this time:\n{log[-2000:]}")
             est = np.loadtxt(Path(d) / "estimates.txt", comments="#", ndmin=2)[:, 1]
         est = est[est > 0.0]    # before the first refresh the value is 0
         if not len(est):

@@ -344,9 +344,11 @@ def resusp_setting_section(outdir):
 
 YADE_PHIS = (0.45, 0.50)
 YADE_STRAIN = 3.0
-#: the bench's packing (bench/run.py PACK_SEED) at every phi, and more packings where a single one
-#: left the two codes' means 1-2 combined errors apart (phi 0.50)
-YADE_SEEDS = {0.45: (9127,), 0.50: (9127, 4711)}
+#: the bench's packing seed (bench/run.py PACK_SEED): its series files carry no seed in their names
+BENCH_PACK_SEED = 9127
+#: the bench's packing at every phi, and more packings where a single one left the two codes'
+#: means 1-2 combined errors apart (phi 0.50)
+YADE_SEEDS = {0.45: (BENCH_PACK_SEED,), 0.50: (BENCH_PACK_SEED, 4711)}
 PARTS = (("NC", "contact normal"), ("SC", "contact tangential"), ("NL", "lubrication normal"),
          ("SL", "lubrication tangential"))
 
@@ -356,7 +358,7 @@ def run_yade(outdir, phis=YADE_PHIS, strain=YADE_STRAIN, N=1000, seeds=None):
     phi the packings of ``seeds`` (phi -> seeds; default YADE_SEEDS, the bench's one elsewhere)."""
     seeds = YADE_SEEDS if seeds is None else seeds
     for phi in phis:
-        for seed in seeds.get(phi, seeds.get(round(phi, 2), (9127,))):
+        for seed in seeds.get(phi, (BENCH_PACK_SEED,)):
             cmd = [sys.executable, str(REPO / "bench" / "run.py"), "yade-series", "--phi", str(phi),
                    "--series-n", str(N), "--series-strain", str(strain), "--series-dir", str(outdir),
                    "--series-seed", str(seed)]
@@ -441,7 +443,7 @@ def yade_section(outdir):
         cut = min(cut, n // 2)
         phi = meta.get("phi", float("nan"))
         m = re.search(r"_s(\d+)$", stem)
-        seed = int(meta.get("seed", m.group(1) if m else 9127))    # the bench's packing: no suffix
+        seed = int(meta.get("seed", m.group(1) if m else BENCH_PACK_SEED))
         walls = ", ".join(f"{label} {meta[k] / 60:.0f} min" for k, label in
                           (("wall_s_ours", "ours"), ("wall_s_yade", "Yade")) if k in meta)
         lines += [f"### N = {meta.get('N', '?')}, phi = {phi}, packing {seed}: {so[-1]:.2f} strain units, mean over "
@@ -491,7 +493,7 @@ def yade_section(outdir):
         axes[1].set_xlabel("strain")
         axes[0].set_title(f"N = {meta.get('N', '?')}, phi = {phi}", fontsize=9)
         fig.tight_layout()
-        png = f"yade_series_{meta.get('N', 'N')}_{phi}" + ("" if seed == 9127 else f"_s{seed}") + ".png"
+        png = f"yade_series_{meta.get('N', 'N')}_{phi}" + ("" if seed == BENCH_PACK_SEED else f"_s{seed}") + ".png"
         plots._save(fig, figs / png)
         lines += [f"![stress series of both codes, phi = {phi}, packing {seed}](validation/{png})", ""]
     for (n_, phi), comps in sorted(pooled.items(), key=lambda kv: str(kv[0])):
@@ -632,6 +634,11 @@ FORCING_FILES = {"": "gradient_forcing.csv", "big": "gradient_forcing_N%d.csv" %
                  "paper": "gradient_forcing_paper_setting.csv"}
 
 
+def setting_tag(cutlub, kappa):
+    """What names the files of a run at another interaction setting than the resuspension one."""
+    return f"_cutoff{float(cutlub):g}_k{float(kappa):g}"
+
+
 def forcing_group(point):
     return "paper" if "cutlub" in point else "big" if "Lxz" in point else ""
 
@@ -646,7 +653,7 @@ def forcing_profile(outdir, N=None, paper_setting=False):
     resuspension setting, or (paper_setting) at the paper-scale shear's."""
     if paper_setting:
         return Path(outdir) / (f"profile_gradient_forcing_N{FORCING_PAPER['N']}_Sh{FORCING_PAPER['Sh']:g}"
-                               f"_cutoff{FORCING_PAPER['cutlub']:g}_k{FORCING_PAPER['kappa']:g}.csv")
+                               + setting_tag(FORCING_PAPER["cutlub"], FORCING_PAPER["kappa"]) + ".csv")
     if N is None:
         have = [int(m.group(1)) for f in Path(outdir).glob("profile_gradient_forcing_N*_Sh*.csv")
                 if (m := re.fullmatch(r"profile_gradient_forcing_N(\d+)_Sh[0-9.]+\.csv", f.name))]
@@ -719,7 +726,7 @@ def forcing_section(outdir):
     for r in rows:
         paper_setting = "cutlub" in r and r["cutlub"] not in ("", None)
         tag = (f"N{int(r['N'])}_{r['start']}_{float(r['dragfrac']):g}_{r['dragdims']}_s{float(r['strain']):g}"
-               + (f"_cutoff{float(r['cutlub']):g}_k{float(r['kappa']):g}" if paper_setting else ""))
+               + (setting_tag(r["cutlub"], r["kappa"]) if paper_setting else ""))
         setting = (f"{float(r['cutlub']):g}, {float(r['kappa']):g}" if paper_setting else "1, 1e6")
         kept = figs / f"forcing_{tag}.json"
         wd = Path(r["workdir"])

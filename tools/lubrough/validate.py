@@ -126,7 +126,7 @@ def run_resusp(outdir, name, points, out, jobs):
 #: the issue, one setting for every scene; the gradient scene's is in the forcing study), at N = 400
 #: in the resuspension table's h0 (the setting costs ~8x the resuspension one)
 RESUSP_PAPER = dict(N=400, strain=16.0, Sh=0.5, cutlub=2.0, kappa=paper.KAPPA)
-RESUSP_PAPER_TAG = f"_cutoff{RESUSP_PAPER['cutlub']:g}_k{RESUSP_PAPER['kappa']:g}"
+RESUSP_PAPER_TAG = paper.setting_tag(RESUSP_PAPER["cutlub"], RESUSP_PAPER["kappa"])
 
 
 def resusp_paper_file(outdir):
@@ -137,6 +137,11 @@ def resusp_paper_points(c):
     if c.quick:
         return [dict(RESUSP_PAPER, N=150, strain=0.02, Lxz=round(c.lxz(150), 6))]
     return [dict(RESUSP_PAPER, Lxz=round(c.lxz(RESUSP_PAPER["N"]), 6))]
+
+
+def profile_file(outdir, name, N, tag):
+    """The time-averaged profile a resuspension row is kept as (the headline reads it)."""
+    return outdir / f"profile_{name}_N{N}_{tag}.csv"
 
 
 def resusp_points(c, name):
@@ -263,7 +268,7 @@ def resusp_results(outdir, name, N, strain, shields, comp, out=None, match=None,
         if not wd.is_absolute():
             wd = REPO / wd
         tag = (f"Sh{sh:g}" if match is None else f"Rep{float(row['Rep']):g}") + tag_suffix
-        csv = outdir / f"profile_{name}_N{N}_{tag}.csv"
+        csv = profile_file(outdir, name, N, tag)
         if (wd / f"phi.{name}.txt").exists():
             y, phi = dumps.profile_from_ave_time(wd / f"phi.{name}.txt")
             dumps.write_profile_csv(csv, y, phi, Sh=sh, a=1.0, y_floor=2.0, component=comp,
@@ -504,21 +509,21 @@ def resusp_section(outdir, c, shear_campaign):
         if missing and strain != c.resusp_strain:     # longer runs that have not landed yet
             tables.append((name, comp, c.resusp_N, c.resusp_strain,
                            resusp_results(figs, name, c.resusp_N, c.resusp_strain, missing, comp),
-                           f"N = {c.resusp_N}", True))
-        tables.append((name, comp, c.resusp_N, strain, res, f"N = {c.resusp_N}", True))
+                           f"N = {c.resusp_N}", True, name))
+        tables.append((name, comp, c.resusp_N, strain, res, f"N = {c.resusp_N}", True, name))
     inertia = resusp_results(figs, "vorticity", c.inertia_N, c.inertia_strain, (), 3,
                              out=figs / "inertia_vorticity.csv", match=lambda r: True)
     tables.append(("vorticity", 3, c.inertia_N, c.inertia_strain, inertia,
-                   f"inertia, N = {c.inertia_N}", False))
+                   f"inertia, N = {c.inertia_N}", False, "vorticity"))
     # the vorticity scene at the paper-scale setting (cutoff 2, k~ 1e7), when it has run
     rp = resusp_paper_points(c)[0]
-    setting = f", cutoff {rp['cutlub']:g}, k~ {rp['kappa']:g}"
+    setting = f"cutoff {rp['cutlub']:g}, k~ {rp['kappa']:g}"
     at_paper = resusp_results(figs, "vorticity", rp["N"], rp["strain"], (rp["Sh"],), 3,
                               out=resusp_paper_file(figs), tag_suffix=RESUSP_PAPER_TAG,
-                              label_extra=setting)
+                              label_extra=", " + setting)
     tables.append(("vorticity", 3, rp["N"], rp["strain"], at_paper,
-                   f"N = {rp['N']}{setting}".replace(", ", "; "), True))
-    for name, comp, N, strain, res, source, main in tables:
+                   f"N = {rp['N']}; {setting.replace(', ', '; ')}", True, f"vorticity ({setting})"))
+    for name, comp, N, strain, res, source, main, shown in tables:
         for key, entry in sorted(res.items()):
             h, hh, h0 = _height(entry)
             sh = entry["Sh"]
@@ -526,7 +531,6 @@ def resusp_section(outdir, c, shear_campaign):
             rep = float(entry["row"].get("Rep", 3e-3) or 3e-3)
             rng, vs_paper, ph, eta = _against_paper(entry)
             vs = _against_shear(ph, eta, shear_campaign.get("yes"), comp) if main else "—"
-            shown = name + (f" ({source.split('; ', 1)[1].replace('; ', ', ')})" if "cutoff" in source else "")
             lines.append(f"| {N} | {strain:g} | {shown} | {sh:.3g} | {A:.3g} | {rep:g} | {h0:.2f} | "
                          f"{h:.2f} | {hh:.3f} | {_steady(entry, h0)} | {_profile_steady(entry)} | "
                          f"{rng} | {vs_paper} | {vs} |")
@@ -705,7 +709,7 @@ def write_report(outdir, c, elapsed, skip_resuspension=False):
             if fp.exists():      # the gradient scene with a sheared bed (both settings)
                 profs[2].append(str(fp))
         rp = resusp_paper_points(c)[0]     # the vorticity scene at the paper-scale setting
-        fp = figs / f"profile_vorticity_N{rp['N']}_Sh{rp['Sh']:g}{RESUSP_PAPER_TAG}.csv"
+        fp = profile_file(figs, "vorticity", rp["N"], f"Sh{rp['Sh']:g}{RESUSP_PAPER_TAG}")
         if fp.exists():
             profs[3].append(str(fp))
         lines += forcing
