@@ -619,7 +619,7 @@ FORCING_LONG = dict(N=400, strain=20.0, Sh=0.5)
 #: stand beside the paper's forcing in the resuspension table's geometry
 FORCING_BIG = dict(N=1000, strain=16.0, Sh=0.5)
 #: the chosen forcing at the paper-scale shear's interaction setting (cutoff 2, k~ 1e7; part 3 of
-#: the issue: one setting for every scene), at N = 400 (the setting costs ~8x the resuspension one)
+#: the issue: one setting for every scene), at N = 400 (a stiffer spring: a smaller step; twice the range: more pairs)
 FORCING_PAPER = dict(N=400, strain=20.0, Sh=0.5, cutlub=2.0, kappa=KAPPA)
 #: (start, eta_d / eta, dimensions of the drag): the paper's forcing from the lattice bed, the same
 #: from a suspension, stronger drags, and drags on the flow component only

@@ -124,7 +124,7 @@ def run_resusp(outdir, name, points, out, jobs):
 
 #: the vorticity scene at the paper-scale shear's interaction setting (cutoff 2, k~ 1e7: part 3 of
 #: the issue, one setting for every scene; the gradient scene's is in the forcing study), at N = 400
-#: in the resuspension table's h0 (the setting costs ~8x the resuspension one)
+#: in the resuspension table's h0 (a stiffer spring: a smaller step; twice the range: more pairs)
 RESUSP_PAPER = dict(N=400, strain=16.0, Sh=0.5, cutlub=2.0, kappa=paper.KAPPA)
 RESUSP_PAPER_TAG = paper.setting_tag(RESUSP_PAPER["cutlub"], RESUSP_PAPER["kappa"])
 
