@@ -263,6 +263,40 @@ def test_profile_steady_rejects_a_rising_interface():
     assert not res["steady"] and res["p"] < 1e-4 and res["max_z"] > 3
 
 
+def _correlated_windows(K, rho, seed, nbins=30, noise=0.01):
+    """K windows of a steady tanh profile whose interface height wanders as an AR(1) process of
+    lag-one correlation ``rho`` (a collective rise and fall, as a sedimented bed's), plus
+    independent noise per bin. The windows' statistical inefficiency is (1 + rho) / (1 - rho)."""
+    rng = np.random.default_rng(seed)
+    y = np.arange(nbins, dtype=float)
+    shift, out = rng.normal(), []
+    for _ in range(K):
+        out.append(0.25 * (1 - np.tanh((y - 15.0 - 0.5 * shift) / 2.0)) + noise * rng.normal(size=nbins))
+        shift = rho * shift + np.sqrt(1.0 - rho * rho) * rng.normal()
+    return np.array(out)
+
+
+def test_profile_steady_counts_correlated_windows():
+    # a steady profile whose windows are correlated (g = 2, as the resuspension runs' at N = 1000):
+    # taken as independent, the test calls it developing far more often than its nominal 1 %;
+    # with the windows' g (the exact AR(1) one) it is back near 1 %
+    rho = 1.0 / 3.0
+    g = (1 + rho) / (1 - rho)
+    naive = sum(not sbm.profile_steady(_correlated_windows(16, rho, s))["steady"] for s in range(400))
+    fixed = sum(not sbm.profile_steady(_correlated_windows(16, rho, s), g=g)["steady"] for s in range(400))
+    assert naive > 30 and fixed <= 10
+    # and a rising interface is still found with that g
+    res = sbm.profile_steady(_windows(16, 0.2, 3), g=g)
+    assert not res["steady"] and res["g"] == g
+
+
+def test_profile_steady_rejects_a_bad_inefficiency():
+    w = _windows(8, 0.0, 1)
+    for bad in (0.5, float("nan"), 4.0):    # g < 1, not a number, not below the 4 windows per half
+        with pytest.raises(ValueError):
+            sbm.profile_steady(w, g=bad)
+
+
 def test_profile_steady_needs_windows():
     with pytest.raises(ValueError):
         sbm.profile_steady(np.zeros((3, 10)))

@@ -50,3 +50,26 @@ def test_quick_validation_writes_report(tmp_path):
     assert any("| 0.02 |" in l.split("| vorticity |")[1] for l in resusp if "| vorticity |" in l)
     # the vorticity scene at the paper-scale setting (part resusp-paper-setting) has its own row
     assert any("| vorticity (cutoff 2, k~ 1e+07) |" in l for l in resusp), resusp
+
+
+def test_window_inefficiency_of_an_ar1_height_series():
+    # the windows' statistical inefficiency from a finely sampled mean-height series: an AR(1)
+    # series of lag-one correlation rho per sample has g = (1 + rho) / (1 - rho) samples; windows
+    # of 10 samples then count about g / 10 windows per independent sample (never below 1), and a
+    # drift of the height does not lengthen the correlation time it reports
+    import numpy as np
+    sys.path.insert(0, str(REPO / "tools"))
+    from lubrough import validate
+    rng = np.random.default_rng(7)
+    rho, n, spacing = 0.95, 40000, 100
+    x = np.empty(n)
+    x[0] = rng.normal()
+    for i in range(1, n):
+        x[i] = rho * x[i - 1] + np.sqrt(1 - rho * rho) * rng.normal()
+    steps = spacing * np.arange(n)
+    g_exact = (1 + rho) / (1 - rho)                       # 39 samples
+    g = validate.window_inefficiency(np.column_stack([steps, 10.0 + x]), 10 * spacing)
+    assert abs(g - g_exact / 10) < 0.25 * g_exact / 10
+    drifting = np.column_stack([steps, 10.0 + x + 5.0 * steps / steps[-1]])
+    assert abs(validate.window_inefficiency(drifting, 10 * spacing) - g) < 0.05 * g
+    assert validate.window_inefficiency(np.column_stack([steps, 10.0 + x]), 1000 * spacing) == 1.0

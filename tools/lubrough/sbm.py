@@ -20,6 +20,7 @@ Conventions used throughout:
   stray particles above the bed, unlike "the highest y where phi > threshold".
 """
 
+import math
 import warnings
 
 import numpy as np
@@ -288,38 +289,59 @@ def block_average(x, nblocks=10):
 # Steady state of a profile
 # ================================================================================================
 
-def profile_steady(windows, phi_min=0.01, p_min=0.01):
+def profile_steady(windows, phi_min=0.01, p_min=0.01, g=1.0):
     """Is a volume-fraction profile steady? A test on the profile itself, not on a mean height.
 
     ``windows``: array (K, nbins) of the profiles phi(y) averaged over K successive windows of equal
     length (e.g. one per strain unit: the ``phi.<scene>.windows.txt`` of the resuspension examples),
     oldest first, K >= 4. The windows are split into an early and a late half; in every bin where
     either half's mean exceeds ``phi_min`` the two halves are compared by Welch's t test (their
-    difference against the scatter of the windows within each half; scipy.stats.ttest_ind), its
-    two-sided p turned into a normal deviate z. Under a steady profile (windows independent and
-    equally distributed) the sum of z^2 is chi^2-distributed with one degree of freedom per bin
-    (neighbouring bins are correlated, so this is a screen, not an exact test).
+    difference against the scatter of the windows within each half), its two-sided p turned into a
+    normal deviate z. Under a steady profile the sum of z^2 is chi^2-distributed with one degree of
+    freedom per bin (neighbouring bins are correlated, so this is a screen, not an exact test).
+
+    ``g``: the statistical inefficiency of the windows, i.e. how many successive windows make one
+    independent sample (1: independent windows). Successive windows of a sedimenting profile are
+    correlated when the windows are not much longer than its relaxation time; then the scatter of
+    the window means within a half understates the error of the half's mean. With ``g`` > 1 each
+    half counts k / g independent samples: the variance of its mean is g s^2 / k (s^2 the sample
+    variance of its k windows) and the Welch-Satterthwaite degrees of freedom use k / g samples
+    per half (tests/python/test_sbm.py: with the windows' g a steady profile whose windows are
+    correlated is called developing at about the nominal rate, without it ten times as often). ``g`` must be below k
+    (k windows per half). validate.window_inefficiency estimates it from a finely sampled series
+    of the run (pymbar).
 
     Returns a dict: ``steady`` (p >= p_min), ``chi2``, ``dof``, ``p`` (scipy.stats.chi2.sf),
-    ``max_z`` (the largest |z| of one bin) and ``bins`` (the bins tested). A bin without scatter in
-    both halves (e.g. an empty bin) is not tested.
+    ``max_z`` (the largest |z| of one bin), ``bins`` (the bins tested) and ``g``. A bin without
+    scatter in both halves (e.g. an empty bin) is not tested.
     """
     from scipy import stats
     w = np.asarray(windows, dtype=float)
     if w.ndim != 2 or w.shape[0] < 4:
         raise ValueError("need at least 4 windows (K x nbins), got shape %s" % (w.shape,))
     k = w.shape[0] // 2
+    g = float(g)
+    if not (math.isfinite(g) and g >= 1.0):
+        raise ValueError("g (the statistical inefficiency of the windows) must be >= 1, got %r" % (g,))
+    if g >= k:
+        raise ValueError("g = %.3g windows make one independent sample but a half has only %d windows: "
+                         "record more windows (a longer run) or longer ones" % (g, k))
     early, late = w[:k], w[w.shape[0] - k:]
     me, ml = early.mean(axis=0), late.mean(axis=0)
-    spread = early.var(axis=0, ddof=1) + late.var(axis=0, ddof=1)
-    use = ((me > phi_min) | (ml > phi_min)) & (spread > 0)
+    ve = early.var(axis=0, ddof=1) * g / k
+    vl = late.var(axis=0, ddof=1) * g / k
+    use = ((me > phi_min) | (ml > phi_min)) & (ve + vl > 0)
     dof = int(use.sum())
     if dof == 0:
         return {"steady": False, "chi2": float("nan"), "dof": 0, "p": float("nan"),
-                "max_z": float("nan"), "bins": use}
-    _, pbin = stats.ttest_ind(early[:, use], late[:, use], axis=0, equal_var=False)
+                "max_z": float("nan"), "bins": use, "g": g}
+    ve, vl = ve[use], vl[use]
+    t = (ml[use] - me[use]) / np.sqrt(ve + vl)
+    n_eff = k / g
+    nu = (ve + vl) ** 2 / (ve ** 2 / (n_eff - 1.0) + vl ** 2 / (n_eff - 1.0))
+    pbin = 2.0 * stats.t.sf(np.abs(t), nu)
     z = stats.norm.isf(np.clip(pbin, 1e-300, 1.0) / 2.0)
     c2 = float(np.sum(z ** 2))
     p = float(stats.chi2.sf(c2, dof))
     return {"steady": p >= p_min, "chi2": c2, "dof": dof, "p": p,
-            "max_z": float(np.max(np.abs(z))), "bins": use}
+            "max_z": float(np.max(np.abs(z))), "bins": use, "g": g}

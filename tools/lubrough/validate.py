@@ -464,18 +464,50 @@ def _steady(entry, h0):
     return f"{rel * 100:+.1f} ± {10.0 * e / h0 * 100:.1f} % h0 per 10 strain ({verdict})"
 
 
+def window_inefficiency(series, window_steps):
+    """The statistical inefficiency of successive profile windows of ``window_steps`` time steps
+    each, from the run's finely sampled mean-height series (rows: time step, mean height, ...;
+    its second half, the averaging half): pymbar's statistical inefficiency of the height after a
+    fitted line is removed (a drift is the mean-height test's business and would otherwise inflate
+    the correlation time and hide itself), converted from samples to windows. The slowest
+    fluctuation of a sedimented profile is its collective rise and fall, which the mean height
+    follows. Since a window mean correlates less than the samples inside it, g_samples x spacing /
+    window is a lower bound of the windows' inefficiency: the correction errs on the strict side.
+    At least 1."""
+    data = np.asarray(series, dtype=float)
+    half = data[data.shape[0] // 2:]
+    if half.shape[0] < 10:
+        return 1.0
+    t, h = half[:, 0], half[:, 1]
+    resid = h - np.polyval(np.polyfit(t, h, 1), t)
+    if not np.any(resid):
+        return 1.0
+    g = float(sweep._timeseries().statisticalInefficiency(resid))
+    spacing = float(np.median(np.diff(t)))
+    return max(1.0, g * spacing / float(window_steps))
+
+
 def _profile_steady(entry):
     """The steady-state test on the profile itself (sbm.profile_steady) over the windows of the
-    second half of the run."""
+    second half of the run, the windows' correlation from the mean-height series where the run
+    recorded one (window_inefficiency), else treated as independent."""
     if entry.get("windows") is None:
         return "not recorded"
     blocks = dumps.read_ave_time_vector(entry["windows"])
     half = blocks[len(blocks) // 2:]
     if len(half) < 4:
         return f"too few windows ({len(half)})"
-    res = sbm.profile_steady(np.array([b[:, 1] for _, b in half]))
+    g, gtext = 1.0, "windows taken as independent: no height series"
+    if entry.get("series") is not None and len(blocks) >= 2:
+        g = window_inefficiency(entry["series"], blocks[1][0] - blocks[0][0])
+        gtext = f"g {g:.2f} windows"
+    try:
+        res = sbm.profile_steady(np.array([b[:, 1] for _, b in half]), g=g)
+    except ValueError as exc:
+        return f"not testable ({exc})"
     verdict = "steady" if res["steady"] else "developing"
-    return f"{verdict} (chi2 {res['chi2']:.1f} over {res['dof']} bins, p {res['p']:.2g}, {len(half)} windows)"
+    return (f"{verdict} (chi2 {res['chi2']:.1f} over {res['dof']} bins, p {res['p']:.2g}, "
+            f"{len(half)} windows, {gtext})")
 
 
 def resusp_section(outdir, c, shear_campaign):
@@ -493,7 +525,10 @@ def resusp_section(outdir, c, shear_campaign):
              "standard errors of zero or below 1 % of h0 per 10 strain units). Steady profile: the "
              "phi(y) of the windows of the averaging half (one per strain unit), early half against "
              "late half, bin by bin (sbm.profile_steady: Welch t tests combined into a chi^2, "
-             "'steady' for p >= 0.01); runs made before the windows were recorded say so.", "",
+             "'steady' for p >= 0.01), successive windows counted as correlated by g, the windows "
+             "that make one independent sample (validate.window_inefficiency: pymbar's statistical "
+             "inefficiency of the detrended mean-height series of the averaging half; g = 1 where "
+             "a run has no such series); runs made before the windows were recorded say so.", "",
              "| N | strain | direction | Sh | A | Re_p | h0 | h | h/h0 | drift of the mean height | "
              "steady profile | eta_ii range (phi range) | / paper's eta_ii(phi) | / homogeneous shear (same N) |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
