@@ -621,6 +621,10 @@ FORCING_BIG = dict(N=1000, strain=16.0, Sh=0.5)
 #: the chosen forcing at the paper-scale shear's interaction setting (cutoff 2, k~ 1e7; part 3 of
 #: the issue: one setting for every scene), at N = 400 (a stiffer spring: a smaller step; twice the range: more pairs)
 FORCING_PAPER = dict(N=400, strain=20.0, Sh=0.5, cutlub=2.0, kappa=KAPPA)
+#: the same to 32 strain units (at 20 its profile was still developing), with the mean-height series
+#: that the steady-profile test takes the windows' correlation from (its own results file: the series
+#: adds columns)
+FORCING_PAPER_LONG = dict(FORCING_PAPER, strain=32.0)
 #: (start, eta_d / eta, dimensions of the drag): the paper's forcing from the lattice bed, the same
 #: from a suspension, stronger drags, and drags on the flow component only
 FORCINGS = (("bed", 1.0 / 30.0, "xyz"), ("suspension", 1.0 / 30.0, "xyz"), ("suspension", 1.0, "xyz"),
@@ -631,7 +635,10 @@ FORCING_CHOSEN = ("suspension", 1.0, "x")
 #: the forcing study's groups of points: the results file of each (a group has parameters that the
 #: others lack: the box width of the resuspension table, the paper-scale interaction setting)
 FORCING_FILES = {"": "gradient_forcing.csv", "big": "gradient_forcing_N%d.csv" % FORCING_BIG["N"],
-                 "paper": "gradient_forcing_paper_setting.csv"}
+                 "paper": "gradient_forcing_paper_setting.csv",
+                 "paper-long": "gradient_forcing_paper_setting_s%g.csv" % FORCING_PAPER_LONG["strain"]}
+#: the groups whose runs record the mean-height series (validate.RESUSP_SERIES)
+FORCING_SERIES_GROUPS = ("paper-long",)
 
 
 def setting_tag(cutlub, kappa):
@@ -640,7 +647,9 @@ def setting_tag(cutlub, kappa):
 
 
 def forcing_group(point):
-    return "paper" if "cutlub" in point else "big" if "Lxz" in point else ""
+    if "cutlub" in point:
+        return "paper-long" if float(point["strain"]) == FORCING_PAPER_LONG["strain"] else "paper"
+    return "big" if "Lxz" in point else ""
 
 
 def forcing_file(outdir, group=""):
@@ -669,6 +678,7 @@ def forcing_points():
     pts.append(dict(FORCING_BIG, start=s, dragfrac=round(f, 10), dragdims=d,
                     Lxz=round(Campaign.lxz(FORCING_BIG["N"]), 6)))
     pts.append(dict(FORCING_PAPER, start=s, dragfrac=round(f, 10), dragdims=d))
+    pts.append(dict(FORCING_PAPER_LONG, start=s, dragfrac=round(f, 10), dragdims=d))
     return pts
 
 
@@ -679,9 +689,13 @@ def run_forcing(outdir, quick=False):
     for group in FORCING_FILES:
         sel = [p for p in pts if forcing_group(p) == group]
         if sel:
+            extra = {}
+            if group in FORCING_SERIES_GROUPS:
+                from .validate import RESUSP_SERIES
+                extra = dict(series=RESUSP_SERIES, series_every="${every}", files=())
             sweep.run_points(REPO / "examples" / "in.resusp.gradient", sel, forcing_file(outdir, group),
                              outputs={"ytop": "v_ytop", "h0": "v_h0"}, runner="subprocess",
-                             progress=False)
+                             progress=False, **extra)
 
 
 def bed_summary(workdir, h0):
@@ -702,13 +716,19 @@ def bed_summary(workdir, h0):
     windows = Path(workdir) / "phi.gradient.windows.txt"
     if windows.exists():    # the steady-state test on the profile itself, as in the resuspension table
         from .validate import _profile_steady
-        out["steady"] = _profile_steady({"windows": windows})
+        series = Path(workdir) / "series.txt"   # the mean-height series, where the run recorded it
+        out["steady"] = _profile_steady({"windows": windows, "series": np.loadtxt(series, ndmin=2)
+                                         if series.exists() else None})
     return out
 
 
 def forcing_section(outdir):
     figs = Path(outdir)
     rows = [r for group in FORCING_FILES for r in sweep.read_results(forcing_file(figs, group), numeric=True)]
+    for r in rows:      # the series mode stores the outputs as window_<name>
+        for k in ("ytop", "h0"):
+            if k not in r and "window_" + k in r:
+                r[k] = r["window_" + k]
     lines = ["## Gradient-direction resuspension: the forcing that shears the bed", "",
              "examples/in.resusp.gradient at Sh = 0.5 (part gradient-forcing): the start (the lattice "
              "bed at phi 0.50, or `-var start suspension`: the spheres at random at phi 0.20, the bed "

@@ -125,7 +125,10 @@ def run_resusp(outdir, name, points, out, jobs):
 #: the vorticity scene at the paper-scale shear's interaction setting (cutoff 2, k~ 1e7: part 3 of
 #: the issue, one setting for every scene; the gradient scene's is in the forcing study), at N = 400
 #: in the resuspension table's h0 (a stiffer spring: a smaller step; twice the range: more pairs)
-RESUSP_PAPER = dict(N=400, strain=16.0, Sh=0.5, cutlub=2.0, kappa=paper.KAPPA)
+#: (32 strain units, as the vorticity scene of the resuspension table: at 16 its mean height still
+#: drifted; the 16-strain run stays in the results file and is shown until the longer one lands)
+RESUSP_PAPER = dict(N=400, strain=32.0, Sh=0.5, cutlub=2.0, kappa=paper.KAPPA)
+RESUSP_PAPER_FIRST_STRAIN = 16.0
 RESUSP_PAPER_TAG = paper.setting_tag(RESUSP_PAPER["cutlub"], RESUSP_PAPER["kappa"])
 
 
@@ -553,10 +556,16 @@ def resusp_section(outdir, c, shear_campaign):
     # the vorticity scene at the paper-scale setting (cutoff 2, k~ 1e7), when it has run
     rp = resusp_paper_points(c)[0]
     setting = f"cutoff {rp['cutlub']:g}, k~ {rp['kappa']:g}"
-    at_paper = resusp_results(figs, "vorticity", rp["N"], rp["strain"], (rp["Sh"],), 3,
+    paper_strain = rp["strain"]
+    at_paper = resusp_results(figs, "vorticity", rp["N"], paper_strain, (rp["Sh"],), 3,
                               out=resusp_paper_file(figs), tag_suffix=RESUSP_PAPER_TAG,
                               label_extra=", " + setting)
-    tables.append(("vorticity", 3, rp["N"], rp["strain"], at_paper,
+    if not at_paper and not c.quick:     # the longer run has not landed: the first one's row
+        paper_strain = RESUSP_PAPER_FIRST_STRAIN
+        at_paper = resusp_results(figs, "vorticity", rp["N"], paper_strain, (rp["Sh"],), 3,
+                                  out=resusp_paper_file(figs), tag_suffix=RESUSP_PAPER_TAG,
+                                  label_extra=", " + setting)
+    tables.append(("vorticity", 3, rp["N"], paper_strain, at_paper,
                    f"N = {rp['N']}; {setting.replace(', ', '; ')}", True, f"vorticity ({setting})"))
     for name, comp, N, strain, res, source, main, shown in tables:
         for key, entry in sorted(res.items()):
