@@ -39,6 +39,11 @@ def test_quick_validation_writes_report(tmp_path):
     forcing = text.split("## Gradient-direction resuspension: the forcing")[1].split("\n## ")[0]
     frows = [l for l in forcing.splitlines() if l.startswith("| 200 | 0.02 |")]
     assert len(frows) == 2 and "| bed |" in frows[0] and "| suspension |" in frows[1]
+    # the group that records the mean-height series: its row, and the series' columns in its file
+    lrows = [l for l in forcing.splitlines() if l.startswith("| 150 | 0.02 | suspension |")]
+    assert len(lrows) == 1 and "| 2, 1e+07 |" in lrows[0], forcing
+    long_rows = list(csv.DictReader(open(tmp_path / "validation" / "gradient_forcing_paper_setting_s32.csv")))
+    assert len(long_rows) == 1 and "ycm_g" in long_rows[0] and 0.0 < float(long_rows[0]["ycm"]) < 1e3
     assert "## The paper's headline" in text
     for png in ("viscosities_rolling_yes.png", "ratios_rolling_no.png", "profiles.png",
                 "height.png", "height_series.png", "resusp_vs_shear_22.png",

@@ -683,11 +683,12 @@ def forcing_points():
 
 
 def run_forcing(outdir, quick=False):
-    pts = forcing_points()
-    if quick:
-        pts = [dict(p, N=200, strain=0.02) for p in pts[:2]]
+    pts = [(forcing_group(p), p) for p in forcing_points()]
+    if quick:    # two tiny short points, and one of a group that records the mean-height series
+        pts = ([(g, dict(p, N=200, strain=0.02)) for g, p in pts[:2]]
+               + [(g, dict(p, N=150, strain=0.02)) for g, p in pts if g in FORCING_SERIES_GROUPS][:1])
     for group in FORCING_FILES:
-        sel = [p for p in pts if forcing_group(p) == group]
+        sel = [p for g, p in pts if g == group]
         if sel:
             extra = {}
             if group in FORCING_SERIES_GROUPS:
