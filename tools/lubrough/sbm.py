@@ -312,7 +312,8 @@ def profile_steady(windows, phi_min=0.01, p_min=0.01, g=1.0):
     of the run (pymbar).
 
     Returns a dict: ``steady`` (p >= p_min), ``chi2``, ``dof``, ``p`` (scipy.stats.chi2.sf),
-    ``max_z`` (the largest |z| of one bin), ``bins`` (the bins tested) and ``g``. A bin without
+    ``max_z`` (the largest |z| of one bin), ``worst`` (that bin's index), ``worst_change`` (its late
+    half's mean minus its early half's), ``bins`` (the bins tested) and ``g``. A bin without
     scatter in both halves (e.g. an empty bin) is not tested.
     """
     from scipy import stats
@@ -343,5 +344,7 @@ def profile_steady(windows, phi_min=0.01, p_min=0.01, g=1.0):
     z = stats.norm.isf(np.clip(pbin, 1e-300, 1.0) / 2.0)
     c2 = float(np.sum(z ** 2))
     p = float(stats.chi2.sf(c2, dof))
+    worst = int(np.flatnonzero(use)[np.argmax(np.abs(z))])
     return {"steady": p >= p_min, "chi2": c2, "dof": dof, "p": p,
-            "max_z": float(np.max(np.abs(z))), "bins": use, "g": g}
+            "max_z": float(np.max(np.abs(z))), "bins": use, "g": g,
+            "worst": worst, "worst_change": float(ml[worst] - me[worst])}

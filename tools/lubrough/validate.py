@@ -509,8 +509,12 @@ def _profile_steady(entry):
     except ValueError as exc:
         return f"not testable ({exc})"
     verdict = "steady" if res["steady"] else "developing"
+    where = ""
+    if not res["steady"]:     # where it moves most: that bin's height above the floor top (y = 2 a)
+        y = half[0][1][res["worst"], 0] - 2.0
+        where = f"; largest change {res['worst_change']:+.3f} at {y:.1f} a above the floor"
     return (f"{verdict} (chi2 {res['chi2']:.1f} over {res['dof']} bins, p {res['p']:.2g}, "
-            f"{len(half)} windows, {gtext})")
+            f"{len(half)} windows, {gtext}{where})")
 
 
 def resusp_section(outdir, c, shear_campaign):
