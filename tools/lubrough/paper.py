@@ -637,6 +637,8 @@ FORCING_CHOSEN = ("suspension", 1.0, "x")
 FORCING_FILES = {"": "gradient_forcing.csv", "big": "gradient_forcing_N%d.csv" % FORCING_BIG["N"],
                  "paper": "gradient_forcing_paper_setting.csv",
                  "paper-long": "gradient_forcing_paper_setting_s%g.csv" % FORCING_PAPER_LONG["strain"]}
+#: what the forcing runs read after the run
+FORCING_OUTPUTS = {"ytop": "v_ytop", "h0": "v_h0"}
 #: the groups whose runs record the mean-height series (validate.RESUSP_SERIES)
 FORCING_SERIES_GROUPS = ("paper-long",)
 
@@ -695,7 +697,7 @@ def run_forcing(outdir, quick=False):
                 from .validate import RESUSP_SERIES
                 extra = dict(series=RESUSP_SERIES, series_every="${every}", files=())
             sweep.run_points(REPO / "examples" / "in.resusp.gradient", sel, forcing_file(outdir, group),
-                             outputs={"ytop": "v_ytop", "h0": "v_h0"}, runner="subprocess",
+                             outputs=FORCING_OUTPUTS, runner="subprocess",
                              progress=False, **extra)
 
 
@@ -726,10 +728,8 @@ def bed_summary(workdir, h0):
 def forcing_section(outdir):
     figs = Path(outdir)
     rows = [r for group in FORCING_FILES for r in sweep.read_results(forcing_file(figs, group), numeric=True)]
-    for r in rows:      # the series mode stores the outputs as window_<name>
-        for k in ("ytop", "h0"):
-            if k not in r and "window_" + k in r:
-                r[k] = r["window_" + k]
+    for r in rows:
+        sweep.plain_outputs(r, FORCING_OUTPUTS)
     lines = ["## Gradient-direction resuspension: the forcing that shears the bed", "",
              "examples/in.resusp.gradient at Sh = 0.5 (part gradient-forcing): the start (the lattice "
              "bed at phi 0.50, or `-var start suspension`: the spheres at random at phi 0.20, the bed "
@@ -744,8 +744,22 @@ def forcing_section(outdir):
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     if not rows:
         return lines[:-3] + ["(not run yet: tools/lubrough-validate --parts gradient-forcing)", ""]
+
+    def is_paper_setting(r):
+        return "cutlub" in r and r["cutlub"] not in ("", None)
+
+    def is_chosen(r):
+        return (r["start"], round(float(r["dragfrac"]), 6), r["dragdims"]) == \
+            (FORCING_CHOSEN[0], round(FORCING_CHOSEN[1], 6), FORCING_CHOSEN[2])
+
+    # the profile file of a size and setting holds its longest run with the chosen forcing
+    longest = {}
     for r in rows:
-        paper_setting = "cutlub" in r and r["cutlub"] not in ("", None)
+        if is_chosen(r):
+            key = (int(r["N"]), is_paper_setting(r))
+            longest[key] = max(longest.get(key, 0.0), float(r["strain"]))
+    for r in rows:
+        paper_setting = is_paper_setting(r)
         tag = (f"N{int(r['N'])}_{r['start']}_{float(r['dragfrac']):g}_{r['dragdims']}_s{float(r['strain']):g}"
                + (setting_tag(r["cutlub"], r["kappa"]) if paper_setting else ""))
         setting = (f"{float(r['cutlub']):g}, {float(r['kappa']):g}" if paper_setting else "1, 1e6")
@@ -754,9 +768,8 @@ def forcing_section(outdir):
         wd = wd if wd.is_absolute() else REPO / wd
         if (wd / "resusp.gradient.dump").exists():
             kept.write_text(json.dumps(bed_summary(wd, float(r["h0"]))) + "\n")
-        chosen = (r["start"], round(float(r["dragfrac"]), 6), r["dragdims"]) == \
-            (FORCING_CHOSEN[0], round(FORCING_CHOSEN[1], 6), FORCING_CHOSEN[2])
-        if chosen and int(r["N"]) >= FORCING_LONG["N"] and (wd / "phi.gradient.txt").exists():
+        if (is_chosen(r) and int(r["N"]) >= FORCING_LONG["N"] and (wd / "phi.gradient.txt").exists()
+                and float(r["strain"]) == longest[(int(r["N"]), paper_setting)]):
             # its profile, for eta_22 by the suspension balance (the headline section)
             from . import dumps
             y, phi = dumps.profile_from_ave_time(wd / "phi.gradient.txt")

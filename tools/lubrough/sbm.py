@@ -306,9 +306,9 @@ def profile_steady(windows, phi_min=0.01, p_min=0.01, g=1.0):
     the window means within a half understates the error of the half's mean. With ``g`` > 1 each
     half counts k / g independent samples: the variance of its mean is g s^2 / k (s^2 the sample
     variance of its k windows) and the Welch-Satterthwaite degrees of freedom use k / g samples
-    per half (tests/python/test_sbm.py: with the windows' g a steady profile whose windows are
-    correlated is called developing at about the nominal rate, without it ten times as often). ``g`` must be below k
-    (k windows per half). validate.window_inefficiency estimates it from a finely sampled series
+    per half (tests/python/test_sbm.py: a steady profile whose windows are correlated is called
+    developing at no more than the nominal rate with the windows' g, at more than ten times that
+    rate without it). ``g`` must be below k (k windows per half). validate.window_inefficiency estimates it from a finely sampled series
     of the run (pymbar).
 
     Returns a dict: ``steady`` (p >= p_min), ``chi2``, ``dof``, ``p`` (scipy.stats.chi2.sf),

@@ -282,6 +282,15 @@ def _to_number(text):
         return text
 
 
+def plain_outputs(row, names):
+    """A results row with the outputs ``names`` under their plain names also where the series mode
+    stored them as ``window_NAME`` (rows of both modes read alike). Modifies and returns ``row``."""
+    for name in names:
+        if name not in row and "window_" + name in row:
+            row[name] = row["window_" + name]
+    return row
+
+
 def read_results(path, numeric=True):
     """Rows of a sweep results file (CSV or JSON lines) as a list of dicts.
 

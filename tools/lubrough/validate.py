@@ -257,9 +257,7 @@ def resusp_results(outdir, name, N, strain, shields, comp, out=None, match=None,
     out = out or resusp_file(outdir, name, N, strain)
     res = {}
     for row in sweep.read_results(out, numeric=True) if out.exists() else []:
-        for k in RESUSP_OUTPUTS:   # series mode stores the outputs as window_<name>
-            if k not in row and "window_" + k in row:
-                row[k] = row["window_" + k]
+        sweep.plain_outputs(row, RESUSP_OUTPUTS)
         if float(row["N"]) != N or float(row["strain"]) != strain:
             continue
         if match is not None and not match(row):
