@@ -78,3 +78,30 @@ def test_window_inefficiency_of_an_ar1_height_series():
     drifting = np.column_stack([steps, 10.0 + x + 5.0 * steps / steps[-1]])
     assert abs(validate.window_inefficiency(drifting, 10 * spacing) - g) < 0.05 * g
     assert validate.window_inefficiency(np.column_stack([steps, 10.0 + x]), 1000 * spacing) == 1.0
+
+
+def test_bins_inefficiency_of_correlated_windows():
+    # the windows' inefficiency from the bins themselves: every bin an AR(1) series over the
+    # windows with lag-one correlation rho has g = (1 + rho) / (1 - rho) windows; the pooled
+    # estimate finds it, a drift of every bin does not lengthen it, independent windows give 1,
+    # and bins without scatter (empty, or the frozen floor) are left out
+    import numpy as np
+    sys.path.insert(0, str(REPO / "tools"))
+    from lubrough import validate
+    rng = np.random.default_rng(11)
+    rho, k, nbins = 0.5, 400, 20
+    x = np.empty((k, nbins))
+    x[0] = rng.normal(size=nbins)
+    for i in range(1, k):
+        x[i] = rho * x[i - 1] + np.sqrt(1 - rho * rho) * rng.normal(size=nbins)
+    profile = np.linspace(0.6, 0.05, nbins)
+    windows = profile + 0.01 * x
+    g_exact = (1 + rho) / (1 - rho)                       # 3 windows
+    g = validate.bins_inefficiency(windows)
+    assert abs(g - g_exact) < 0.2 * g_exact
+    drift = np.linspace(0.0, 0.05, k)[:, None] * np.ones(nbins)
+    assert abs(validate.bins_inefficiency(windows + drift) - g) < 0.02 * g
+    white = profile + 0.01 * rng.normal(size=(k, nbins))
+    assert validate.bins_inefficiency(white) < 1.15
+    padded = np.hstack([windows, np.zeros((k, 3)), np.full((k, 2), 0.64)])
+    assert abs(validate.bins_inefficiency(padded) - g) < 1e-9 * g

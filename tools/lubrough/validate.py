@@ -488,22 +488,47 @@ def window_inefficiency(series, window_steps):
     return max(1.0, g * spacing / float(window_steps))
 
 
+def bins_inefficiency(windows):
+    """The statistical inefficiency of successive profile windows from the windows themselves:
+    ``windows`` (K windows x nbins, oldest first), each bin's series over the windows with a
+    fitted line removed (a drift is what the profile test looks for) and scaled to unit variance
+    (the test weighs every bin alike), pooled over the bins that vary by pymbar's
+    statisticalInefficiencyMultiple (one correlation function averaged over the bins). It sees a
+    correlation of single bins that the mean height does not carry (window_inefficiency). Short
+    series bias the estimate low, so like the height's it errs on the strict side. At least 1."""
+    w = np.asarray(windows, dtype=float)
+    t = np.arange(w.shape[0], dtype=float)
+    resid = []
+    for col in w.T:
+        r = col - np.polyval(np.polyfit(t, col, 1), t)
+        sd = float(np.std(r))
+        if sd > 1e-12 * max(float(np.max(np.abs(col))), 1e-300):
+            resid.append(r / sd)
+    if w.shape[0] < 4 or not resid:
+        return 1.0
+    return max(1.0, float(sweep._timeseries().statisticalInefficiencyMultiple(resid)))
+
+
 def _profile_steady(entry):
     """The steady-state test on the profile itself (sbm.profile_steady) over the windows of the
-    second half of the run, the windows' correlation from the mean-height series where the run
-    recorded one (window_inefficiency), else treated as independent."""
+    second half of the run, the windows' correlation g the larger of the one the mean-height
+    series shows, where the run recorded one (window_inefficiency), and the one the bins' own
+    series over the windows show (bins_inefficiency)."""
     if entry.get("windows") is None:
         return "not recorded"
     blocks = dumps.read_ave_time_vector(entry["windows"])
     half = blocks[len(blocks) // 2:]
     if len(half) < 4:
         return f"too few windows ({len(half)})"
-    g, gtext = 1.0, "windows taken as independent: no height series"
+    profiles = np.array([b[:, 1] for _, b in half])
+    g_bins = bins_inefficiency(profiles)
+    g, gtext = g_bins, f"g {g_bins:.2f} windows from the bins (no height series)"
     if entry.get("series") is not None and len(blocks) >= 2:
-        g = window_inefficiency(entry["series"], blocks[1][0] - blocks[0][0])
-        gtext = f"g {g:.2f} windows"
+        g_height = window_inefficiency(entry["series"], blocks[1][0] - blocks[0][0])
+        g = max(g_height, g_bins)
+        gtext = f"g {g:.2f} windows (height series {g_height:.2f}, bins {g_bins:.2f})"
     try:
-        res = sbm.profile_steady(np.array([b[:, 1] for _, b in half]), g=g)
+        res = sbm.profile_steady(profiles, g=g)
     except ValueError as exc:
         return f"not testable ({exc})"
     verdict = "steady" if res["steady"] else "developing"
@@ -531,9 +556,11 @@ def resusp_section(outdir, c, shear_campaign):
              "phi(y) of the windows of the averaging half (one per strain unit), early half against "
              "late half, bin by bin (sbm.profile_steady: Welch t tests combined into a chi^2, "
              "'steady' for p >= 0.01), successive windows counted as correlated by g, the windows "
-             "that make one independent sample (validate.window_inefficiency: pymbar's statistical "
-             "inefficiency of the detrended mean-height series of the averaging half; g = 1 where "
-             "a run has no such series); runs made before the windows were recorded say so.", "",
+             "that make one independent sample: the larger of pymbar's statistical inefficiency of "
+             "the detrended mean-height series of the averaging half (validate.window_inefficiency; "
+             "where a run recorded that series) and its pooled inefficiency of the bins' detrended "
+             "series over the windows (validate.bins_inefficiency); runs made before the windows "
+             "were recorded say so.", "",
              "| N | strain | direction | Sh | A | Re_p | h0 | h | h/h0 | drift of the mean height | "
              "steady profile | eta_ii range (phi range) | / paper's eta_ii(phi) | / homogeneous shear (same N) |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
