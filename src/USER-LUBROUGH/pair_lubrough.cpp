@@ -290,21 +290,21 @@ LUBROUGH_INLINE void lubrough_prefetch_write(const double *p)
 #endif
 }
 
-/* the force of a pair on i (and -f on j) and its torques, j's only where j is owned or newton is
-   on (jown) */
+/* the force of a pair on i (added to its rows fi_row, ti_row: f[i], torque[i], or sums kept in
+   registers) and -f on j, and the torques, j's only where j is owned or newton is on (jown) */
 
 template <bool TORQUE>
-LUBROUGH_INLINE void add_pair_forces(double **f, double **torque, int i, int j, bool jown,
-                                     const LubRough::Vec3 &fi, const LubRough::Vec3 &ti,
-                                     const LubRough::Vec3 &tj)
+LUBROUGH_INLINE void add_pair_forces(double *fi_row, double *ti_row, double **f, double **torque,
+                                     int j, bool jown, const LubRough::Vec3 &fi,
+                                     const LubRough::Vec3 &ti, const LubRough::Vec3 &tj)
 {
-  f[i][0] += fi.x;
-  f[i][1] += fi.y;
-  f[i][2] += fi.z;
+  fi_row[0] += fi.x;
+  fi_row[1] += fi.y;
+  fi_row[2] += fi.z;
   if (TORQUE) {
-    torque[i][0] += ti.x;
-    torque[i][1] += ti.y;
-    torque[i][2] += ti.z;
+    ti_row[0] += ti.x;
+    ti_row[1] += ti.y;
+    ti_row[2] += ti.z;
   }
   if (jown) {
     f[j][0] -= fi.x;
@@ -481,7 +481,7 @@ template <int EFF> void PairLubrough::eval(int history_update)
       touch[jj] = t;
 
       const bool jown = newton_pair || j < nlocal;
-      add_pair_forces<tangential || rot>(f, torque, i, j, jown, o.fi, o.ti, o.tj);
+      add_pair_forces<tangential || rot>(f[i], torque[i], f, torque, j, jown, o.fi, o.ti, o.tj);
       tally_pair<EFF>(tl, o, l, i, j, jown, in.hc);
     }
   }
@@ -552,14 +552,49 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
   double *bh[B];
   b.n = 0;
 
+  // one type: every pair has the coefficients of type pair (1,1), derived per batch in vector
+  // lanes by flush() (the same expressions as per pair) instead of looked up per pair
+  const bool uniform = atom->ntypes == 1;
+  const TypeCoeff &cu = tcoeff[ntp + 1];
+  // (evflag is a member: read once, not after every store of the loops below)
+  const bool tally = split || evflag;
+
   // (inlined, so that it is compiled with the target of the loop that calls it)
   auto flush = [&]() LUBROUGH_LAMBDA_INLINE {
+    const int n = b.n;
+    if (uniform) {
+      for (int k = 0; k < n; k++) b.hc[k] = coeff_hc(cu, b.ri[k], b.rj[k]);
+      for (int k = 0; k < n; k++) b.kn[k] = coeff_kn(cu, b.ri[k], b.rj[k]);
+      for (int k = 0; k < n; k++) b.kt[k] = (tangential || rot) ? coeff_kt(cu, b.kn[k]) : 0.0;
+      for (int k = 0; k < n; k++) b.mu[k] = (EFF & FRICTION) ? cu.mu : 0.0;
+    }
     Batch::evaluate(s, step.dt, b);
     // the counters the lanes update, in registers (tl escapes into tally_pair)
     double umin = tl.umin, ncollapsed = 0.0;
-    for (int k = 0; k < b.n; k++) {
+    // i's force and torque sums in registers over its run of lanes, stored when i changes: no
+    // other store reaches them in the run (j != i), so the same sums in the same order
+    int icur = bi[0];
+    double fs[3], ts[3] = {0.0, 0.0, 0.0};
+    auto load_i = [&]() LUBROUGH_LAMBDA_INLINE {
+      for (int a = 0; a < 3; a++) fs[a] = f[icur][a];
+      if (tangential || rot)
+        for (int a = 0; a < 3; a++) ts[a] = torque[icur][a];
+    };
+    auto store_i = [&]() LUBROUGH_LAMBDA_INLINE {
+      for (int a = 0; a < 3; a++) f[icur][a] = fs[a];
+      if (tangential || rot)
+        for (int a = 0; a < 3; a++) torque[icur][a] = ts[a];
+    };
+    load_i();
+    for (int k = 0; k < n; k++) {
       const int i = bi[k], j = bj[k];
+      if (i != icur) {
+        store_i();
+        icur = i;
+        load_i();
+      }
       double *hp = bh[k];
+      const bool jown = newton_pair || j < nlocal;
       LubRough::PairForces o;
       if (b.slow[k] != 0.0) {
         // a pair without history, or a gap step the batch does not take: the scalar law
@@ -581,6 +616,7 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
         int t = *bt[k];
         Law::evaluate(s, hl, step, in, hp, t, o);
         *bt[k] = t;
+        add_pair_forces<tangential || rot>(fs, ts, f, torque, j, jown, o.fi, o.ti, o.tj);
       } else {
         // a lane of the batch: its results straight from the arrays
         hp[hl.u] = b.hu[k];
@@ -597,13 +633,12 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
         }
         if (Law::twist) hp[hl.tw] = b.htw[k];
         const LubRough::Vec3 fi{b.fx[k], b.fy[k], b.fz[k]};
-        const bool jown = newton_pair || j < nlocal;
         if (tangential || rot)
-          add_pair_forces<true>(f, torque, i, j, jown, fi, {b.tix[k], b.tiy[k], b.tiz[k]},
+          add_pair_forces<true>(fs, ts, f, torque, j, jown, fi, {b.tix[k], b.tiy[k], b.tiz[k]},
                                 {b.tjx[k], b.tjy[k], b.tjz[k]});
         else
-          add_pair_forces<false>(f, torque, i, j, jown, fi, fi, fi);
-        if (!split && !evflag) {
+          add_pair_forces<false>(fs, ts, f, torque, j, jown, fi, fi, fi);
+        if (!tally) {
           // count_pair() of a lane (one solve, never floored)
           if (b.collapsed[k] != 0.0) ncollapsed += jown ? 1.0 : 0.5;
           track_gap(umin, b.u[k], b.hc[k]);
@@ -621,20 +656,13 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
           o.ft = {b.hfx[k], b.hfy[k], b.hfz[k]};
           o.ftc = {b.fcx[k], b.fcy[k], b.fcz[k]};
         }
-        const double l[3] = {b.dx[k], b.dy[k], b.dz[k]};
-        tl.umin = umin;
-        tally_pair<EFF>(tl, o, l, i, j, jown, b.hc[k]);
-        umin = tl.umin;
-        continue;
       }
-
-      const bool jown = newton_pair || j < nlocal;
-      add_pair_forces<tangential || rot>(f, torque, i, j, jown, o.fi, o.ti, o.tj);
       const double l[3] = {b.dx[k], b.dy[k], b.dz[k]};
       tl.umin = umin;
       tally_pair<EFF>(tl, o, l, i, j, jown, b.hc[k]);
       umin = tl.umin;
     }
+    store_i();
     // (a sum of halves and ones: exact in any order)
     tl.cnt[4] += ncollapsed;
     tl.umin = umin;
@@ -676,7 +704,8 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
       const double radsum = ri + radius[j];
       const double rsq = l[0] * l[0] + l[1] * l[1] + l[2] * l[2];
       // (a tracked pair passes: nothing to forget here)
-      const bool pass = !(rsq >= ci[type[j]].cutsq * radsum * radsum) | (touch[jj] != 0);
+      const double cutsq = uniform ? cu.cutsq : ci[type[j]].cutsq;
+      const bool pass = !(rsq >= cutsq * radsum * radsum) | (touch[jj] != 0);
       cand_jj[ncand] = jj;
       cand_rsq[ncand] = rsq;
       ncand += pass;
@@ -691,11 +720,10 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
       const double l[3] = {xi - x[j][0], yi - x[j][1], zi - x[j][2]};
       const double rj = radius[j];
       const double radsum = ri + rj;
-      const TypeCoeff &c = ci[type[j]];
       const double r = cand_rsq[m];
       const double un = r - radsum;
-      const double hc = coeff_hc(c, ri, rj);
-      if (!Law::in_range(r, un, Law::range(s, ri, rj, hc), touch[jj], hp, hl)) {
+      // (the range of a law with normal lubrication does not read h_c)
+      if (!Law::in_range(r, un, Law::range(s, ri, rj, 0.0), touch[jj], hp, hl)) {
         drop_pair(touch[jj], hp, nhist);
         continue;
       }
@@ -720,11 +748,14 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
       b.un[k] = un;
       b.ri[k] = ri;
       b.rj[k] = rj;
-      b.hc[k] = hc;
-      const double kn = coeff_kn(c, ri, rj);
-      b.kn[k] = kn;
-      b.kt[k] = (tangential || rot) ? coeff_kt(c, kn) : 0.0;
-      b.mu[k] = (EFF & FRICTION) ? c.mu : 0.0;
+      if (!uniform) {
+        const TypeCoeff &c = ci[type[j]];
+        b.hc[k] = coeff_hc(c, ri, rj);
+        const double kn = coeff_kn(c, ri, rj);
+        b.kn[k] = kn;
+        b.kt[k] = (tangential || rot) ? coeff_kt(c, kn) : 0.0;
+        b.mu[k] = (EFF & FRICTION) ? c.mu : 0.0;
+      }
       const int t = touch[jj];
       b.slow[k] = t ? 0.0 : 1.0;
       if (t) {
@@ -743,7 +774,7 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
         if (Law::twist) b.htw[k] = hp[hl.tw];
       } else {
         // (the scalar law evaluates this lane; the batch's values only have to be finite)
-        b.hu[k] = un > 0.0 ? un : hc;
+        b.hu[k] = un > 0.0 ? un : coeff_hc(uniform ? cu : ci[type[j]], ri, rj);
         b.hq[k] = b.hfx[k] = b.hfy[k] = b.hfz[k] = 0.0;
         b.hmx[k] = b.hmy[k] = b.hmz[k] = b.htw[k] = 0.0;
       }

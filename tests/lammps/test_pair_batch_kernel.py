@@ -22,9 +22,11 @@ atom_style      sphere
 atom_modify     map array
 comm_modify     vel yes
 newton          ${newton}
-read_data       ${data}
+read_data       ${data} ${readopt}
+${settype}
 pair_style      lubrough 1.0 ${effects} ${kernel}
-pair_coeff      1 1 kn 1e4 ktratio 0.5 mu 0.5 eps 1e-2
+pair_coeff      * * ${coeff1}
+${coeff2}
 neighbor        0.3 bin
 neigh_modify    every 1 delay 0 check yes
 timestep        1e-3
@@ -51,12 +53,22 @@ def packing(tmp_path_factory):
     return d / "data.pack"
 
 
-def _run(tmp_path, packing, kernel, newton, nprocs, effects, simd="auto"):
-    d = tmp_path / f"{kernel}_{newton}_{nprocs}_{simd}"
+# one type (the batch derives the coefficients per batch), or two types whose moduli, roughness
+# and friction differ (looked up per pair; type 2 also has an atom type of its own in 1-2 pairs)
+ONE_TYPE = {"readopt": "", "settype": "", "coeff1": "kn 1e4 ktratio 0.5 mu 0.5 eps 1e-2",
+            "coeff2": ""}
+TWO_TYPES = {"readopt": "extra/atom/types 1", "settype": "set atom 1*120 type 2",
+             "coeff1": "E 1e4 ktratio 0.5 mu 0.5 eps 1e-2",
+             "coeff2": "pair_coeff 2 2 E 2.5e4 ktratio 0.3 mu 0.3 eps 2e-2"}
+
+
+def _run(tmp_path, packing, kernel, newton, nprocs, effects, simd="auto", types=None):
+    types = types or ONE_TYPE
+    d = tmp_path / f"{kernel}_{newton}_{nprocs}_{simd}_{len(types['coeff2'])}"
     d.mkdir()
     (d / "in.batch").write_text(INPUT)
     log = run_lmp(d / "in.batch", nprocs, {"data": packing, "newton": newton, "effects": effects,
-                                           "kernel": "kernel " + kernel}, cwd=d,
+                                           "kernel": "kernel " + kernel, **types}, cwd=d,
                   env={"LUBROUGH_SIMD": simd})
     rows = []
     for line in log.splitlines():
@@ -70,14 +82,16 @@ def _run(tmp_path, packing, kernel, newton, nprocs, effects, simd="auto"):
 
 # simd: the batch's vector width, LUBROUGH_SIMD in the environment: auto (AVX-512 where the
 # processor has it) or avx2 (the build's own width)
-@pytest.mark.parametrize("newton,nprocs,effects,simd", [
-    ("on", 1, "", "auto"), ("off", 1, "radius exact", "auto"), ("on", 2, "", "auto"),
-    ("on", 1, "rolling no twisting no", "auto"), ("on", 1, "", "avx2"),
-    ("off", 1, "radius exact", "avx2"),
-])
-def test_batch_kernel_equals_generic(tmp_path, packing, newton, nprocs, effects, simd):
-    gen, gdump = _run(tmp_path, packing, "generic", newton, nprocs, effects)
-    bat, bdump = _run(tmp_path, packing, "batch", newton, nprocs, effects, simd)
+@pytest.mark.parametrize("newton,nprocs,effects,simd,types", [
+    ("on", 1, "", "auto", ONE_TYPE), ("off", 1, "radius exact", "auto", ONE_TYPE),
+    ("on", 2, "", "auto", ONE_TYPE), ("on", 1, "rolling no twisting no", "auto", ONE_TYPE),
+    ("on", 1, "", "avx2", ONE_TYPE), ("off", 1, "radius exact", "avx2", ONE_TYPE),
+    ("on", 1, "", "auto", TWO_TYPES), ("on", 2, "", "avx2", TWO_TYPES),
+], ids=["1type", "newtonoff-exact", "2ranks", "norot", "avx2", "avx2-newtonoff-exact",
+        "2types", "2types-2ranks-avx2"])
+def test_batch_kernel_equals_generic(tmp_path, packing, newton, nprocs, effects, simd, types):
+    gen, gdump = _run(tmp_path, packing, "generic", newton, nprocs, effects, types=types)
+    bat, bdump = _run(tmp_path, packing, "batch", newton, nprocs, effects, simd, types)
     assert gen.shape == bat.shape and gen.shape[0] == 41
     # the run did something: pairs in range, contacts, contact and lubrication stresses
     assert gen[-1, 5] > 500 and gen[1:, 6].max() > 0
@@ -93,7 +107,7 @@ def test_unknown_vector_width_is_an_error(tmp_path, packing):
     d.mkdir()
     (d / "in.batch").write_text(INPUT)
     rc, log, out = run_lmp(d / "in.batch", 1, {"data": packing, "newton": "on", "effects": "",
-                                              "kernel": ""}, cwd=d,
+                                              "kernel": "", **ONE_TYPE}, cwd=d,
                            env={"LUBROUGH_SIMD": "avx1024"}, check=False)
     assert rc != 0
     assert "LUBROUGH_SIMD is 'avx1024'" in log + out and "use auto" in log + out
