@@ -163,7 +163,13 @@ def section_before_after(suffix):
              "paths of one build); a gap step "
              "that changes the contact status, which the batch solved twice in every lane, is left "
              "to the one-pair law (rare); the force and torque rows of each batched pair are "
-             "prefetched for writing when it is gathered. Instructions per particle-step of the pair style's compute(), libm "
+             "prefetched for writing when it is gathered. Round 12: with one atom type the "
+             "coefficients of a pair (k_n, k_t, mu, h_c) are derived per batch in vector lanes (the "
+             "same expressions) instead of looked up and computed per pair, and the range tests "
+             "skip the type lookup; i's force and torque sums stay in registers over its run of "
+             "batched pairs (no other store reaches them, so the same sums in the same order); "
+             "bitwise the round-9 kernel (the comparison with the build tagged 'round11' below). "
+             "Instructions per particle-step of the pair style's compute(), libm "
              "calls included (inclusive), and of the pair style's own functions (exclusive), same "
              "command and packing (the before build is commit b74b1a0; the after build is "
              + simd_note(after) + "):", "",
@@ -254,8 +260,9 @@ def section_dt_limit(suffix):
              "decorrelate: one contact event at a slightly different strain moves the series by a "
              "few percent, and at phi >= 0.55 the means of a run and its dt/2 run differ by several "
              "percent even at the smallest steps, so criterion A cannot be met there by any step; it "
-             "measures chaos, not the step. The limit is the largest passing rung (the true limit "
-             "lies below the next rung, 2^(1/4) = 1.19x higher). Estimates: the bound (12 fully "
+             "measures chaos, not the step. The limit is the largest passing rung; the half rung "
+             "above the first passing one (k + 1/2, against its dt/2 rung k - 7/2) resolves it to "
+             "2^(1/8) = 1.09x (the true limit lies below the next rung tried). Estimates: the bound (12 fully "
              "engaged stiffest springs) and the estimate pair lubrough prints from the springs "
              "engaged at the start of the shear, at its fixed point dt = estimate(dt) (fix "
              "lubrough/timestep 1.0 reset no, this build), and how low it goes during the "
@@ -263,14 +270,18 @@ def section_dt_limit(suffix):
              f"{benchrun.DT_EVERY} steps at the run's step (fix lubrough/timestep ... every), over the "
              "fixed point at the start (both from the build that ran the ladder; the estimate grows "
              "with the step through the dashpots, and the run's step is above the fixed point, so "
-             "the fall under shear is at least what the column shows), and the limit over that "
-             "smallest refreshed value (in this build's estimate).", "",
+             "the fall under shear is at least what the column shows), and the limit over the "
+             "smallest refreshed value of this build's rerun of the limit's run (bench/run.py "
+             "dt-track, below).", "",
              "| phi | k~ | seed | limit (A) | limit (B) | limit (B) / bound | first lost rung (dt) | A: deviation per rung k | B: early deviation, means in std. errors, per rung k | engaged estimate | smallest during the limit's run / at the start | limit (B) / estimate | limit (B) / smallest refreshed |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    # the ladder's refreshed estimates are at fixed steps, so they scale with the constant of the
-    # build that printed them
-    ladder_machine, _ = read("dt_limit" + suffix)
-    rescale = benchrun.estimate_constant() / benchrun.estimate_constant(ladder_machine)
+    # the smallest refreshed estimate of each limit run from dt-track (this build, at the limit's
+    # step): the ladder's rows were written by builds whose constants differ, so their own
+    # refreshed values are not comparable with each other (their ratio to the start value is)
+    _, track = read("dt_track" + suffix)
+    track_min = {(float(r["phi"]), float(r["kappa"]), int(r["seed"])): (float(r["limit"]),
+                                                                     float(r["smallest"]))
+                 for r in track}
     refreshed = {}
     ratios = {}
     for (phi, kappa, seed), v in table.items():
@@ -293,8 +304,9 @@ def section_dt_limit(suffix):
             r = rows[v["limit_stat"]]
             if np.isfinite(r["estimate_min"]) and np.isfinite(r["estimate_engaged"]):
                 low = f"{r['estimate_min'] / r['estimate_engaged']:.2f}"
-            if np.isfinite(r["estimate_min"]):
-                refreshed[(phi, kappa, seed)] = lim / (r["estimate_min"] * rescale)
+            tl, tmin = track_min.get((phi, kappa, seed), (float("nan"), float("nan")))
+            if math.isclose(tl, lim, rel_tol=1e-9) and tmin > 0.0:
+                refreshed[(phi, kappa, seed)] = lim / tmin
         else:
             ratio_b = ratio_e = "n/a"
         rr = refreshed.get((phi, kappa, seed))

@@ -604,8 +604,11 @@ def dt_rows(name):
         d = dict(zip(DT_HEADER, r))
         for key in ("phi", "kappa", "dt", "estimate_bound", "estimate_engaged", "estimate_min", "loop_s"):
             d[key] = float(d[key]) if d[key] else float("nan")
-        for key in ("N", "seed", "rung", "steps"):
+        for key in ("N", "seed", "steps"):
             d[key] = int(d[key])
+        # a rung k (dt = bound x 2^(k/4)) is an integer, or a half rung of the refinement
+        k = float(d["rung"])
+        d["rung"] = int(k) if k.is_integer() else k
         d["finite"] = d["finite"] == "True"
         out.append(d)
     return out
@@ -702,7 +705,9 @@ def bench_dt_limit(args):
     per phi), until a run is lost or non-finite; the stability limit is the largest dt whose run is
     finite with stress series within 1 % of the run at dt/2 (4 rungs lower). Then, from the
     largest finite rung down, the dt/2 rungs the comparison needs are run too (negative k where
-    the limit is below twice the bound) until a rung passes. Every run records the engaged-spring
+    the limit is below twice the bound) until a rung passes, and then the half rung above the
+    one that passed (k + 1/2, with its dt/2 rung k - 7/2), so that the limit is resolved to
+    2^(1/8) = 1.09x. Every run records the engaged-spring
     estimate at the start of the shear (its fixed point) and the smallest estimate of the run,
     refreshed every DT_EVERY steps at the run's step. Resumable, and safe to run side by side
     (e.g. --phi-dt split over two processes): rows already in bench/results/dt_limit.csv are
@@ -760,6 +765,14 @@ def bench_dt_limit(args):
             z, early = statistical_deviation(a, b)
             if early <= 0.01 and not (z >= 3.0):    # criterion B (z is nan in quick runs)
                 print(f"phi {phi} kappa {kappa:g} seed {seed}: limit at rung {k} (dt {done[k]['dt']:.4g})", flush=True)
+                # the half rung above it (2^(1/8) = 1.09x) and its dt/2 rung: the limit to that
+                # resolution (dt_limit_table takes the largest passing rung)
+                if k + 1 in done and isinstance(k, int):
+                    for kk in (k + 0.5, k - 3.5):
+                        if kk not in done:
+                            rung(kk)
+                        if not done[kk]["finite"]:
+                            break
                 break
 
 
