@@ -129,3 +129,12 @@ def test_tracking_strain():
     b[7:] += 0.05
     assert paper.tracking_strain(s, a, b, 1.0, 0.01) == pytest.approx(0.7)
     assert paper.tracking_strain(s, a, b, 1.0, 0.1) == 1.0
+
+
+def test_lambda3_error_of_one_and_of_several_packings():
+    # one packing: relative errors of eta_33 and eta_22 added in quadrature (3 % and 4 % -> 5 %);
+    # several: the standard error of their ratios, as for the viscosities
+    lam, err = paper.lambda3_error([0.5], (100.0, 4.0), (50.0, 1.5))
+    assert lam == pytest.approx(0.5, rel=1e-15) and err == pytest.approx(0.025, rel=1e-12)
+    lam, err = paper.lambda3_error([0.5, 0.6, 0.7], (100.0, 4.0), (60.0, 1.5))
+    assert lam == pytest.approx(0.6, rel=1e-12) and err == pytest.approx(0.1 / math.sqrt(3), rel=1e-12)

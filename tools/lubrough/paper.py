@@ -100,6 +100,18 @@ def combine(rows, name):
     return float(x[0]), e, 1
 
 
+def lambda3_error(l3, eta22, eta33):
+    """lambda_3 = eta_33 / eta_22 of one (rolling, N, phi) and its error: over several packings the
+    standard error of their ratios, for one packing the two viscosities' errors propagated as if
+    independent (their fluctuations are positively correlated, so this overstates the error)."""
+    l3 = np.asarray(l3, dtype=float)
+    if l3.size > 1:
+        return float(l3.mean()), float(l3.std(ddof=1) / math.sqrt(l3.size))
+    (m22, e22), (m33, e33) = eta22, eta33
+    lam = m33 / m22
+    return float(lam), float(abs(lam) * math.hypot(e22 / m22, e33 / m33))
+
+
 def extrapolate(Ns, means, errs):
     """Weighted least-squares line value(1/N) = v_inf + b/N through the sizes; (v_inf, its error,
     b). Two sizes: the line through both (error from theirs); fewer: None."""
@@ -180,8 +192,7 @@ def shear_section(outdir):
             cont = np.mean([2.0 * float(r["ncontact"]) / float(r["N"]) for r in rows])
             coll = np.mean([float(r["ncollapsed"]) / max(float(r["ncontact"]), 1e-300) for r in rows])
             table[(rolling, N, phi)] = dict(etar=(er, ee), eta22=(e22, e22e), eta33=(e33, e33e),
-                                            lambda3=(float(l3.mean()), float(l3.std(ddof=1) / math.sqrt(l3.size))
-                                                     if l3.size > 1 else float("nan")), n=n)
+                                            lambda3=lambda3_error(l3, (e22, e22e), (e33, e33e)), n=n)
             lines.append(f"| {rolling} | {N} | {phi:.2f} | {n} | {_fmt(er, ee, 4)} | {si:.2g} | "
                          f"{_fmt(e22, e22e)} | {e22 / p22:.2f} | {_fmt(e33, e33e)} | {e33 / p33:.2f} | "
                          f"{l3.mean():.3g} | {pl3:.3g} | {steady:.2f} | {mser:.2f} | {cont:.2f} | {coll:.2g} |")
@@ -202,7 +213,9 @@ def shear_section(outdir):
     if ext:
         lines += ["Finite size: value(N) = v_inf + b/N, weighted least squares through the sizes run "
                   "(b, the slope in 1/N, says how far N = 1000 is from N -> infinity: v(1000) - v_inf = "
-                  "b/1000).", "",
+                  "b/1000). lambda_3 = eta_33/eta_22 per size, its error the packings' standard error "
+                  "where there are several, else the two viscosities' relative errors added in "
+                  "quadrature (an upper bound: their fluctuations are positively correlated).", "",
                   "| rolling | phi | N | eta_r inf | eta_22 inf | eta_33 inf | lambda_3 inf |",
                   "|---|---|---|---|---|---|---|"] + ext + [""]
     else:
