@@ -54,7 +54,7 @@ def packing(tmp_path_factory):
 
 
 # one type (the batch derives the coefficients per batch), or two types whose moduli, roughness
-# and friction differ (looked up per pair; type 2 also has an atom type of its own in 1-2 pairs)
+# and friction differ (looked up per pair; the 1-2 pairs mix the two types' values)
 ONE_TYPE = {"readopt": "", "settype": "", "coeff1": "kn 1e4 ktratio 0.5 mu 0.5 eps 1e-2",
             "coeff2": ""}
 TWO_TYPES = {"readopt": "extra/atom/types 1", "settype": "set atom 1*120 type 2",
@@ -64,7 +64,7 @@ TWO_TYPES = {"readopt": "extra/atom/types 1", "settype": "set atom 1*120 type 2"
 
 def _run(tmp_path, packing, kernel, newton, nprocs, effects, simd="auto", types=None):
     types = types or ONE_TYPE
-    d = tmp_path / f"{kernel}_{newton}_{nprocs}_{simd}_{len(types['coeff2'])}"
+    d = tmp_path / f"{kernel}_{newton}_{nprocs}_{simd}_{'two' if types is TWO_TYPES else 'one'}"
     d.mkdir()
     (d / "in.batch").write_text(INPUT)
     log = run_lmp(d / "in.batch", nprocs, {"data": packing, "newton": newton, "effects": effects,

@@ -497,6 +497,8 @@ def bins_inefficiency(windows):
     correlation of single bins that the mean height does not carry (window_inefficiency). Short
     series bias the estimate low, so like the height's it errs on the strict side. At least 1."""
     w = np.asarray(windows, dtype=float)
+    if w.shape[0] < 4:
+        return 1.0
     t = np.arange(w.shape[0], dtype=float)
     resid = []
     for col in w.T:
@@ -504,7 +506,7 @@ def bins_inefficiency(windows):
         sd = float(np.std(r))
         if sd > 1e-12 * max(float(np.max(np.abs(col))), 1e-300):
             resid.append(r / sd)
-    if w.shape[0] < 4 or not resid:
+    if not resid:
         return 1.0
     return max(1.0, float(sweep._timeseries().statisticalInefficiencyMultiple(resid)))
 
