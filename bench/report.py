@@ -355,16 +355,24 @@ def dt_track_lines(suffix, start_ratios):
     lines = ["", f"### The estimate during the limit's run (bench/run.py dt-track; {machine})", "",
              "Each limit run (criterion B) again at its step L, the estimate refreshed every "
              "100 steps at that step and written each time (fix lubrough/timestep ... every): the "
-             "limit over the first, the median and the smallest refreshed value.", "",
-             "| phi | k~ | seed | refreshes | L / first | L / median | L / smallest |",
-             "|---|---|---|---|---|---|---|"]
+             "limit over the first, the median and the smallest refreshed value. A contact that "
+             "slips (its tangential force at the Coulomb cap) has no friction spring engaged and "
+             "the estimate leaves it out; the last column is the median of the build before, which "
+             "counted it (bench/results/dt_track_counting_slip.csv).", "",
+             "| phi | k~ | seed | refreshes | L / first | L / median | L / smallest | L / median, slipping contacts counted |",
+             "|---|---|---|---|---|---|---|---|"]
+    _, before = read("dt_track_counting_slip" + suffix)
+    med_before = {(float(r["phi"]), float(r["kappa"]), int(r["seed"])): float(r["limit"]) / float(r["median"])
+                  for r in before}
     med = {}
     for r in rows:
         key = (float(r["phi"]), float(r["kappa"]), int(r["seed"]))
         lim = float(r["limit"])
         med[key] = lim / float(r["median"])
+        mb = med_before.get(key)
         lines.append(f"| {key[0]} | {key[1]:g} | {key[2]} | {r['refreshes']} | "
-                     f"{lim / float(r['first']):.2f} | {med[key]:.2f} | {lim / float(r['smallest']):.2f} |")
+                     f"{lim / float(r['first']):.2f} | {med[key]:.2f} | {lim / float(r['smallest']):.2f} | "
+                     f"{'n/a' if mb is None else f'{mb:.2f}'} |")
 
     def spread(d):
         return max(d.values()) / min(d.values()) if d else float("nan")
@@ -390,6 +398,12 @@ def dt_track_lines(suffix, start_ratios):
                      "measured.")
         else:
             text += "."
+    if med_before and set(med_before) >= set(med):
+        mb = {k: med_before[k] for k in med}
+        text += (f" Counting the slipping contacts' friction springs (the build before) the median "
+                 f"spread by {spread(mb):.2f}x over the same runs"
+                 + (f" ({spread({k: v for k, v in mb.items() if k[1] == 1e7}):.2f}x at k~ = 1e7)."
+                    if stiff else "."))
     return lines + ["", text]
 
 

@@ -351,10 +351,17 @@ template <int EFF> struct PairLaw {
    stable step of the explicit integrator): a spring k in series with a
    dashpot c, integrated implicitly, acts over a step as k d / (k + d) with
    d = c / dt (theta dt for the gap element), and as the full spring when
-   the dashpot is stiff or (tangential) the contact sticks. u is the pair's
-   true gap (its stored state, u_n for a pair not tracked yet).
+   the dashpot is stiff or (tangential) the contact sticks. A contact that
+   slips (its stored tangential force at the Coulomb cap) has no friction
+   spring engaged: the slider carries mu f_n whatever the tangential
+   displacement, so only the spring in series with the tangential
+   lubrication dashpot acts. u is the pair's true gap (its stored state,
+   u_n for a pair not tracked yet).
    Effects are read from s.effects at run time: this is not the force loop.
 ------------------------------------------------------------------------- */
+
+// relative tolerance of the Coulomb cap below which a stored tangential force counts as slipping
+static constexpr double SLIP_TOLERANCE = 1.0e-9;
 
 struct StepStiffness {
   double normal;        // along n (force / length)
@@ -375,7 +382,21 @@ inline double pair_gap(const LawSettings &s, const HistoryLayout &h, const PairI
   return (in.un > in.hc) ? in.un : first_contact_gap(np, in.un);
 }
 
-inline StepStiffness step_stiffness(const LawSettings &s, const PairInput &in, double u, double dt)
+/* whether a tracked pair in contact slips: its stored tangential force (friction and, in slip,
+   the lubrication dashpot in parallel with the slider) at or above the Coulomb cap mu k_eps
+   (h_c - u) of its stored gap. A pair not tracked yet or without friction does not slip */
+
+inline bool pair_slipping(const LawSettings &s, const HistoryLayout &h, const PairInput &in,
+                          double u, int touch, const double *hist)
+{
+  if (!(s.effects & FRICTION) || !(s.effects & CONTACT) || !touch || u >= in.hc) return false;
+  const double cap = in.mu * s.keps_ratio * in.kn * (in.hc - u);
+  const double *f = &hist[h.ft];
+  return std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]) >= (1.0 - SLIP_TOLERANCE) * cap;
+}
+
+inline StepStiffness step_stiffness(const LawSettings &s, const PairInput &in, double u, double dt,
+                                    bool slipping)
 {
   const int e = s.effects;
   const bool incontact = (e & CONTACT) && u < in.hc;
@@ -388,7 +409,7 @@ inline StepStiffness step_stiffness(const LawSettings &s, const PairInput &in, d
     k.normal = in.kn * par / (in.kn + par);
   } else if (incontact)
     k.normal = in.kn * keps / (in.kn + keps);
-  if ((e & FRICTION) && incontact)
+  if ((e & FRICTION) && incontact && !slipping)
     k.tangential = in.kt;
   else if (e & LUBT) {
     const double d = tangential_resistance(s, in.ri, in.rj, u) / dt;

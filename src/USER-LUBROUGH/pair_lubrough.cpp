@@ -1393,13 +1393,14 @@ static const auto range_tests =
 /* ----------------------------------------------------------------------
    the stable step from the springs engaged: per sphere, K_i = sum over its
    pairs in range of the step stiffnesses (normal + 3.5 tangential + 2.5
-   rotational / r_i^2, LubRough::sphere_stiffness), and
+   rotational / r_i^2, LubRough::sphere_stiffness; a slipping contact has no
+   friction spring engaged, LubRough::pair_slipping), and
    dt = DT_ENGAGED min_i sqrt(m_i / K_i). Verlet is stable for omega dt < 2
    and Gershgorin bounds omega^2 by 2 K_i / m_i, so sqrt(2) sqrt(m/K) is a
    strict bound; the modes of a packing do not load a sphere's springs all at
    once. Measured (bench/run.py dt-limit, doc/performance.md): the largest
    step L whose sheared stresses agree with the run at half the step is
-   L = 1.95 ... 2.53 sqrt(m/K(L)) (bench/run.py dt-calibrate) over 12 dense
+   L = 1.96 ... 2.73 sqrt(m/K(L)) (bench/run.py dt-calibrate) over 12 dense
    packings (phi 0.40 ... 0.577, k~ 1e4 ... 1e7; K at the start of the
    shear, at the step L). DT_ENGAGED is the lowest, so the fixed point
    dt = estimate(dt) that fix lubrough/timestep iterates to is at or below L
@@ -1443,7 +1444,8 @@ double PairLubrough::engaged_timestep(double dt, double &kmax, double &mass)
       fill_coeffs(in, type[i], type[j]);
       if (!range_tests[law.effects](law, hlayout, in, touch[jj], hp)) continue;
       const double u = LubRough::pair_gap(law, hlayout, in, touch[jj], hp);
-      const LubRough::StepStiffness k = LubRough::step_stiffness(law, in, u, dt);
+      const bool slips = LubRough::pair_slipping(law, hlayout, in, u, touch[jj], hp);
+      const LubRough::StepStiffness k = LubRough::step_stiffness(law, in, u, dt, slips);
       kstiff[i] += LubRough::sphere_stiffness(k, in.ri);
       if (newton_pair || j < nlocal) kstiff[j] += LubRough::sphere_stiffness(k, in.rj);
     }

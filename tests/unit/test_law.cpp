@@ -444,15 +444,52 @@ TEST(StepStiffness, MaxwellElements)
   const LawSettings s = pair_settings(ALL_EFFECTS);
   const PairInput in = pair_input(1e-3, {0, 0, 0}, {0, 0, 0}, {0, 0, 0});
   const double dt = 1e-4;
-  const auto kc = step_stiffness(s, in, 1e-3, dt);
+  const auto kc = step_stiffness(s, in, 1e-3, dt, false);
   EXPECT_EQ(kc.tangential, in.kt);
   const double d = squeeze_coeff(1.0, 1.0) / (1e-3 * s.theta * dt) + in.kn;
   EXPECT_NEAR(kc.normal, in.kn * d / (in.kn + d), 1e-12 * in.kn);
-  const auto kw = step_stiffness(s, in, 1.5, dt);
+  const auto kw = step_stiffness(s, in, 1.5, dt, false);
   const double dw = squeeze_coeff(1.0, 1.0) / (1.5 * s.theta * dt);
   EXPECT_NEAR(kw.normal, in.kn * dw / (in.kn + dw), 1e-12 * in.kn);
   EXPECT_LT(kw.normal, kc.normal);
   EXPECT_EQ(kw.rotational, 0.0);    // no rolling or twisting resistance beyond u = a
+}
+
+// a contact pressed to u_n < h_c: held still it sticks and presents its friction spring; sheared
+// along x it slips (the law's contact friction at mu f_con), and then only the spring in series
+// with the tangential lubrication dashpot acts over a step: k_t d / (k_t + d), d = nu_t / dt
+TEST(StepStiffness, SlippingContactHasNoFrictionSpring)
+{
+  const LawSettings s = pair_settings(ALL_EFFECTS);
+  const HistoryLayout h = HistoryLayout::of(ALL_EFFECTS);
+  const double un = -1.0e-3, dt = 1e-4;
+  for (const double vx : {0.0, 0.5}) {
+    const PairInput in = pair_input(un, {vx, 0.0, 0.0}, {0, 0, 0}, {0, 0, 0});
+    std::vector<double> hist(h.size, 0.0);
+    int touch = 0;
+    PairForces o;
+    for (int k = 0; k < 2000; k++)
+      PairLaw<ALL_EFFECTS>::evaluate(s, h, {dt, 1}, in, hist.data(), touch, o);
+    ASSERT_TRUE(o.incontact);
+    ASSERT_GT(o.fn_con, 0.0);
+    const bool slips = pair_slipping(s, h, in, o.u, touch, hist.data());
+    const auto k = step_stiffness(s, in, o.u, dt, slips);
+    if (vx == 0.0) {
+      EXPECT_LT(norm(o.ftc), 1e-9 * in.mu * o.fn_con);
+      EXPECT_FALSE(slips);
+      EXPECT_EQ(k.tangential, in.kt);
+    } else {
+      EXPECT_NEAR(norm(o.ftc), in.mu * o.fn_con, 1e-12 * in.mu * o.fn_con);
+      EXPECT_TRUE(slips);
+      const double d = tangential_coeff(1.0, 1.0, o.u) / dt;
+      EXPECT_NEAR(k.tangential, in.kt * d / (in.kt + d), 1e-12 * in.kt);
+      EXPECT_LT(k.tangential, in.kt);
+    }
+    // a pair not tracked yet, or a setting without friction, does not slip
+    EXPECT_FALSE(pair_slipping(s, h, in, o.u, 0, hist.data()));
+    EXPECT_FALSE(
+        pair_slipping(pair_settings(ALL_EFFECTS & ~FRICTION), h, in, o.u, touch, hist.data()));
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
