@@ -24,6 +24,7 @@
 #include "pair_lubrough.h"
 #include "update.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -37,7 +38,8 @@ static constexpr double TOL = 1.0e-3;
 
 FixLubroughTimestep::FixLubroughTimestep(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), factor(0.0), dtmax(0.0), reset_flag(1), estimate(0.0), dtprev(0.0),
-    every(0), est_now(0.0), est_min(0.0), step_min(0), warned(0), pair(nullptr)
+    every(0), est_now(0.0), est_min(0.0), step_min(0), median_cache(0.0), median_count(0),
+    warned(0), pair(nullptr)
 {
   if (narg < 4) utils::missing_cmd_args(FLERR, "fix lubrough/timestep", error);
   factor = utils::numeric(FLERR, arg[3], false, lmp);
@@ -76,7 +78,7 @@ FixLubroughTimestep::FixLubroughTimestep(LAMMPS *lmp, int narg, char **arg) :
 
   if (every > 0) nevery = every;
   vector_flag = 1;
-  size_vector = 5;
+  size_vector = 6;
   global_freq = 1;
   extvector = 0;
 }
@@ -119,6 +121,8 @@ void FixLubroughTimestep::setup(int)
   }
   warned = 0;
   est_now = est_min = 0.0;
+  est_all.clear();
+  median_count = 0;
   step_min = update->ntimestep;
   if (estimate <= 0.0) {
     if (comm->me == 0)
@@ -134,6 +138,7 @@ void FixLubroughTimestep::setup(int)
   if (every > 0) {
     double k2 = 0.0, m2 = 0.0;
     est_now = est_min = kept ? pair->engaged_timestep(old, k2, m2) : estimate;
+    if (est_now > 0.0) est_all.push_back(est_now);
   }
   if (kept) {
     if (comm->me == 0)
@@ -180,6 +185,7 @@ void FixLubroughTimestep::end_of_step()
   const double est = pair->engaged_timestep(dt, k, m);
   est_now = est;
   if (est <= 0.0) return;
+  est_all.push_back(est);
   if (est_min <= 0.0 || est < est_min) {
     est_min = est;
     step_min = update->ntimestep;
@@ -203,10 +209,29 @@ void FixLubroughTimestep::end_of_step()
 void FixLubroughTimestep::post_run()
 {
   if (every <= 0 || est_min <= 0.0 || comm->me != 0) return;
-  utils::logmesg(lmp,
-                 "Fix lubrough/timestep: smallest estimated stable step of this run {:.6g} at "
-                 "step {} (refreshed every {} steps; time step {:.6g} = {:.3g} x it)\n",
-                 est_min, step_min, every, update->dt, update->dt / est_min);
+  utils::logmesg(
+      lmp,
+      "Fix lubrough/timestep: smallest estimated stable step of this run {:.6g} at "
+      "step {} (refreshed every {} steps; time step {:.6g} = {:.3g} x it); median {:.6g} "
+      "over {} estimates\n",
+      est_min, step_min, every, update->dt, update->dt / est_min, median_estimate(),
+      est_all.size());
+}
+
+/* the median of the estimates since the setup of the run (the mean of the middle two of an even
+   count; 0 if none). Every rank holds the same values: the estimate is a global minimum */
+
+double FixLubroughTimestep::median_estimate() const
+{
+  if (est_all.empty()) return 0.0;
+  if (median_count == est_all.size()) return median_cache;
+  std::vector<double> v(est_all);
+  const std::size_t n = v.size(), h = n / 2;
+  std::nth_element(v.begin(), v.begin() + h, v.end());
+  const double upper = v[h];
+  median_cache = (n % 2) ? upper : 0.5 * (*std::max_element(v.begin(), v.begin() + h) + upper);
+  median_count = n;
+  return median_cache;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -217,5 +242,6 @@ double FixLubroughTimestep::compute_vector(int n)
   if (n == 1) return estimate;
   if (n == 2) return dtprev;
   if (n == 3) return est_now;
-  return est_min;
+  if (n == 4) return est_min;
+  return median_estimate();
 }

@@ -18,6 +18,8 @@ FixStyle(lubrough/timestep,FixLubroughTimestep);
 
 #include "fix.h"
 
+#include <vector>
+
 namespace LAMMPS_NS {
 
 class FixLubroughTimestep : public Fix {
@@ -41,6 +43,10 @@ class FixLubroughTimestep : public Fix {
   double est_now;     // the last refreshed estimate (0: none)
   double est_min;     // smallest estimate since the setup of the run, and its step
   bigint step_min;
+  std::vector<double> est_all;    // the estimates since the setup of the run (for their median)
+  mutable double median_cache;    // their median when est_all had median_count values
+  mutable std::size_t median_count;
+  double median_estimate() const;
   int warned;    // the time step exceeded a refreshed estimate in this run
   class PairLubrough *pair;
 };

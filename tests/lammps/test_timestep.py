@@ -7,6 +7,7 @@ and bad input."""
 import math
 import re
 
+import numpy as np
 import pytest
 
 from lammps import lammps
@@ -198,6 +199,35 @@ def test_every_refreshes_the_estimate_during_the_run(tmp_path):
     lmp.close()
     text = open(tmp_path / "log").read()
     assert "smallest estimated stable step of this run" in text
+
+
+def test_every_reports_the_median_of_its_estimates(tmp_path):
+    """the 6th value and the end-of-run line: the median of the estimates since the setup (the
+    setup's one and every refresh), checked against numpy's median of the refreshed values that
+    fix ave/time wrote, over an odd and an even count."""
+    for nsteps in (1000, 1100):
+        cmds = two_spheres(0.5, 1e-4, "fix dts all lubrough/timestep 1.0 reset no every 100")
+        log = tmp_path / f"log{nsteps}"
+        lmp = new_lmp(str(log))
+        for c in cmds.splitlines():
+            lmp.command(c)
+        lmp.command("velocity all set NULL 0 0")
+        lmp.command("set atom 2 vx -2.0")
+        est = tmp_path / f"est{nsteps}.txt"
+        lmp.command(f"fix out all ave/time 100 1 100 f_dts[4] file {est} format \" %.17g\"")
+        lmp.command("run 0 post no")
+        setup = lmp.extract_fix("dts", 0, 1, 3)
+        lmp.command(f"run {nsteps} post no")
+        median = lmp.extract_fix("dts", 0, 1, 5)
+        lmp.close()
+        written = np.loadtxt(est, comments="#", ndmin=2)
+        refreshed = written[written[:, 0] > 0, 1]
+        assert len(refreshed) == nsteps // 100
+        values = np.concatenate([[setup], refreshed])
+        assert len(np.unique(values)) == len(values)    # the spheres approach: all distinct
+        assert median == pytest.approx(float(np.median(values)), rel=1e-12)
+        text = log.read_text()
+        assert f"over {len(values)} estimates" in text
     assert "is below the time step" not in text
 
 
