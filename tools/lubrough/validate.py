@@ -21,6 +21,8 @@
    profiles with shear of the same suspension as well as with the paper-setting shear; and the
    other way round, the resuspension scenes at the paper-scale setting (cutoff 2, k~ 1e7, N = 400):
    the gradient scene in part gradient-forcing, the vorticity scene in part resusp-paper-setting.
+6. Inertia with several packings (part paper-shear-inertia): the N = 1000 rolling-on points of
+   part 4 at phi 0.45, 0.50, 0.55 again at St = Re_p = 1e-2, against the campaign's 3e-3.
 Writes <out>/validation.md, the plots under <out>/validation/ and the raw tables (CSV) there;
 the sweeps resume (a re-run skips finished points). Prints the time it took.
 """
@@ -42,7 +44,7 @@ PHIM = 0.58   # the paper's jamming fraction for mu = 0.5
 
 PARTS = ("shear-rolling-yes", "shear-rolling-no", "shear-stress", "resusp-gradient", "resusp-vorticity",
          "inertia", "paper-shear-rolling-yes", "paper-shear-rolling-no", "shear-resusp-setting",
-         "yade-crosscheck", "gradient-forcing", "resusp-paper-setting")
+         "yade-crosscheck", "gradient-forcing", "resusp-paper-setting", "paper-shear-inertia")
 #: parts that run only when named (they install Debian's yade)
 OPT_IN = ("yade-crosscheck",)
 
@@ -217,6 +219,10 @@ def run_part(outdir, c, part):
     elif part == "shear-resusp-setting":
         paper.run_resusp_setting(outdir, 150 if c.quick else 1000, c.paper_phis, c.paper_strain,
                                  c.paper_checkpoint, c.jobs)
+    elif part == "paper-shear-inertia":
+        paper.run_inertia(outdir, (0.45,) if c.quick else paper.INERTIA_PHIS, c.paper_seeds,
+                          c.paper_strain, c.paper_checkpoint, N=150 if c.quick else 1000,
+                          jobs=c.jobs)
     elif part == "gradient-forcing":
         paper.run_forcing(outdir, c.quick)
     elif part == "yade-crosscheck":
@@ -773,6 +779,7 @@ def write_report(outdir, c, elapsed, skip_resuspension=False):
     lines += paper.shear_section(figs)
     lines += paper.yade_section(figs)
     lines += paper.resusp_setting_section(figs)
+    lines += paper.inertia_section(figs)
     if not skip_resuspension:
         lines += resusp_section(outdir, c, campaign)
         # the forcing section writes the profiles of its runs first: the headline takes the
