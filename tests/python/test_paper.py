@@ -138,3 +138,37 @@ def test_lambda3_error_of_one_and_of_several_packings():
     assert lam == pytest.approx(0.5, rel=1e-15) and err == pytest.approx(0.025, rel=1e-12)
     lam, err = paper.lambda3_error([0.5, 0.6, 0.7], (100.0, 4.0), (60.0, 1.5))
     assert lam == pytest.approx(0.6, rel=1e-12) and err == pytest.approx(0.1 / math.sqrt(3), rel=1e-12)
+
+
+def _write_points(path, rows):
+    cols = ["phi", "N", "seed", "dt"] + [f"{n}{s}" for n in paper.STEADY for s in ("", "_err")]
+    path.write_text(",".join(cols) + "\n" + "".join(
+        ",".join(repr(float(r[c])) for c in cols) + "\n" for r in rows))
+
+
+def test_inertia_section_pairs_the_packings(tmp_path):
+    """The same 3 packings at two St: a uniform +5 % (with +-0.5 % scatter) on top of a 20 % spread
+    between the packings fails the paired t test although the unpaired difference is small; the
+    scatter alone passes; the cost is the ratio of the steps per unit strain."""
+    base_vals = {4928: 100.0, 7411: 120.0, 9157: 80.0}
+    scatter = {4928: 0.005, 7411: -0.005, 9157: 0.0}
+
+    def rows(shift, dt, phi):
+        return [dict(phi=phi, N=1000, seed=s, dt=dt,
+                     **{n: v * (1 + shift + (scatter[s] if dt > 1e-5 else 0.0))
+                        for n in paper.STEADY},
+                     **{f"{n}_err": 2.0 for n in paper.STEADY}) for s, v in base_vals.items()]
+
+    _write_points(paper.paper_file(tmp_path, "yes"), rows(0.0, 1e-5, 0.45) + rows(0.0, 1e-5, 0.50))
+    _write_points(paper.inertia_file(tmp_path, paper.INERTIA_REPS[0]),
+                  rows(0.0, 2e-5, 0.45) + rows(0.05, 2e-5, 0.50))
+    text = "\n".join(paper.inertia_section(tmp_path))
+    st = f"{paper.INERTIA_REPS[0]:g}"
+    row45 = next(l for l in text.splitlines() if l.startswith(f"| 0.45 | {st} | 3 |"))
+    row50 = next(l for l in text.splitlines() if l.startswith(f"| 0.50 | {st} | 3 |"))
+    cells50 = [c.strip() for c in row50.split("|")]
+    assert "| yes |" in row45 and "| no |" in row50
+    assert abs(float(cells50[10].split(",")[0])) < 1.0      # unpaired: well within 2
+    assert cells50[12].startswith("+5.0 ± 0.3 %")           # paired mean and its error
+    assert cells50[13] == "0.50"                             # twice the step: half the steps
+    assert f"phi 0.50: none, not {st}" in text

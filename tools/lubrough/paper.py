@@ -297,75 +297,101 @@ def run_resusp_setting(outdir, N=1000, phis=PHIS, strain=STRAIN, checkpoint=CHEC
 
 
 #: the inertia check of the paper-scale shear (issue 10 part 4 with several packings): N = 1000,
-#: rolling on, the paper's setting at a larger St = Re_p, the campaign's 3 packings
-INERTIA_REP = 1e-2
+#: rolling on, the paper's setting at larger St = Re_p, the campaign's 3 packings
+INERTIA_REPS = (1e-2, 3e-2)
 INERTIA_PHIS = (0.45, 0.50, 0.55)
 
 
-def inertia_file(outdir):
-    return Path(outdir) / f"paper_shear_rep{INERTIA_REP:g}_rolling_yes.csv"
+def inertia_file(outdir, rep):
+    return Path(outdir) / f"paper_shear_rep{rep:g}_rolling_yes.csv"
 
 
-def inertia_points(phis=INERTIA_PHIS, seeds=SEEDS, strain=STRAIN, N=1000):
-    return [dict(p, Rep=INERTIA_REP) for p in points(N, "yes", phis, seeds, strain)]
+def inertia_points(rep, phis=INERTIA_PHIS, seeds=SEEDS, strain=STRAIN, N=1000):
+    return [dict(p, Rep=rep) for p in points(N, "yes", phis, seeds, strain)]
 
 
 def run_inertia(outdir, phis=INERTIA_PHIS, seeds=SEEDS, strain=STRAIN, checkpoint=CHECKPOINT,
-                N=1000, jobs=1):
-    """The paper-scale points of N = 1000, rolling on, at St = Re_p = INERTIA_REP (one rank each;
-    checkpointed and resumable as the others)."""
-    run_shear_points(inertia_points(phis, seeds, strain, N), inertia_file(outdir), checkpoint,
-                     jobs=jobs)
+                N=1000, jobs=1, reps=INERTIA_REPS):
+    """The paper-scale points of N = 1000, rolling on, at each St = Re_p of ``reps`` (one rank
+    each; checkpointed and resumable as the others)."""
+    for rep in reps:
+        run_shear_points(inertia_points(rep, phis, seeds, strain, N), inertia_file(outdir, rep),
+                         checkpoint, jobs=jobs)
 
 
 def inertia_section(outdir):
-    """Report lines: the same packings at St = Re_p = 3e-3 (the campaign) and INERTIA_REP, per phi
-    the mean over the packings of eta_r, eta_22, eta_33, their difference in combined standard
-    errors and the cost of a unit of strain (steps per strain, 1/dt)."""
-    rows = sweep.read_results(inertia_file(outdir), numeric=True)
-    if not rows:
+    """Report lines: the same packings at St = Re_p = 3e-3 (the campaign) and at each of
+    INERTIA_REPS, per phi the mean over the packings of eta_r, eta_22, eta_33, their difference in
+    combined standard errors, the paired relative change and the cost of a unit of strain (steps per
+    strain, 1/dt)."""
+    runs = [(rep, sweep.read_results(inertia_file(outdir, rep), numeric=True)) for rep in INERTIA_REPS]
+    runs = [(rep, rows) for rep, rows in runs if rows]
+    if not runs:
         return []
-    n = int(rows[0]["N"])
+    n = int(runs[0][1][0]["N"])
     base = [r for r in sweep.read_results(paper_file(outdir, "yes"), numeric=True)
             if int(r["N"]) == n]
-    lines = ["", f"## Inertia with several packings: St = Re_p = 3e-3 against {INERTIA_REP:g}", "",
-             f"The N = {n} rolling-on points above (the same packings) again at St = Re_p = "
-             f"{INERTIA_REP:g} (part paper-shear-inertia: the same packings, setting and statistics; "
-             "the time step from fix lubrough/timestep 0.8 grows as sqrt(St)). 'difference' is "
-             f"(value at {INERTIA_REP:g} - value at 3e-3) over the two standard errors (of the "
-             "packings' means) combined; 'within' when all three are within 2 of them; 'paired' "
+    lines = ["", "## Inertia with several packings: St = Re_p = 3e-3 against "
+             + ", ".join(f"{rep:g}" for rep, _ in runs), "",
+             f"The N = {n} rolling-on points above (the same packings) again at larger St = Re_p "
+             "(part paper-shear-inertia: the same packings, setting and statistics; the time step "
+             "from fix lubrough/timestep 0.8 grows with St). 'difference' is (value at St - value "
+             "at 3e-3) over the two standard errors (of the packings' means) combined; 'paired' "
              "the mean relative change of each packing's value and its standard error (the same "
-             "packings at both St); 'cost' the ratio of the steps per unit strain.", "",
-             "| phi | packings | eta_r (3e-3) | eta_r | eta_22 (3e-3) | eta_22 | eta_33 (3e-3) | "
+             "packings at both St, so the packing-to-packing spread cancels); 'within' when the "
+             "paired changes of all three pass Student's t test at 95 % (|mean| / error below "
+             "t(0.975, packings - 1); with one packing: the difference within 2); 'cost' the "
+             "ratio of the steps per unit strain.", "",
+             "| phi | St | packings | eta_r (3e-3) | eta_r | eta_22 (3e-3) | eta_22 | eta_33 (3e-3) | "
              "eta_33 | difference (eta_r, eta_22, eta_33) | within | paired (eta_r, eta_22, eta_33) | "
              "cost |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    for phi in sorted({float(r["phi"]) for r in rows}):
-        new = [r for r in rows if math.isclose(float(r["phi"]), phi)]
-        seeds = {r["seed"] for r in new}
-        old = [r for r in base if math.isclose(float(r["phi"]), phi) and r["seed"] in seeds]
-        if len(old) != len(new):
-            continue
-        cells, zs, paired = [], [], []
-        by_seed = {r["seed"]: r for r in old}
-        for name in STEADY:
-            (m0, e0, _), (m1, e1, _) = combine(old, name), combine(new, name)
-            z = (m1 - m0) / math.hypot(e0, e1)
-            zs.append(z)
-            cells += [_fmt(m0, e0, 4), _fmt(m1, e1, 4)]
-            rel = np.array([float(r[name]) / float(by_seed[r["seed"]][name]) - 1.0 for r in new])
-            se = rel.std(ddof=1) / math.sqrt(rel.size) if rel.size > 1 else float("nan")
-            paired.append(f"{100 * rel.mean():+.1f}" + (f" ± {100 * se:.1f} %" if math.isfinite(se) else " %"))
-        cost = np.mean([float(r["dt"]) for r in old]) / np.mean([float(r["dt"]) for r in new])
-        within = all(abs(z) <= 2.0 for z in zs)
-        lines.append(f"| {phi:.2f} | {len(new)} | {cells[0]} | {cells[1]} | {cells[2]} | {cells[3]} | "
-                     f"{cells[4]} | {cells[5]} | {', '.join(f'{z:+.1f}' for z in zs)} | "
-                     f"{'yes' if within else 'no'} | {', '.join(paired)} | {cost:.2f} |")
-    lines += ["", "The examples keep St = Re_p = 3e-3: it is the paper's "
-              "criterion (Re_p < 5e-3) and the one setting of every scene of this report, and the "
-              "campaign's points do not name Re_p (they run the example's default), so a changed "
-              "default would change what a resumed point runs. The table says what a larger St "
-              "costs in accuracy at this resolution (3 packings, 4.5 strain units).", ""]
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    verdicts = {}
+    for phi in sorted({float(r["phi"]) for _, rows in runs for r in rows}):
+        for rep, rows in runs:
+            new = [r for r in rows if math.isclose(float(r["phi"]), phi)]
+            seeds = {r["seed"] for r in new}
+            old = [r for r in base if math.isclose(float(r["phi"]), phi) and r["seed"] in seeds]
+            if not new or len(old) != len(new):
+                continue
+            cells, zs, paired, ts = [], [], [], []
+            by_seed = {r["seed"]: r for r in old}
+            for name in STEADY:
+                (m0, e0, _), (m1, e1, _) = combine(old, name), combine(new, name)
+                zs.append((m1 - m0) / math.hypot(e0, e1))
+                cells += [_fmt(m0, e0, 4), _fmt(m1, e1, 4)]
+                rel = np.array([float(r[name]) / float(by_seed[r["seed"]][name]) - 1.0 for r in new])
+                se = rel.std(ddof=1) / math.sqrt(rel.size) if rel.size > 1 else float("nan")
+                paired.append(f"{100 * rel.mean():+.1f}"
+                              + (f" ± {100 * se:.1f} %" if math.isfinite(se) else " %"))
+                m = abs(rel.mean())
+                ts.append(m / se if se > 0 else (0.0 if m == 0 else float("inf")))
+            cost = np.mean([float(r["dt"]) for r in old]) / np.mean([float(r["dt"]) for r in new])
+            if len(new) > 1:
+                from scipy.stats import t as student_t
+                within = all(t <= student_t.ppf(0.975, len(new) - 1) for t in ts)
+            else:
+                within = all(abs(z) <= 2.0 for z in zs)
+            verdicts.setdefault(phi, []).append((rep, within, cost))
+            lines.append(f"| {phi:.2f} | {rep:g} | {len(new)} | " + " | ".join(cells) + " | "
+                         f"{', '.join(f'{z:+.1f}' for z in zs)} | {'yes' if within else 'no'} | "
+                         f"{', '.join(paired)} | {cost:.2f} |")
+    summary = []
+    for phi, v in verdicts.items():
+        ok = [(rep, cost) for rep, w, cost in sorted(v) if w]
+        first_out = next((rep for rep, w, _ in sorted(v) if not w), None)
+        # the cheapest St whose every smaller St (of the table) passes too
+        chain = [(rep, cost) for rep, cost in ok if first_out is None or rep < first_out]
+        summary.append(f"phi {phi:.2f}: " + (f"St {chain[-1][0]:g} (cost {chain[-1][1]:.2f})"
+                                             if chain else "none")
+                       + (f", not {first_out:g}" if first_out is not None else ""))
+    lines += ["", "The largest St whose viscosities pass (and every smaller one of the table): "
+              + "; ".join(summary) + "."]
+    lines += ["", "The examples keep St = Re_p = 3e-3: it is the paper's criterion (Re_p < 5e-3) and "
+              "the one setting of every scene of this report, and the campaign's points do not name "
+              "Re_p (they run the example's default), so a changed default would change what a "
+              "resumed point runs. The table says what a larger St costs in accuracy at this "
+              "resolution (3 packings, 4.5 strain units).", ""]
     return lines
 
 
