@@ -479,8 +479,9 @@ def section_inertia(suffix):
                   "noise decides). The examples keep St = 3e-3 (the paper's criterion Re_p < 5e-3) and "
                   "k~ = 1e7 (rigid-rough at phi 0.5): a cheaper default would need differences "
                   "resolved below these errors, i.e. longer windows or several packings per setting. "
-                  "doc/validation.md ('Inertia with several packings', tools/lubrough-validate part "
-                  "paper-shear-inertia) has that for St = 1e-2 and 3e-2 at phi 0.45, 0.50, 0.55: "
+                  "doc/validation.md ('Inertia and stiffness with several packings', "
+                  "tools/lubrough-validate part paper-shear-inertia) has that for St = 1e-2 and 3e-2 "
+                  "and k~ = 3e6 at phi 0.45, 0.50, 0.55: "
                   "the paper-scale campaign's 3 packings of N = 1000 over 4.5 strain units each, "
                   "against its St = 3e-3 runs."]
     return lines + [""]

@@ -160,10 +160,10 @@ def test_inertia_section_pairs_the_packings(tmp_path):
                      **{f"{n}_err": 2.0 for n in paper.STEADY}) for s, v in base_vals.items()]
 
     _write_points(paper.paper_file(tmp_path, "yes"), rows(0.0, 1e-5, 0.45) + rows(0.0, 1e-5, 0.50))
-    _write_points(paper.inertia_file(tmp_path, paper.INERTIA_REPS[0]),
+    _write_points(paper.inertia_file(tmp_path, "St", 1e-2),
                   rows(0.0, 2e-5, 0.45) + rows(0.05, 2e-5, 0.50))
     text = "\n".join(paper.inertia_section(tmp_path))
-    st = f"{paper.INERTIA_REPS[0]:g}"
+    st = "St 0.01"
     row45 = next(l for l in text.splitlines() if l.startswith(f"| 0.45 | {st} | 3 |"))
     row50 = next(l for l in text.splitlines() if l.startswith(f"| 0.50 | {st} | 3 |"))
     cells50 = [c.strip() for c in row50.split("|")]
@@ -171,4 +171,4 @@ def test_inertia_section_pairs_the_packings(tmp_path):
     assert abs(float(cells50[10].split(",")[0])) < 1.0      # unpaired: well within 2
     assert cells50[12].startswith("+5.0 ± 0.3 %")           # paired mean and its error
     assert cells50[13] == "0.50"                             # twice the step: half the steps
-    assert f"phi 0.50: none, not {st}" in text
+    assert "phi 0.50, St: none, not 0.01" in text

@@ -44,10 +44,11 @@ def test_quick_validation_writes_report(tmp_path):
     assert len(lrows) == 1 and "| 2, 1e+07 |" in lrows[0], forcing
     long_rows = list(csv.DictReader(open(tmp_path / "validation" / "gradient_forcing_paper_setting_s32.csv")))
     assert len(long_rows) == 1 and "ycm_g" in long_rows[0] and 0.0 < float(long_rows[0]["ycm"]) < 1e3
-    # the inertia check (part paper-shear-inertia): the same packing at St = Re_p = 1e-2 and 3e-2
-    inertia = text.split("\n## Inertia with several packings")[1].split("\n## ")[0]
-    for st in ("0.01", "0.03"):
-        assert len([l for l in inertia.splitlines() if l.startswith(f"| 0.45 | {st} | 1 |")]) == 1, inertia
+    # the inertia check (part paper-shear-inertia): the same packing at St = Re_p = 1e-2, 3e-2, k~ 3e6
+    inertia = text.split("\n## Inertia and stiffness with several packings")[1].split("\n## ")[0]
+    for setting in ("St 0.01", "St 0.03", "k~ 3e6"):
+        rows = [l for l in inertia.splitlines() if l.startswith(f"| 0.45 | {setting} | 1 |")]
+        assert len(rows) == 1, inertia
     assert "## The paper's headline" in text
     for png in ("viscosities_rolling_yes.png", "ratios_rolling_no.png", "profiles.png",
                 "height.png", "height_series.png", "resusp_vs_shear_22.png",

@@ -296,59 +296,63 @@ def run_resusp_setting(outdir, N=1000, phis=PHIS, strain=STRAIN, checkpoint=CHEC
                      checkpoint, jobs=jobs)
 
 
-#: the inertia check of the paper-scale shear (issue 10 part 4 with several packings): N = 1000,
-#: rolling on, the paper's setting at larger St = Re_p, the campaign's 3 packings
-INERTIA_REPS = (1e-2, 3e-2)
+#: the inertia and stiffness check of the paper-scale shear (issue 10 part 4 with several
+#: packings): N = 1000, rolling on, the paper's setting with one of St = Re_p or k~ changed, the
+#: campaign's 3 packings; (axis, value), the axis "St" (examples/in.shear's Rep) or "k~" (kappa)
+INERTIA_VARIATIONS = (("St", 1e-2), ("St", 3e-2), ("k~", 3e6))
 INERTIA_PHIS = (0.45, 0.50, 0.55)
 
 
-def inertia_file(outdir, rep):
-    return Path(outdir) / f"paper_shear_rep{rep:g}_rolling_yes.csv"
+def inertia_file(outdir, axis, value):
+    tag = f"rep{value:g}" if axis == "St" else f"kappa{_sci(value)}"
+    return Path(outdir) / f"paper_shear_{tag}_rolling_yes.csv"
 
 
-def inertia_points(rep, phis=INERTIA_PHIS, seeds=SEEDS, strain=STRAIN, N=1000):
-    return [dict(p, Rep=rep) for p in points(N, "yes", phis, seeds, strain)]
+def inertia_points(axis, value, phis=INERTIA_PHIS, seeds=SEEDS, strain=STRAIN, N=1000):
+    change = {"Rep": value} if axis == "St" else {"kappa": value}
+    return [dict(p, **change) for p in points(N, "yes", phis, seeds, strain)]
 
 
 def run_inertia(outdir, phis=INERTIA_PHIS, seeds=SEEDS, strain=STRAIN, checkpoint=CHECKPOINT,
-                N=1000, jobs=1, reps=INERTIA_REPS):
-    """The paper-scale points of N = 1000, rolling on, at each St = Re_p of ``reps`` (one rank
-    each; checkpointed and resumable as the others)."""
-    for rep in reps:
-        run_shear_points(inertia_points(rep, phis, seeds, strain, N), inertia_file(outdir, rep),
-                         checkpoint, jobs=jobs)
+                N=1000, jobs=1, variations=INERTIA_VARIATIONS):
+    """The paper-scale points of N = 1000, rolling on, with each change of ``variations`` (one
+    rank each; checkpointed and resumable as the others)."""
+    for axis, value in variations:
+        run_shear_points(inertia_points(axis, value, phis, seeds, strain, N),
+                         inertia_file(outdir, axis, value), checkpoint, jobs=jobs)
 
 
 def inertia_section(outdir):
-    """Report lines: the same packings at St = Re_p = 3e-3 (the campaign) and at each of
-    INERTIA_REPS, per phi the mean over the packings of eta_r, eta_22, eta_33, their difference in
-    combined standard errors, the paired relative change and the cost of a unit of strain (steps per
-    strain, 1/dt)."""
-    runs = [(rep, sweep.read_results(inertia_file(outdir, rep), numeric=True)) for rep in INERTIA_REPS]
-    runs = [(rep, rows) for rep, rows in runs if rows]
+    """Report lines: the same packings at the campaign's setting (St = Re_p = 3e-3, k~ 1e7) and with
+    each change of INERTIA_VARIATIONS, per phi the mean over the packings of eta_r, eta_22, eta_33,
+    their difference in combined standard errors, the paired relative change (Student's t test) and
+    the cost of a unit of strain (steps per strain, 1/dt)."""
+    runs = [(axis, value, sweep.read_results(inertia_file(outdir, axis, value), numeric=True))
+            for axis, value in INERTIA_VARIATIONS]
+    runs = [r for r in runs if r[2]]
     if not runs:
         return []
-    n = int(runs[0][1][0]["N"])
+    n = int(runs[0][2][0]["N"])
     base = [r for r in sweep.read_results(paper_file(outdir, "yes"), numeric=True)
             if int(r["N"]) == n]
-    lines = ["", "## Inertia with several packings: St = Re_p = 3e-3 against "
-             + ", ".join(f"{rep:g}" for rep, _ in runs), "",
-             f"The N = {n} rolling-on points above (the same packings) again at larger St = Re_p "
-             "(part paper-shear-inertia: the same packings, setting and statistics; the time step "
-             "from fix lubrough/timestep 0.8 grows with St). 'difference' is (value at St - value "
-             "at 3e-3) over the two standard errors (of the packings' means) combined; 'paired' "
-             "the mean relative change of each packing's value and its standard error (the same "
-             "packings at both St, so the packing-to-packing spread cancels); 'within' when the "
-             "paired changes of all three pass Student's t test at 95 % (|mean| / error below "
-             "t(0.975, packings - 1); with one packing: the difference within 2); 'cost' the "
-             "ratio of the steps per unit strain.", "",
-             "| phi | St | packings | eta_r (3e-3) | eta_r | eta_22 (3e-3) | eta_22 | eta_33 (3e-3) | "
-             "eta_33 | difference (eta_r, eta_22, eta_33) | within | paired (eta_r, eta_22, eta_33) | "
-             "cost |",
+    lines = ["", "## Inertia and stiffness with several packings: St = Re_p = 3e-3 and k~ 1e7 "
+             "against " + ", ".join(f"{axis} {_sci(value)}" for axis, value, _ in runs), "",
+             f"The N = {n} rolling-on points above (the same packings) again with one setting "
+             "changed (part paper-shear-inertia: the same packings, setting and statistics otherwise; "
+             "the time step from fix lubrough/timestep 0.8 grows with St and falls with k~). "
+             "'difference' is (changed - campaign) over the two standard errors (of the packings' "
+             "means) combined; 'paired' the mean relative change of each packing's value and its "
+             "standard error (the same packings in both, so the packing-to-packing spread cancels); "
+             "'within' when the paired changes of all three pass Student's t test at 95 % (|mean| / "
+             "error below t(0.975, packings - 1); with one packing: the difference within 2); "
+             "'cost' the ratio of the steps per unit strain.", "",
+             "| phi | setting | packings | eta_r (campaign) | eta_r | eta_22 (campaign) | eta_22 | "
+             "eta_33 (campaign) | eta_33 | difference (eta_r, eta_22, eta_33) | within | "
+             "paired (eta_r, eta_22, eta_33) | cost |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     verdicts = {}
-    for phi in sorted({float(r["phi"]) for _, rows in runs for r in rows}):
-        for rep, rows in runs:
+    for phi in sorted({float(r["phi"]) for _, _, rows in runs for r in rows}):
+        for axis, value, rows in runs:
             new = [r for r in rows if math.isclose(float(r["phi"]), phi)]
             seeds = {r["seed"] for r in new}
             old = [r for r in base if math.isclose(float(r["phi"]), phi) and r["seed"] in seeds]
@@ -372,26 +376,29 @@ def inertia_section(outdir):
                 within = all(t <= student_t.ppf(0.975, len(new) - 1) for t in ts)
             else:
                 within = all(abs(z) <= 2.0 for z in zs)
-            verdicts.setdefault(phi, []).append((rep, within, cost))
-            lines.append(f"| {phi:.2f} | {rep:g} | {len(new)} | " + " | ".join(cells) + " | "
-                         f"{', '.join(f'{z:+.1f}' for z in zs)} | {'yes' if within else 'no'} | "
+            verdicts.setdefault((phi, axis), []).append((value, within, cost))
+            lines.append(f"| {phi:.2f} | {axis} {_sci(value)} | {len(new)} | " + " | ".join(cells)
+                         + f" | {', '.join(f'{z:+.1f}' for z in zs)} | {'yes' if within else 'no'} | "
                          f"{', '.join(paired)} | {cost:.2f} |")
     summary = []
-    for phi, v in verdicts.items():
-        ok = [(rep, cost) for rep, w, cost in sorted(v) if w]
-        first_out = next((rep for rep, w, _ in sorted(v) if not w), None)
-        # the cheapest St whose every smaller St (of the table) passes too
-        chain = [(rep, cost) for rep, cost in ok if first_out is None or rep < first_out]
-        summary.append(f"phi {phi:.2f}: " + (f"St {chain[-1][0]:g} (cost {chain[-1][1]:.2f})"
-                                             if chain else "none")
-                       + (f", not {first_out:g}" if first_out is not None else ""))
-    lines += ["", "The largest St whose viscosities pass (and every smaller one of the table): "
-              + "; ".join(summary) + "."]
-    lines += ["", "The examples keep St = Re_p = 3e-3: it is the paper's criterion (Re_p < 5e-3) and "
-              "the one setting of every scene of this report, and the campaign's points do not name "
-              "Re_p (they run the example's default), so a changed default would change what a "
-              "resumed point runs. The table says what a larger St costs in accuracy at this "
-              "resolution (3 packings, 4.5 strain units).", ""]
+    for (phi, axis), v in verdicts.items():
+        v = sorted(v, key=lambda x: -x[2])    # the dearest first
+        first_out = next((value for value, w, _ in v if not w), None)
+        chain = []
+        for value, w, cost in v:
+            if not w:
+                break
+            chain.append((value, cost))
+        summary.append(f"phi {phi:.2f}, {axis}: " + (f"{_sci(chain[-1][0])} (cost {chain[-1][1]:.2f})"
+                                                     if chain else "none")
+                       + (f", not {_sci(first_out)}" if first_out is not None else ""))
+    lines += ["", "The cheapest change whose viscosities pass (and every dearer one of the table on "
+              "its axis): " + "; ".join(summary) + "."]
+    lines += ["", "The examples keep St = Re_p = 3e-3 and k~ 1e7: St 3e-3 is the paper's criterion "
+              "(Re_p < 5e-3), both are the one setting of every scene of this report, and the "
+              "campaign's points do not name Re_p (they run the example's default), so a changed "
+              "default would change what a resumed point runs. The table says what a cheaper "
+              "setting costs in accuracy at this resolution (3 packings, 4.5 strain units).", ""]
     return lines
 
 

@@ -21,9 +21,9 @@
    profiles with shear of the same suspension as well as with the paper-setting shear; and the
    other way round, the resuspension scenes at the paper-scale setting (cutoff 2, k~ 1e7, N = 400):
    the gradient scene in part gradient-forcing, the vorticity scene in part resusp-paper-setting.
-6. Inertia with several packings (part paper-shear-inertia): the N = 1000 rolling-on points of
-   part 4 at phi 0.45, 0.50, 0.55 again at St = Re_p = 1e-2 and 3e-2, against the campaign's
-   3e-3.
+6. Inertia and stiffness with several packings (part paper-shear-inertia): the N = 1000
+   rolling-on points of part 4 at phi 0.45, 0.50, 0.55 again at St = Re_p = 1e-2 and 3e-2 and at
+   k~ = 3e6, against the campaign's St 3e-3, k~ 1e7.
 Writes <out>/validation.md, the plots under <out>/validation/ and the raw tables (CSV) there;
 the sweeps resume (a re-run skips finished points). Prints the time it took.
 """
