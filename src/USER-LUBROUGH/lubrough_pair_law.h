@@ -369,14 +369,26 @@ struct StepStiffness {
   double rotational;    // rolling / twisting springs (torque / angle)
 };
 
+/* the parameters of a pair's normal element with the effects read from s.effects at run time
+   (PairLaw::normal_params is the force loop's, with the effects fixed at compile time) */
+
+inline NormalParams pair_normal_params(const LawSettings &s, const PairInput &in)
+{
+  return {squeeze_resistance(s, in.ri, in.rj),
+          in.kn,
+          (s.effects & CONTACT) ? s.keps_ratio * in.kn : 0.0,
+          in.hc,
+          s.theta,
+          GAP_FLOOR * in.hc};
+}
+
 /* the true gap the law would use for a pair in range: its stored state, the first-step gap of a
    pair not tracked yet, or the algebraic gap without normal lubrication */
 
 inline double pair_gap(const LawSettings &s, const HistoryLayout &h, const PairInput &in, int touch,
                        const double *hist)
 {
-  NormalParams np{0.0,   in.kn,   (s.effects & CONTACT) ? s.keps_ratio * in.kn : 0.0,
-                  in.hc, s.theta, GAP_FLOOR * in.hc};
+  const NormalParams np = pair_normal_params(s, in);
   if (!(s.effects & LUBN)) return normal_gap_nolub(np, in.un);
   if (touch) return hist[h.u];
   return (in.un > in.hc) ? in.un : first_contact_gap(np, in.un);
@@ -390,7 +402,7 @@ inline bool pair_slipping(const LawSettings &s, const HistoryLayout &h, const Pa
                           double u, int touch, const double *hist)
 {
   if (!(s.effects & FRICTION) || !(s.effects & CONTACT) || !touch || u >= in.hc) return false;
-  const double cap = in.mu * s.keps_ratio * in.kn * (in.hc - u);
+  const double cap = in.mu * normal_contact_force(pair_normal_params(s, in), NormalState{u, 0.0});
   const double *f = &hist[h.ft];
   return std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]) >= (1.0 - SLIP_TOLERANCE) * cap;
 }
@@ -400,15 +412,14 @@ inline StepStiffness step_stiffness(const LawSettings &s, const PairInput &in, d
 {
   const int e = s.effects;
   const bool incontact = (e & CONTACT) && u < in.hc;
-  const double keps = (e & CONTACT) ? s.keps_ratio * in.kn : 0.0;
+  const NormalParams np = pair_normal_params(s, in);
   const double abar = 0.5 * (in.ri + in.rj);
   StepStiffness k{0.0, 0.0, 0.0};
   if (e & LUBN) {
-    const double par =
-        squeeze_resistance(s, in.ri, in.rj) / (u * s.theta * dt) + (incontact ? keps : 0.0);
+    const double par = np.nu / (u * np.theta * dt) + (incontact ? np.keps : 0.0);
     k.normal = in.kn * par / (in.kn + par);
   } else if (incontact)
-    k.normal = in.kn * keps / (in.kn + keps);
+    k.normal = in.kn * np.keps / (in.kn + np.keps);
   if ((e & FRICTION) && incontact && !slipping)
     k.tangential = in.kt;
   else if (e & LUBT) {

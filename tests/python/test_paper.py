@@ -172,3 +172,5 @@ def test_inertia_section_pairs_the_packings(tmp_path):
     assert cells50[12].startswith("+5.0 ± 0.3 %")           # paired mean and its error
     assert cells50[13] == "0.50"                             # twice the step: half the steps
     assert "phi 0.50, St: none, not 0.01" in text
+    # a pass states its resolution: t(0.975, 2) x the paired error of the +-0.5 % scatter
+    assert "phi 0.45, St: 0.01 (cost 0.50, its changes resolved to ± 1 %)" in text

@@ -358,7 +358,7 @@ def inertia_section(outdir):
             old = [r for r in base if math.isclose(float(r["phi"]), phi) and r["seed"] in seeds]
             if not new or len(old) != len(new):
                 continue
-            cells, zs, paired, ts = [], [], [], []
+            cells, zs, paired, ts, ses = [], [], [], [], []
             by_seed = {r["seed"]: r for r in old}
             for name in STEADY:
                 (m0, e0, _), (m1, e1, _) = combine(old, name), combine(new, name)
@@ -370,30 +370,40 @@ def inertia_section(outdir):
                               + (f" ± {100 * se:.1f} %" if math.isfinite(se) else " %"))
                 m = abs(rel.mean())
                 ts.append(m / se if se > 0 else (0.0 if m == 0 else float("inf")))
+                ses.append(se)
             cost = np.mean([float(r["dt"]) for r in old]) / np.mean([float(r["dt"]) for r in new])
+            resolved = float("nan")    # the largest 95 % half-width of the paired changes
             if len(new) > 1:
                 from scipy.stats import t as student_t
-                within = all(t <= student_t.ppf(0.975, len(new) - 1) for t in ts)
+                tcrit = student_t.ppf(0.975, len(new) - 1)
+                within = all(t <= tcrit for t in ts)
+                resolved = tcrit * max(ses)
             else:
                 within = all(abs(z) <= 2.0 for z in zs)
-            verdicts.setdefault((phi, axis), []).append((value, within, cost))
+            verdicts.setdefault((phi, axis), []).append((value, within, cost, resolved))
             lines.append(f"| {phi:.2f} | {axis} {_sci(value)} | {len(new)} | " + " | ".join(cells)
                          + f" | {', '.join(f'{z:+.1f}' for z in zs)} | {'yes' if within else 'no'} | "
                          f"{', '.join(paired)} | {cost:.2f} |")
     summary = []
     for (phi, axis), v in verdicts.items():
         v = sorted(v, key=lambda x: -x[2])    # the dearest first
-        first_out = next((value for value, w, _ in v if not w), None)
+        first_out = next((value for value, w, _, _ in v if not w), None)
         chain = []
-        for value, w, cost in v:
+        for value, w, cost, resolved in v:
             if not w:
                 break
-            chain.append((value, cost))
-        summary.append(f"phi {phi:.2f}, {axis}: " + (f"{_sci(chain[-1][0])} (cost {chain[-1][1]:.2f})"
-                                                     if chain else "none")
+            chain.append((value, cost, resolved))
+        best = ""
+        if chain:
+            value, cost, resolved = chain[-1]
+            best = f"{_sci(value)} (cost {cost:.2f}" + (
+                f", its changes resolved to ± {100 * resolved:.0f} %)" if math.isfinite(resolved)
+                else ")")
+        summary.append(f"phi {phi:.2f}, {axis}: " + (best or "none")
                        + (f", not {_sci(first_out)}" if first_out is not None else ""))
     lines += ["", "The cheapest change whose viscosities pass (and every dearer one of the table on "
-              "its axis): " + "; ".join(summary) + "."]
+              "its axis), with the 95 % half-width of its largest paired error: a pass says the "
+              "change is smaller than that, not that it is zero: " + "; ".join(summary) + "."]
     lines += ["", "The examples keep St = Re_p = 3e-3 and k~ 1e7: St 3e-3 is the paper's criterion "
               "(Re_p < 5e-3), both are the one setting of every scene of this report, and the "
               "campaign's points do not name Re_p (they run the example's default), so a changed "
