@@ -174,3 +174,32 @@ def test_inertia_section_pairs_the_packings(tmp_path):
     assert "phi 0.50, St: none, not 0.01" in text
     # a pass states its resolution: t(0.975, 2) x the paired error of the +-0.5 % scatter
     assert "phi 0.45, St: 0.01 (cost 0.50, its changes resolved to ± 1 %)" in text
+
+
+def test_inertia_section_adds_the_extra_packings(tmp_path):
+    """Packings run at both settings outside the campaign (inertia_base_file) join the pairs: 5
+    packings where the campaign has 3, each paired with its own base run (a +2 % change on the
+    extra packings only shows in the paired mean as 2 x 2 / 5 = +0.8 %); a change run on a packing
+    whose base run is missing is left out of the row, not paired with another packing."""
+    base_vals = {4928: 100.0, 7411: 120.0, 9157: 80.0, 1201: 110.0, 2333: 90.0}
+
+    def rows(seeds, shift, dt):
+        return [dict(phi=0.50, N=1000, seed=s, dt=dt,
+                     **{n: base_vals[s] * (1 + (shift if s in (1201, 2333) else 0.0))
+                        for n in paper.STEADY},
+                     **{f"{n}_err": 2.0 for n in paper.STEADY}) for s in seeds]
+
+    _write_points(paper.paper_file(tmp_path, "yes"), rows((4928, 7411, 9157), 0.0, 1e-5))
+    _write_points(paper.inertia_base_file(tmp_path), rows((1201, 2333), 0.0, 1e-5))
+    _write_points(paper.inertia_file(tmp_path, "St", 1e-2),
+                  rows((4928, 7411, 9157, 1201, 2333), 0.02, 2e-5))
+    text = "\n".join(paper.inertia_section(tmp_path))
+    row = next(l for l in text.splitlines() if l.startswith("| 0.50 | St 0.01 |"))
+    cells = [c.strip() for c in row.split("|")]
+    assert cells[3] == "5"
+    assert cells[12].startswith("+0.8 ±")
+    # without their base runs the extra packings are not paired: the campaign's 3 remain
+    paper.inertia_base_file(tmp_path).unlink()
+    row = next(l for l in paper.inertia_section(tmp_path) if l.startswith("| 0.50 | St 0.01 |"))
+    cells = [c.strip() for c in row.split("|")]
+    assert cells[3] == "3" and cells[12].startswith("+0.0 ±")

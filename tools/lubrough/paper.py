@@ -301,11 +301,23 @@ def run_resusp_setting(outdir, N=1000, phis=PHIS, strain=STRAIN, checkpoint=CHEC
 #: campaign's 3 packings; (axis, value), the axis "St" (examples/in.shear's Rep) or "k~" (kappa)
 INERTIA_VARIATIONS = (("St", 1e-2), ("St", 3e-2), ("k~", 3e6))
 INERTIA_PHIS = (0.45, 0.50, 0.55)
+#: packings beyond the campaign's for the cheapest passing change (St 1e-2): with 3 packings a
+#: pass bounds its paired change only to 19-66 % (t(0.975, 2) = 4.3); these run both at the
+#: campaign's setting (naming its Re_p, 3e-3, so that no default of examples/in.shear decides
+#: it) and at St 1e-2, so that both sides of every pair are the same packing
+INERTIA_EXTRA_SEEDS = (1201, 2333, 3571, 5003, 6151, 8089)
+INERTIA_EXTRA_VARIATIONS = (("St", 1e-2),)
+INERTIA_BASE_REP = 3e-3
 
 
 def inertia_file(outdir, axis, value):
     tag = f"rep{value:g}" if axis == "St" else f"kappa{_sci(value)}"
     return Path(outdir) / f"paper_shear_{tag}_rolling_yes.csv"
+
+
+def inertia_base_file(outdir):
+    """The campaign's setting on the extra packings (INERTIA_EXTRA_SEEDS)."""
+    return Path(outdir) / "paper_shear_inertia_base_rolling_yes.csv"
 
 
 def inertia_points(axis, value, phis=INERTIA_PHIS, seeds=SEEDS, strain=STRAIN, N=1000):
@@ -314,12 +326,21 @@ def inertia_points(axis, value, phis=INERTIA_PHIS, seeds=SEEDS, strain=STRAIN, N
 
 
 def run_inertia(outdir, phis=INERTIA_PHIS, seeds=SEEDS, strain=STRAIN, checkpoint=CHECKPOINT,
-                N=1000, jobs=1, variations=INERTIA_VARIATIONS):
+                N=1000, jobs=1, variations=INERTIA_VARIATIONS, extra_seeds=INERTIA_EXTRA_SEEDS):
     """The paper-scale points of N = 1000, rolling on, with each change of ``variations`` (one
-    rank each; checkpointed and resumable as the others)."""
+    rank each; checkpointed and resumable as the others); then, on the ``extra_seeds``, the
+    campaign's setting (Re_p named) and each change of INERTIA_EXTRA_VARIATIONS, packing by
+    packing so that every finished packing adds a pair."""
     for axis, value in variations:
         run_shear_points(inertia_points(axis, value, phis, seeds, strain, N),
                          inertia_file(outdir, axis, value), checkpoint, jobs=jobs)
+    for seed in extra_seeds:
+        run_shear_points(inertia_points("St", INERTIA_BASE_REP, phis, (seed,), strain, N),
+                         inertia_base_file(outdir), checkpoint, jobs=jobs)
+        for axis, value in INERTIA_EXTRA_VARIATIONS:
+            if (axis, value) in variations:
+                run_shear_points(inertia_points(axis, value, phis, (seed,), strain, N),
+                                 inertia_file(outdir, axis, value), checkpoint, jobs=jobs)
 
 
 def inertia_section(outdir):
@@ -335,10 +356,15 @@ def inertia_section(outdir):
     n = int(runs[0][2][0]["N"])
     base = [r for r in sweep.read_results(paper_file(outdir, "yes"), numeric=True)
             if int(r["N"]) == n]
+    if inertia_base_file(outdir).exists():
+        base += [r for r in sweep.read_results(inertia_base_file(outdir), numeric=True)
+                 if int(r["N"]) == n]
     lines = ["", "## Inertia and stiffness with several packings: St = Re_p = 3e-3 and k~ 1e7 "
              "against " + ", ".join(f"{axis} {_sci(value)}" for axis, value, _ in runs), "",
              f"The N = {n} rolling-on points above (the same packings) again with one setting "
-             "changed (part paper-shear-inertia: the same packings, setting and statistics otherwise; "
+             "changed, and for St 1e-2 more packings run at both settings (the campaign's Re_p "
+             "named; paper_shear_inertia_base_rolling_yes.csv) "
+             "(part paper-shear-inertia: the same packings, setting and statistics otherwise; "
              "the time step from fix lubrough/timestep 0.8 grows with St and falls with k~). "
              "'difference' is (changed - campaign) over the two standard errors (of the packings' "
              "means) combined; 'paired' the mean relative change of each packing's value and its "
@@ -350,12 +376,15 @@ def inertia_section(outdir):
              "eta_33 (campaign) | eta_33 | difference (eta_r, eta_22, eta_33) | within | "
              "paired (eta_r, eta_22, eta_33) | cost |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    verdicts = {}
+    verdicts, npack = {}, {}
     for phi in sorted({float(r["phi"]) for _, _, rows in runs for r in rows}):
         for axis, value, rows in runs:
             new = [r for r in rows if math.isclose(float(r["phi"]), phi)]
             seeds = {r["seed"] for r in new}
             old = [r for r in base if math.isclose(float(r["phi"]), phi) and r["seed"] in seeds]
+            # only packings with both runs are compared (a change whose base run has not
+            # finished yet waits for it)
+            new = [r for r in new if r["seed"] in {o["seed"] for o in old}]
             if not new or len(old) != len(new):
                 continue
             cells, zs, paired, ts, ses = [], [], [], [], []
@@ -381,6 +410,7 @@ def inertia_section(outdir):
             else:
                 within = all(abs(z) <= 2.0 for z in zs)
             verdicts.setdefault((phi, axis), []).append((value, within, cost, resolved))
+            npack[(axis, value)] = max(npack.get((axis, value), 0), len(new))
             lines.append(f"| {phi:.2f} | {axis} {_sci(value)} | {len(new)} | " + " | ".join(cells)
                          + f" | {', '.join(f'{z:+.1f}' for z in zs)} | {'yes' if within else 'no'} | "
                          f"{', '.join(paired)} | {cost:.2f} |")
@@ -404,11 +434,13 @@ def inertia_section(outdir):
     lines += ["", "The cheapest change whose viscosities pass (and every dearer one of the table on "
               "its axis), with the 95 % half-width of its largest paired error: a pass says the "
               "change is smaller than that, not that it is zero: " + "; ".join(summary) + "."]
+    counts = "; ".join(f"{axis} {_sci(value)}: {k}" for (axis, value), k in npack.items())
     lines += ["", "The examples keep St = Re_p = 3e-3 and k~ 1e7: St 3e-3 is the paper's criterion "
               "(Re_p < 5e-3), both are the one setting of every scene of this report, and the "
               "campaign's points do not name Re_p (they run the example's default), so a changed "
               "default would change what a resumed point runs. The table says what a cheaper "
-              "setting costs in accuracy at this resolution (3 packings, 4.5 strain units).", ""]
+              f"setting costs in accuracy at this resolution (packings per setting, {counts}; 4.5 "
+              "strain units).", ""]
     return lines
 
 
