@@ -4,6 +4,7 @@ extrapolation in 1/N against an exact line and against the analytic error of a t
 the combination of independent packings, and phi_m of Maron-Pierce data."""
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -203,3 +204,17 @@ def test_inertia_section_adds_the_extra_packings(tmp_path):
     row = next(l for l in paper.inertia_section(tmp_path) if l.startswith("| 0.50 | St 0.01 |"))
     cells = [c.strip() for c in row.split("|")]
     assert cells[3] == "3" and cells[12].startswith("+0.0 ±")
+
+
+def test_campaign_ran_with_the_example_defaults():
+    """The campaign's points leave Re_p, the step factor and theta to examples/in.shear's defaults:
+    those defaults must still be the values the stored points ran with."""
+    text = (paper.REPO / "examples" / "in.shear").read_text()
+    for name, value in paper.EXAMPLE_DEFAULTS_RUN.items():
+        m = re.search(rf"^variable\s+{name}\s+index\s+(\S+)", text, re.M)
+        assert m, f"examples/in.shear has no default for {name}"
+        assert float(m.group(1)) == value, (
+            f"examples/in.shear's default {name} = {m.group(1)} is not the {value:g} that the "
+            f"campaign's points ran with: have the points name {name} = {value:g} first")
+        for p in paper.points(1000, "yes"):
+            assert name not in p

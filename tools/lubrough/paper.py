@@ -43,6 +43,13 @@ STEADY = ("etar", "eta22", "eta33")
 TRUNCATION = "pymbar"
 
 
+#: examples/in.shear's defaults that the campaign's points do not name, at the values every point
+#: of doc/validation/ ran with: tests/python/test_paper.py ties them to the example, so that a
+#: changed default cannot change unnoticed what a resumed or rerun point computes (a new default
+#: needs these points to name the old value first)
+EXAMPLE_DEFAULTS_RUN = {"Rep": 3e-3, "dtfactor": 0.8, "dtfrac": 0.0, "theta": 0.55}
+
+
 def paper_file(outdir, rolling):
     return Path(outdir) / f"paper_shear_rolling_{rolling}.csv"
 
