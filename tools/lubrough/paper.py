@@ -430,24 +430,27 @@ def inertia_section(outdir):
             if not w:
                 break
             chain.append((value, cost, resolved))
-        best = ""
-        if chain:
-            value, cost, resolved = chain[-1]
-            best = f"{_sci(value)} (cost {cost:.2f}" + (
+        # the cheapest first, then the dearer passing ones with their own resolution (a dearer
+        # one may rest on more packings)
+        best = ", then ".join(
+            f"{_sci(value)} (cost {cost:.2f}" + (
                 f", its changes resolved to ± {100 * resolved:.0f} %)" if math.isfinite(resolved)
-                else ")")
+                else ")") for value, cost, resolved in reversed(chain))
         summary.append(f"phi {phi:.2f}, {axis}: " + (best or "none")
                        + (f", not {_sci(first_out)}" if first_out is not None else ""))
     lines += ["", "The cheapest change whose viscosities pass (and every dearer one of the table on "
-              "its axis), with the 95 % half-width of its largest paired error: a pass says the "
+              "its axis, after it), with the 95 % half-width of its largest paired error: a pass says the "
               "change is smaller than that, not that it is zero: " + "; ".join(summary) + "."]
     counts = "; ".join(f"{axis} {_sci(value)}: {k}" for (axis, value), k in npack.items())
     lines += ["", "The examples keep St = Re_p = 3e-3 and k~ 1e7: St 3e-3 is the paper's criterion "
-              "(Re_p < 5e-3), both are the one setting of every scene of this report, and the "
-              "campaign's points do not name Re_p (they run the example's default), so a changed "
-              "default would change what a resumed point runs. The table says what a cheaper "
-              f"setting costs in accuracy at this resolution (packings per setting, {counts}; 4.5 "
-              "strain units).", ""]
+              "(Re_p < 5e-3, from its finding that inertia enhances resuspension from Re_p ~ 5e-3 "
+              "on, in the resuspension scenes, which this check does not cover), both are the one "
+              "setting of every scene of this report, and the campaign's points leave Re_p to the "
+              "example's default (a test ties that default to the value they ran with). For "
+              "homogeneous shear at these phi the table is what a cheaper setting costs in "
+              f"accuracy (packings per setting, {counts}; 4.5 strain units each): "
+              "`examples/in.shear -var Rep 1e-2` is the measured cheaper choice where its row "
+              "passes.", ""]
     return lines
 
 
