@@ -172,6 +172,7 @@ def test_inertia_section_pairs_the_packings(tmp_path):
     assert abs(float(cells50[10].split(",")[0])) < 1.0      # unpaired: well within 2
     assert cells50[12].startswith("+5.0 ± 0.3 %")           # paired mean and its error
     assert cells50[13] == "0.50"                             # twice the step: half the steps
+    assert cells50[14] == ""                                 # no packings beyond the campaign's
     assert "phi 0.50, St: none, not 0.01" in text
     # a pass states its resolution: t(0.975, 2) x the paired error of the +-0.5 % scatter
     assert "phi 0.45, St: 0.01 (cost 0.50, its changes resolved to ± 1 %)" in text
@@ -199,6 +200,8 @@ def test_inertia_section_adds_the_extra_packings(tmp_path):
     cells = [c.strip() for c in row.split("|")]
     assert cells[3] == "5"
     assert cells[12].startswith("+0.8 ±")
+    # the campaign's 3 packings alone (no change on them) pass too
+    assert cells[14] == "yes"
     # without their base runs the extra packings are not paired: the campaign's 3 remain
     paper.inertia_base_file(tmp_path).unlink()
     row = next(l for l in paper.inertia_section(tmp_path) if l.startswith("| 0.50 | St 0.01 |"))

@@ -308,12 +308,13 @@ def run_resusp_setting(outdir, N=1000, phis=PHIS, strain=STRAIN, checkpoint=CHEC
 #: campaign's 3 packings; (axis, value), the axis "St" (examples/in.shear's Rep) or "k~" (kappa)
 INERTIA_VARIATIONS = (("St", 1e-2), ("St", 3e-2), ("k~", 3e6))
 INERTIA_PHIS = (0.45, 0.50, 0.55)
-#: packings beyond the campaign's for the cheapest passing change (St 1e-2): with 3 packings a
+#: packings beyond the campaign's for the St changes (the cheapest settings): with 3 packings a
 #: pass bounds its paired change only to 19-66 % (t(0.975, 2) = 4.3); these run both at the
 #: campaign's setting (naming its Re_p, 3e-3, so that no default of examples/in.shear decides
-#: it) and at St 1e-2, so that both sides of every pair are the same packing
+#: it) and at each St of INERTIA_EXTRA_VARIATIONS, so that both sides of every pair are the same
+#: packing
 INERTIA_EXTRA_SEEDS = (1201, 2333, 3571, 5003, 6151, 8089)
-INERTIA_EXTRA_VARIATIONS = (("St", 1e-2),)
+INERTIA_EXTRA_VARIATIONS = (("St", 1e-2), ("St", 3e-2))
 INERTIA_BASE_REP = 3e-3
 
 
@@ -350,6 +351,25 @@ def run_inertia(outdir, phis=INERTIA_PHIS, seeds=SEEDS, strain=STRAIN, checkpoin
                                  inertia_file(outdir, axis, value), checkpoint, jobs=jobs)
 
 
+def _paired_verdict(new, by_seed, zs):
+    """Student's t test at 95 % of the per-packing relative changes of STEADY (rows ``new``, their
+    base runs ``by_seed``): (all within, the 'mean +- error %' texts, the largest 95 % half-width);
+    with one packing, the unpaired differences ``zs`` (in combined errors) within 2."""
+    paired, ts, ses = [], [], []
+    for name in STEADY:
+        rel = np.array([float(r[name]) / float(by_seed[r["seed"]][name]) - 1.0 for r in new])
+        se = rel.std(ddof=1) / math.sqrt(rel.size) if rel.size > 1 else float("nan")
+        paired.append(f"{100 * rel.mean():+.1f}" + (f" ± {100 * se:.1f} %" if math.isfinite(se) else " %"))
+        m = abs(rel.mean())
+        ts.append(m / se if se > 0 else (0.0 if m == 0 else float("inf")))
+        ses.append(se)
+    if len(new) > 1:
+        from scipy.stats import t as student_t
+        tcrit = student_t.ppf(0.975, len(new) - 1)
+        return all(t <= tcrit for t in ts), paired, tcrit * max(ses)
+    return all(abs(z) <= 2.0 for z in zs), paired, float("nan")
+
+
 def inertia_section(outdir):
     """Report lines: the same packings at the campaign's setting (St = Re_p = 3e-3, k~ 1e7) and with
     each change of INERTIA_VARIATIONS, per phi the mean over the packings of eta_r, eta_22, eta_33,
@@ -369,8 +389,8 @@ def inertia_section(outdir):
     lines = ["", "## Inertia and stiffness with several packings: St = Re_p = 3e-3 and k~ 1e7 "
              "against " + ", ".join(f"{axis} {_sci(value)}" for axis, value, _ in runs), "",
              f"The N = {n} rolling-on points above (the same packings) again with one setting "
-             "changed, and for St 1e-2 more packings run at both settings (the campaign's Re_p "
-             "named; paper_shear_inertia_base_rolling_yes.csv) "
+             "changed, and for the St changes more packings run at both settings (the "
+             "campaign's Re_p named; paper_shear_inertia_base_rolling_yes.csv) "
              "(part paper-shear-inertia: the same packings, setting and statistics otherwise; "
              "the time step from fix lubrough/timestep 0.8 grows with St and falls with k~). "
              "'difference' is (changed - campaign) over the two standard errors (of the packings' "
@@ -381,8 +401,8 @@ def inertia_section(outdir):
              "'cost' the ratio of the steps per unit strain.", "",
              "| phi | setting | packings | eta_r (campaign) | eta_r | eta_22 (campaign) | eta_22 | "
              "eta_33 (campaign) | eta_33 | difference (eta_r, eta_22, eta_33) | within | "
-             "paired (eta_r, eta_22, eta_33) | cost |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "paired (eta_r, eta_22, eta_33) | cost | within, the campaign's packings alone |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     verdicts, npack = {}, {}
     for phi in sorted({float(r["phi"]) for _, _, rows in runs for r in rows}):
         for axis, value, rows in runs:
@@ -394,33 +414,25 @@ def inertia_section(outdir):
             new = [r for r in new if r["seed"] in {o["seed"] for o in old}]
             if not new or len(old) != len(new):
                 continue
-            cells, zs, paired, ts, ses = [], [], [], [], []
+            cells, zs = [], []
             by_seed = {r["seed"]: r for r in old}
             for name in STEADY:
                 (m0, e0, _), (m1, e1, _) = combine(old, name), combine(new, name)
                 zs.append((m1 - m0) / math.hypot(e0, e1))
                 cells += [_fmt(m0, e0, 4), _fmt(m1, e1, 4)]
-                rel = np.array([float(r[name]) / float(by_seed[r["seed"]][name]) - 1.0 for r in new])
-                se = rel.std(ddof=1) / math.sqrt(rel.size) if rel.size > 1 else float("nan")
-                paired.append(f"{100 * rel.mean():+.1f}"
-                              + (f" ± {100 * se:.1f} %" if math.isfinite(se) else " %"))
-                m = abs(rel.mean())
-                ts.append(m / se if se > 0 else (0.0 if m == 0 else float("inf")))
-                ses.append(se)
+            within, paired, resolved = _paired_verdict(new, by_seed, zs)
+            # the same test on the campaign's packings alone, where more were run: what the
+            # verdict was before them
+            camp = [r for r in new if int(float(r["seed"])) in SEEDS]
+            within_camp = (_paired_verdict(camp, by_seed, zs)[0]
+                           if 1 < len(camp) < len(new) else None)
             cost = np.mean([float(r["dt"]) for r in old]) / np.mean([float(r["dt"]) for r in new])
-            resolved = float("nan")    # the largest 95 % half-width of the paired changes
-            if len(new) > 1:
-                from scipy.stats import t as student_t
-                tcrit = student_t.ppf(0.975, len(new) - 1)
-                within = all(t <= tcrit for t in ts)
-                resolved = tcrit * max(ses)
-            else:
-                within = all(abs(z) <= 2.0 for z in zs)
             verdicts.setdefault((phi, axis), []).append((value, within, cost, resolved))
             npack[(axis, value)] = max(npack.get((axis, value), 0), len(new))
             lines.append(f"| {phi:.2f} | {axis} {_sci(value)} | {len(new)} | " + " | ".join(cells)
                          + f" | {', '.join(f'{z:+.1f}' for z in zs)} | {'yes' if within else 'no'} | "
-                         f"{', '.join(paired)} | {cost:.2f} |")
+                         f"{', '.join(paired)} | {cost:.2f} | "
+                         + ("" if within_camp is None else ("yes" if within_camp else "no")) + " |")
     summary = []
     for (phi, axis), v in verdicts.items():
         v = sorted(v, key=lambda x: -x[2])    # the dearest first
@@ -449,8 +461,10 @@ def inertia_section(outdir):
               "example's default (a test ties that default to the value they ran with). For "
               "homogeneous shear at these phi the table is what a cheaper setting costs in "
               f"accuracy (packings per setting, {counts}; 4.5 strain units each): "
-              "`examples/in.shear -var Rep 1e-2` is the measured cheaper choice where its row "
-              "passes.", ""]
+              "`examples/in.shear -var Rep R` at an R whose row passes is the measured cheaper "
+              "choice there. The last column is the test on the campaign's packings alone where "
+              "more were run: where it says no and the row yes, the spread of a few packings' "
+              "paired changes understated their error.", ""]
     return lines
 
 

@@ -23,8 +23,8 @@
    the gradient scene in part gradient-forcing, the vorticity scene in part resusp-paper-setting.
 6. Inertia and stiffness with several packings (part paper-shear-inertia): the N = 1000
    rolling-on points of part 4 at phi 0.45, 0.50, 0.55 again at St = Re_p = 1e-2 and 3e-2 and at
-   k~ = 3e6, against the campaign's St 3e-3, k~ 1e7; St 1e-2 also on 6 more packings, each run
-   at both settings, so that its verdict rests on 9 pairs.
+   k~ = 3e6, against the campaign's St 3e-3, k~ 1e7; St 1e-2 and 3e-2 also on 6 more packings,
+   each run at both settings, so that their verdicts rest on 9 pairs.
 Writes <out>/validation.md, the plots under <out>/validation/ and the raw tables (CSV) there;
 the sweeps resume (a re-run skips finished points). Prints the time it took.
 """
