@@ -199,6 +199,7 @@ def test_every_refreshes_the_estimate_during_the_run(tmp_path):
     lmp.close()
     text = open(tmp_path / "log").read()
     assert "smallest estimated stable step of this run" in text
+    assert "is below the time step" not in text
 
 
 def test_every_reports_the_median_of_its_estimates(tmp_path):
@@ -228,7 +229,6 @@ def test_every_reports_the_median_of_its_estimates(tmp_path):
         assert median == pytest.approx(float(np.median(values)), rel=1e-12)
         text = log.read_text()
         assert f"over {len(values)} estimates" in text
-    assert "is below the time step" not in text
 
 
 def fixed_point(gap):

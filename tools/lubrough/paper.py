@@ -315,7 +315,7 @@ INERTIA_PHIS = (0.45, 0.50, 0.55)
 #: packing
 INERTIA_EXTRA_SEEDS = (1201, 2333, 3571, 5003, 6151, 8089)
 INERTIA_EXTRA_VARIATIONS = (("St", 1e-2), ("St", 3e-2))
-INERTIA_BASE_REP = 3e-3
+INERTIA_BASE_REP = EXAMPLE_DEFAULTS_RUN["Rep"]
 
 
 def inertia_file(outdir, axis, value):
@@ -359,7 +359,8 @@ def _paired_verdict(new, by_seed, zs):
     for name in STEADY:
         rel = np.array([float(r[name]) / float(by_seed[r["seed"]][name]) - 1.0 for r in new])
         se = rel.std(ddof=1) / math.sqrt(rel.size) if rel.size > 1 else float("nan")
-        paired.append(f"{100 * rel.mean():+.1f}" + (f" ± {100 * se:.1f} %" if math.isfinite(se) else " %"))
+        paired.append(f"{100 * rel.mean():+.1f}"
+                      + (f" ± {100 * se:.1f} %" if math.isfinite(se) else " %"))
         m = abs(rel.mean())
         ts.append(m / se if se > 0 else (0.0 if m == 0 else float("inf")))
         ses.append(se)
@@ -406,16 +407,14 @@ def inertia_section(outdir):
     verdicts, npack = {}, {}
     for phi in sorted({float(r["phi"]) for _, _, rows in runs for r in rows}):
         for axis, value, rows in runs:
-            new = [r for r in rows if math.isclose(float(r["phi"]), phi)]
-            seeds = {r["seed"] for r in new}
-            old = [r for r in base if math.isclose(float(r["phi"]), phi) and r["seed"] in seeds]
+            by_seed = {r["seed"]: r for r in base if math.isclose(float(r["phi"]), phi)}
             # only packings with both runs are compared (a change whose base run has not
             # finished yet waits for it)
-            new = [r for r in new if r["seed"] in {o["seed"] for o in old}]
-            if not new or len(old) != len(new):
+            new = [r for r in rows if math.isclose(float(r["phi"]), phi) and r["seed"] in by_seed]
+            if not new:
                 continue
+            old = [by_seed[r["seed"]] for r in new]
             cells, zs = [], []
-            by_seed = {r["seed"]: r for r in old}
             for name in STEADY:
                 (m0, e0, _), (m1, e1, _) = combine(old, name), combine(new, name)
                 zs.append((m1 - m0) / math.hypot(e0, e1))
@@ -451,8 +450,9 @@ def inertia_section(outdir):
         summary.append(f"phi {phi:.2f}, {axis}: " + (best or "none")
                        + (f", not {_sci(first_out)}" if first_out is not None else ""))
     lines += ["", "The cheapest change whose viscosities pass (and every dearer one of the table on "
-              "its axis, after it), with the 95 % half-width of its largest paired error: a pass says the "
-              "change is smaller than that, not that it is zero: " + "; ".join(summary) + "."]
+              "its axis, after it), with the 95 % half-width of its largest paired error: a pass "
+              "says the change is smaller than that, not that it is zero: "
+              + "; ".join(summary) + "."]
     counts = "; ".join(f"{axis} {_sci(value)}: {k}" for (axis, value), k in npack.items())
     lines += ["", "The examples keep St = Re_p = 3e-3 and k~ 1e7: St 3e-3 is the paper's criterion "
               "(Re_p < 5e-3, from its finding that inertia enhances resuspension from Re_p ~ 5e-3 "
