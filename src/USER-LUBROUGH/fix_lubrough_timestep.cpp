@@ -33,13 +33,20 @@ using namespace FixConst;
 
 static constexpr int MAX_ITER = 20;
 static constexpr double TOL = 1.0e-3;
+// default of keyword bound: the estimate counts the springs engaged at the setup, and a shear that
+// starts from rest engages its contacts later; at large St the dashpots of the pairs in close
+// approach, soft over a long step, count little, and the estimate grows past what the contacts
+// will allow (doc/fix_lubrough_timestep.rst: examples/in.shear at St 0.1 and 0.3). The cap is the
+// smallest limit that bench/run.py dt-limit measured on dense sheared packings, 2.59 times the
+// bound for 12 fully engaged springs (phi 0.577, k~ 1e7), rounded down
+static constexpr double BOUND_DEFAULT = 2.5;
 
 /* ---------------------------------------------------------------------- */
 
 FixLubroughTimestep::FixLubroughTimestep(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), factor(0.0), dtmax(0.0), reset_flag(1), estimate(0.0), dtprev(0.0),
-    every(0), est_now(0.0), est_min(0.0), step_min(0), median_cache(0.0), median_count(0),
-    warned(0), pair(nullptr)
+    Fix(lmp, narg, arg), factor(0.0), dtmax(0.0), bound_mult(BOUND_DEFAULT), reset_flag(1),
+    estimate(0.0), dtprev(0.0), every(0), est_now(0.0), est_min(0.0), step_min(0),
+    median_cache(0.0), median_count(0), warned(0), pair(nullptr)
 {
   if (narg < 4) utils::missing_cmd_args(FLERR, "fix lubrough/timestep", error);
   factor = utils::numeric(FLERR, arg[3], false, lmp);
@@ -56,6 +63,13 @@ FixLubroughTimestep::FixLubroughTimestep(LAMMPS *lmp, int narg, char **arg) :
       dtmax = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (!(dtmax > 0.0))
         error->all(FLERR, "Fix lubrough/timestep max must be > 0, got {}", arg[iarg + 1]);
+    } else if (kw == "bound") {
+      bound_mult = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(bound_mult >= 0.0))
+        error->all(FLERR,
+                   "Fix lubrough/timestep bound must be >= 0 (a multiple of pair lubrough's bound "
+                   "for 12 fully engaged springs; 0: no cap), got {}",
+                   arg[iarg + 1]);
     } else if (kw == "reset") {
       reset_flag = utils::logical(FLERR, arg[iarg + 1], false, lmp);
     } else if (kw == "every") {
@@ -66,7 +80,8 @@ FixLubroughTimestep::FixLubroughTimestep(LAMMPS *lmp, int narg, char **arg) :
                    "0: only at the setup), got {}",
                    every);
     } else
-      error->all(FLERR, "Unknown fix lubrough/timestep keyword '{}' (expected max, reset or every)",
+      error->all(FLERR,
+                 "Unknown fix lubrough/timestep keyword '{}' (expected max, bound, reset or every)",
                  kw);
     iarg += 2;
   }
@@ -119,6 +134,13 @@ void FixLubroughTimestep::setup(int)
     dt = next;
     if (done) break;
   }
+  // the cap: factor x bound_mult x the bound for 12 fully engaged springs, applied to the fixed
+  // point (which stays the estimate reported)
+  double bound = 0.0, kb = 0.0, mb = 0.0;
+  if (bound_mult > 0.0) bound = pair->bound_timestep(kb, mb);
+  const double dtcap = factor * bound_mult * bound;
+  const bool capped = estimate > 0.0 && dtcap > 0.0 && dt > dtcap;
+  if (capped) dt = dtcap;
   warned = 0;
   est_now = est_min = 0.0;
   est_all.clear();
@@ -137,16 +159,22 @@ void FixLubroughTimestep::setup(int)
   // what the refreshed estimates of the run start from: the estimate at the step it will use
   if (every > 0) {
     double k2 = 0.0, m2 = 0.0;
-    est_now = est_min = kept ? pair->engaged_timestep(old, k2, m2) : estimate;
+    est_now = est_min = (kept || capped) ? pair->engaged_timestep(kept ? old : dt, k2, m2)
+                                         : estimate;
     if (est_now > 0.0) est_all.push_back(est_now);
   }
   if (kept) {
     if (comm->me == 0)
       utils::logmesg(lmp,
                      "Fix lubrough/timestep: estimated stable step {:.6g} from the springs engaged "
-                     "at step {} (stiffest sphere K = {:.6g}, mass {:.6g}); time step {:.6g} {}\n",
-                     estimate, update->ntimestep, k, m, old,
-                     reset_flag ? "kept (within 0.1 %)" : "kept (reset no)");
+                     "at step {} (stiffest sphere K = {:.6g}, mass {:.6g}){}; time step {:.6g} "
+                     "{}\n",
+                     estimate, update->ntimestep, k, m,
+                     capped ? fmt::format(", capped at {} x {} x the bound for 12 fully engaged "
+                                          "springs {:.6g}",
+                                          factor, bound_mult, bound)
+                            : std::string(),
+                     old, reset_flag ? "kept (within 0.1 %)" : "kept (reset no)");
     return;
   }
 
@@ -162,13 +190,23 @@ void FixLubroughTimestep::setup(int)
     if (utils::strmatch(ifix->style, "^deform")) ifix->init();
   }
   output->reset_dt();
-  if (comm->me == 0)
-    utils::logmesg(lmp,
-                   "Fix lubrough/timestep: time step {:.6g} = {} x the estimated stable step "
-                   "{:.6g} from the springs engaged at step {} (stiffest sphere K = {:.6g}, mass "
-                   "{:.6g}){}; was {:.6g}\n",
-                   dt, factor, estimate, update->ntimestep, k, m,
-                   (dtmax > 0.0 && dt >= dtmax) ? ", capped by max" : "", old);
+  if (comm->me == 0) {
+    if (capped)
+      utils::logmesg(lmp,
+                     "Fix lubrough/timestep: time step {:.6g} = {} x {} x the bound for 12 fully "
+                     "engaged springs {:.6g}, below {} x the estimated stable step {:.6g} from the "
+                     "springs engaged at step {} (stiffest sphere K = {:.6g}, mass {:.6g}; the "
+                     "contacts a shear engages later are not counted there){}; was {:.6g}\n",
+                     dt, factor, bound_mult, bound, factor, estimate, update->ntimestep, k, m,
+                     (dtmax > 0.0 && dt >= dtmax) ? ", capped by max" : "", old);
+    else
+      utils::logmesg(lmp,
+                     "Fix lubrough/timestep: time step {:.6g} = {} x the estimated stable step "
+                     "{:.6g} from the springs engaged at step {} (stiffest sphere K = {:.6g}, mass "
+                     "{:.6g}){}; was {:.6g}\n",
+                     dt, factor, estimate, update->ntimestep, k, m,
+                     (dtmax > 0.0 && dt >= dtmax) ? ", capped by max" : "", old);
+  }
 }
 
 /* ----------------------------------------------------------------------

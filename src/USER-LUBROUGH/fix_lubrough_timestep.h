@@ -34,14 +34,15 @@ class FixLubroughTimestep : public Fix {
   int resets() const { return reset_flag; }    // 1: sets the step at each run's setup
 
  protected:
-  double factor;      // time step = factor x estimated stable step
-  double dtmax;       // upper bound (0: none)
-  int reset_flag;     // 0: only estimate and report
-  double estimate;    // last estimated stable step (0: none)
-  double dtprev;      // time step before the last reset
-  int every;          // > 0: the estimate is refreshed every this many steps during a run
-  double est_now;     // the last refreshed estimate (0: none)
-  double est_min;     // smallest estimate since the setup of the run, and its step
+  double factor;        // time step = factor x estimated stable step
+  double dtmax;         // upper bound (0: none)
+  double bound_mult;    // cap: factor x bound_mult x the pair style's bound (0: none)
+  int reset_flag;       // 0: only estimate and report
+  double estimate;      // last estimated stable step (0: none)
+  double dtprev;        // time step before the last reset
+  int every;            // > 0: the estimate is refreshed every this many steps during a run
+  double est_now;       // the last refreshed estimate (0: none)
+  double est_min;       // smallest estimate since the setup of the run, and its step
   bigint step_min;
   std::vector<double> est_all;    // the estimates since the setup of the run (for their median)
   mutable double median_cache;    // their median when est_all had median_count values

@@ -273,7 +273,8 @@ def test_dense_shear_at_and_above_stable_step(dense_packing, lmp_tools, run_lamm
 
 def test_time_step_warning_repeats_after_timestep_change(run_lammps):
     """A `run 0` at a too large time step (5: warning), then 0.9 x the estimated stable step
-    (set by fix lubrough/timestep; no warning), then 1.5 x it: the last run must warn again; a
+    (set by fix lubrough/timestep, bound 0: its estimate without the cap; no warning), then 1.5 x
+    it: the last run must warn again; a
     warning given once for an earlier time step must not silence it for a later, different one."""
     script = HEADER + """
 region          box block -8 8 -8 8 -8 8
@@ -288,12 +289,12 @@ fix             integrate all nve/sphere
 timestep        5.0
 run             0
 print           "MARK-A"
-fix             dts all lubrough/timestep 0.9
+fix             dts all lubrough/timestep 0.9 bound 0
 run             0 post no
 unfix           dts
 run             10
 print           "MARK-B"
-fix             dts all lubrough/timestep 1.5
+fix             dts all lubrough/timestep 1.5 bound 0
 run             0 post no
 unfix           dts
 run             10

@@ -91,8 +91,16 @@ def test_estimate_two_spheres(tmp_path, gap, dt):
     assert est[0][0] == pytest.approx(ref, rel=1e-5)
 
 
+def independent_bound():
+    """The pair style's bound for 12 fully engaged springs, 0.4 sqrt(m_min / k_max), k_max the
+    larger of k_n and 3.5 k_t + 2.5 kroll k_t (kroll 1), from the documented formula."""
+    m = RHO * 4.0 / 3.0 * math.pi
+    kt = KTR * KN
+    return 0.4 * math.sqrt(m / max(KN, 3.5 * kt + 2.5 * kt))
+
+
 def test_fix_sets_the_fixed_point(tmp_path):
-    cmds = two_spheres(0.05, 1e-3, "fix dts all lubrough/timestep 0.8")
+    cmds = two_spheres(0.05, 1e-3, "fix dts all lubrough/timestep 0.8 bound 0")
     est, dt, text = logged_estimate(cmds, str(tmp_path / "log"))
     assert "Fix lubrough/timestep: time step" in text and "was 0.001" in text
     # the step set is 0.8 x the estimate at that very step (fixed point, within the 0.1 %)
@@ -108,6 +116,42 @@ def test_fix_sets_the_fixed_point(tmp_path):
     assert lmp.extract_fix("dts", 0, 1, 0) == dt1
     assert lmp.extract_fix("dts", 0, 1, 2) == pytest.approx(1e-3)
     lmp.close()
+
+
+def test_bound_caps_the_step(tmp_path):
+    """Two spheres 0.05 apart, nothing in contact: the engaged estimate (the dashpot of the gap,
+    soft over a long step) is 26 times the bound for 12 fully engaged springs, and the step set is
+    factor x 2.5 (the default bound) x that bound; the fixed point stays the estimate reported.
+    A larger bound does not bind, bound 0 is none."""
+    cmds = two_spheres(0.05, 1e-3, "fix dts all lubrough/timestep 0.8")
+    lmp = new_lmp(str(tmp_path / "log"))
+    for c in cmds.splitlines():
+        lmp.command(c)
+    lmp.command("run 0 post no")
+    dt = lmp.get_thermo("dt")
+    est = lmp.extract_fix("dts", 0, 1, 1)
+    lmp.close()
+    b = independent_bound()
+    assert est > 2.5 * b    # the case the bound is for
+    assert dt == pytest.approx(0.8 * 2.5 * b, rel=1e-9)
+    # the estimate reported is the fixed point without the cap
+    assert est == pytest.approx(independent_estimate(0.05, 0.8 * est), rel=2e-3)
+    text = open(tmp_path / "log").read()
+    assert "= 0.8 x 2.5 x the bound for 12 fully engaged springs" in text
+    _, dt2, _ = logged_estimate(two_spheres(0.05, 1e-3, "fix dts all lubrough/timestep 0.8 bound 100"),
+                                str(tmp_path / "log2"))
+    _, dt0, _ = logged_estimate(two_spheres(0.05, 1e-3, "fix dts all lubrough/timestep 0.8 bound 0"),
+                                str(tmp_path / "log3"))
+    assert dt2 == dt0 and dt0 == pytest.approx(0.8 * est, rel=2e-3)
+    # a second run from the same state keeps the capped step
+    lmp = new_lmp(str(tmp_path / "log4"))
+    for c in cmds.splitlines():
+        lmp.command(c)
+    lmp.command("run 0 post no")
+    lmp.command("run 0 post no")
+    assert lmp.get_thermo("dt") == dt
+    lmp.close()
+    assert "capped at 0.8 x 2.5 x the bound" in open(tmp_path / "log4").read()
 
 
 def test_reset_keeps_the_imposed_strain_rate(tmp_path):
@@ -141,6 +185,9 @@ def test_no_pair_engaged_warns_and_keeps_the_step(tmp_path):
     ("3", "factor must be in (0,2]"),
     ("0.8 max 0", "max must be > 0"),
     ("0.8 max -1e-3", "max must be > 0"),
+    ("0.8 bound -1", "bound must be >= 0 (a multiple of pair lubrough's bound for 12 fully "
+                     "engaged springs; 0: no cap), got -1"),
+    ("0.8 bound nan", "Expected floating point parameter instead of 'nan'"),
     ("0.8 every -1", "every must be >= 0"),
     ("0.8 every 2.5", "Expected integer"),
     ("0.8 often 10", "Unknown fix lubrough/timestep keyword 'often'"),

@@ -209,15 +209,41 @@ def test_inertia_section_adds_the_extra_packings(tmp_path):
     assert cells[3] == "3" and cells[12].startswith("+0.0 ±")
 
 
-def test_campaign_ran_with_the_example_defaults():
-    """The campaign's points leave Re_p, the step factor and theta to examples/in.shear's defaults:
-    those defaults must still be the values the stored points ran with."""
-    text = (paper.REPO / "examples" / "in.shear").read_text()
-    for name, value in paper.EXAMPLE_DEFAULTS_RUN.items():
-        m = re.search(rf"^variable\s+{name}\s+index\s+(\S+)", text, re.M)
-        assert m, f"examples/in.shear has no default for {name}"
-        assert float(m.group(1)) == value, (
-            f"examples/in.shear's default {name} = {m.group(1)} is not the {value:g} that the "
-            f"campaign's points ran with: have the points name {name} = {value:g} first")
-        for p in paper.points(1000, "yes"):
-            assert name not in p
+def test_campaign_runs_hold_the_stored_points_setting(tmp_path, monkeypatch):
+    """The campaign's points leave Re_p, the step factor and theta out of their keys: every run of
+    examples/in.shear the campaign makes passes the values its stored points ran with
+    (SHEAR_UNKEYED), whatever the example's defaults are now."""
+    from lubrough import validate
+    calls = []
+    monkeypatch.setattr(sweep, "run_points", lambda *a, **kw: calls.append((a, kw)))
+    paper.run(tmp_path, "yes", sizes=(1000, 4000))
+    paper.run_resusp_setting(tmp_path)
+    paper.run_inertia(tmp_path)
+    validate.run_shear(tmp_path, validate.Campaign(), "yes")
+    assert len(calls) > 4
+    for a, kw in calls:
+        assert a[0] == sweep.SHEAR_INPUT
+        assert kw["unkeyed"] == paper.SHEAR_UNKEYED
+    for p in paper.points(1000, "yes"):
+        assert not set(paper.SHEAR_UNKEYED) & set(p)
+    # examples/in.shear.stress: its stored points ran without the step's cap
+    calls.clear()
+    validate.run_stress(tmp_path, validate.Campaign())
+    assert calls and calls[0][0][0].name == "in.shear.stress"
+    assert calls[0][1]["unkeyed"] == validate.STRESS_UNKEYED == {"dtbound": 0.0}
+
+
+def test_stored_points_ran_at_the_unkeyed_re_p():
+    """Independently of any default: the step fix lubrough/timestep chose grows as sqrt(Re_p)
+    (the masses), so the stored campaign points (Re_p unnamed) ran at the Re_p of
+    SHEAR_UNKEYED if their steps are those of the points that name it, per phi, and not those of
+    the next St tried (1e-2: sqrt(10/3) = 1.8x larger)."""
+    out = paper.REPO / "doc" / "validation"
+    camp = [r for r in sweep.read_results(paper.paper_file(out, "yes"), numeric=True)
+            if int(r["N"]) == 1000]
+    named = sweep.read_results(paper.inertia_base_file(out), numeric=True)
+    assert named and all(math.isclose(float(r["Rep"]), paper.SHEAR_UNKEYED["Rep"]) for r in named)
+    for phi in paper.INERTIA_PHIS:
+        dt_c = np.median([float(r["dt"]) for r in camp if math.isclose(float(r["phi"]), phi)])
+        dt_n = np.median([float(r["dt"]) for r in named if math.isclose(float(r["phi"]), phi)])
+        assert abs(dt_c / dt_n - 1.0) < 0.15, (phi, dt_c, dt_n)

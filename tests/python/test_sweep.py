@@ -48,6 +48,24 @@ def test_point_key_normalisation():
         {"N": 9, "phi": 1, "mu": 3}, {"N": 9, "phi": 2, "mu": 3}]
 
 
+def test_unkeyed_settings_reach_the_run_but_not_the_key(tmp_path):
+    """run_points' unkeyed values are passed to every run whose point does not name them, and stay
+    out of the key, the row and the work directory, so that a stored point is the same point."""
+    out = tmp_path / "res.jsonl"
+    pts = [{"phi": 0.4}, {"phi": 0.5, "Rep": 0.03}]
+    fake = FakeRunner()
+    sweep.run_points("in.fake", pts, out, runner=fake, progress=False, unkeyed={"Rep": 0.003})
+    assert fake.calls == [{"Rep": 0.003, "phi": 0.4}, {"Rep": 0.03, "phi": 0.5}]
+    rows = sweep.read_results(out, numeric=False)
+    assert [r["key"] for r in rows] == ["phi=0.4", "Rep=0.03;phi=0.5"]
+    assert "Rep" not in rows[0]
+    assert Path(rows[0]["workdir"]).name == sweep._slug({"phi": 0.4})
+    # a rerun with another unkeyed value skips the stored points: they are the same points
+    fake2 = FakeRunner()
+    res = sweep.run_points("in.fake", pts, out, runner=fake2, progress=False, unkeyed={"Rep": 1})
+    assert fake2.calls == [] and len(res.skipped) == 2
+
+
 @pytest.mark.parametrize("ext", [".csv", ".jsonl"])
 def test_resume_skips_done_points(tmp_path, ext):
     out = tmp_path / ("res" + ext)

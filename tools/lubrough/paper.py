@@ -43,11 +43,11 @@ STEADY = ("etar", "eta22", "eta33")
 TRUNCATION = "pymbar"
 
 
-#: examples/in.shear's defaults that the campaign's points do not name, at the values every point
-#: of doc/validation/ ran with: tests/python/test_paper.py ties them to the example, so that a
-#: changed default cannot change unnoticed what a resumed or rerun point computes (a new default
-#: needs these points to name the old value first)
-EXAMPLE_DEFAULTS_RUN = {"Rep": 3e-3, "dtfactor": 0.8, "dtfrac": 0.0, "theta": 0.55}
+#: the settings of examples/in.shear that the campaign's points do not name, at the values every
+#: point of doc/validation/ ran with (in.shear's defaults when they ran): passed to every run of
+#: the campaign outside the points' keys (sweep.run_points' unkeyed), so that a changed default of
+#: the example cannot change what a resumed or rerun point computes (tests/python/test_paper.py)
+SHEAR_UNKEYED = {"Rep": 3e-3, "dtfactor": 0.8, "dtbound": 0.0, "dtfrac": 0.0, "theta": 0.55}
 
 
 def paper_file(outdir, rolling):
@@ -74,7 +74,8 @@ def run_shear_points(pts, out, checkpoint=CHECKPOINT, nprocs=1, jobs=1):
     sweep.run_points(sweep.SHEAR_INPUT, pts, out, outputs=sweep.SHEAR_OUTPUTS, series=SERIES,
                      series_every=sweep.SHEAR_SERIES_EVERY, derive=sweep.shear_derive,
                      steady=STEADY, checkpoint=checkpoint, truncation=TRUNCATION, nprocs=nprocs,
-                     jobs=jobs if nprocs == 1 else 1, runner="subprocess", progress=False)
+                     jobs=jobs if nprocs == 1 else 1, runner="subprocess", progress=False,
+                     unkeyed=SHEAR_UNKEYED)
 
 
 def write_means(path, rows):
@@ -274,8 +275,8 @@ def shear_section(outdir):
 # one setting for every scene: homogeneous shear at the resuspension scenes' interaction setting
 
 #: the interaction setting of examples/in.resusp.gradient and in.resusp.vorticity (their defaults):
-#: lubrication cutoff 1 mean radius, k~ 1e6, mu 0.5, rolling (and twisting) lubrication on; both
-#: they and examples/in.shear default to St = Re_p = 3e-3
+#: lubrication cutoff 1 mean radius, k~ 1e6, mu 0.5, rolling (and twisting) lubrication on; they
+#: default to St = Re_p = 3e-3, which the shear points run with too (SHEAR_UNKEYED)
 RESUSP_SETTING = dict(cutlub=1.0, kappa=1e6, mu=0.5, rolling="yes")
 
 
@@ -305,8 +306,13 @@ def run_resusp_setting(outdir, N=1000, phis=PHIS, strain=STRAIN, checkpoint=CHEC
 
 #: the inertia and stiffness check of the paper-scale shear (issue 10 part 4 with several
 #: packings): N = 1000, rolling on, the paper's setting with one of St = Re_p or k~ changed, the
-#: campaign's 3 packings; (axis, value), the axis "St" (examples/in.shear's Rep) or "k~" (kappa)
-INERTIA_VARIATIONS = (("St", 1e-2), ("St", 3e-2), ("k~", 3e6))
+#: campaign's 3 packings; (axis, value) or (axis, value, settings), the axis "St" (examples/in.shear's
+#: Rep) or "k~" (kappa), the settings more variables of the example that the change names (BOUNDED:
+#: the automatic step capped at 0.8 x 2.5 x the bound for 12 fully engaged springs, in.shear's
+#: dtbound, which the campaign's points and the changes without it run without)
+BOUNDED = {"dtbound": 2.5}
+INERTIA_VARIATIONS = (("St", 1e-2), ("St", 3e-2), ("St", 1e-1), ("k~", 3e6), ("St", 3e-2, BOUNDED),
+                      ("St", 1e-1, BOUNDED), ("St", 3e-1, BOUNDED))
 INERTIA_PHIS = (0.45, 0.50, 0.55)
 #: packings beyond the campaign's for the St changes (the cheapest settings): with 3 packings a
 #: pass bounds its paired change only to 19-66 % (t(0.975, 2) = 4.3); these run both at the
@@ -314,12 +320,32 @@ INERTIA_PHIS = (0.45, 0.50, 0.55)
 #: it) and at each St of INERTIA_EXTRA_VARIATIONS, so that both sides of every pair are the same
 #: packing
 INERTIA_EXTRA_SEEDS = (1201, 2333, 3571, 5003, 6151, 8089)
-INERTIA_EXTRA_VARIATIONS = (("St", 1e-2), ("St", 3e-2))
-INERTIA_BASE_REP = EXAMPLE_DEFAULTS_RUN["Rep"]
+INERTIA_EXTRA_VARIATIONS = tuple(v for v in INERTIA_VARIATIONS if v[0] == "St")
+INERTIA_BASE_REP = SHEAR_UNKEYED["Rep"]
 
 
-def inertia_file(outdir, axis, value):
+def _variation(v):
+    """(axis, value, settings) of an entry of INERTIA_VARIATIONS."""
+    return v[0], v[1], dict(v[2]) if len(v) > 2 else {}
+
+
+def _axis_label(axis, extra):
+    """The axis of the report's summary: a change with settings of its own is an axis of its own,
+    'St (bound 2.5)'."""
+    return axis + "".join(f" ({'bound' if k == 'dtbound' else k} {val:g})"
+                          for k, val in sorted(extra.items()))
+
+
+def _row_name(label, value):
+    """'St 0.03', 'St 0.03 (bound 2.5)'."""
+    axis, _, rest = label.partition(" (")
+    return f"{axis} {_sci(value)}" + (f" ({rest}" if rest else "")
+
+
+def inertia_file(outdir, axis, value, extra=None):
     tag = f"rep{value:g}" if axis == "St" else f"kappa{_sci(value)}"
+    tag += "".join(f"_{'bound' if k == 'dtbound' else k}{val:g}"
+                   for k, val in sorted((extra or {}).items()))
     return Path(outdir) / f"paper_shear_{tag}_rolling_yes.csv"
 
 
@@ -328,8 +354,9 @@ def inertia_base_file(outdir):
     return Path(outdir) / "paper_shear_inertia_base_rolling_yes.csv"
 
 
-def inertia_points(axis, value, phis=INERTIA_PHIS, seeds=SEEDS, strain=STRAIN, N=1000):
+def inertia_points(axis, value, phis=INERTIA_PHIS, seeds=SEEDS, strain=STRAIN, N=1000, extra=None):
     change = {"Rep": value} if axis == "St" else {"kappa": value}
+    change.update(extra or {})
     return [dict(p, **change) for p in points(N, "yes", phis, seeds, strain)]
 
 
@@ -339,16 +366,18 @@ def run_inertia(outdir, phis=INERTIA_PHIS, seeds=SEEDS, strain=STRAIN, checkpoin
     rank each; checkpointed and resumable as the others); then, on the ``extra_seeds``, the
     campaign's setting (Re_p named) and each change of INERTIA_EXTRA_VARIATIONS, packing by
     packing so that every finished packing adds a pair."""
-    for axis, value in variations:
-        run_shear_points(inertia_points(axis, value, phis, seeds, strain, N),
-                         inertia_file(outdir, axis, value), checkpoint, jobs=jobs)
+    for v in variations:
+        axis, value, extra = _variation(v)
+        run_shear_points(inertia_points(axis, value, phis, seeds, strain, N, extra),
+                         inertia_file(outdir, axis, value, extra), checkpoint, jobs=jobs)
     for seed in extra_seeds:
         run_shear_points(inertia_points("St", INERTIA_BASE_REP, phis, (seed,), strain, N),
                          inertia_base_file(outdir), checkpoint, jobs=jobs)
-        for axis, value in INERTIA_EXTRA_VARIATIONS:
-            if (axis, value) in variations:
-                run_shear_points(inertia_points(axis, value, phis, (seed,), strain, N),
-                                 inertia_file(outdir, axis, value), checkpoint, jobs=jobs)
+        for v in INERTIA_EXTRA_VARIATIONS:
+            if v in variations:
+                axis, value, extra = _variation(v)
+                run_shear_points(inertia_points(axis, value, phis, (seed,), strain, N, extra),
+                                 inertia_file(outdir, axis, value, extra), checkpoint, jobs=jobs)
 
 
 def _paired_verdict(new, by_seed, zs):
@@ -376,8 +405,12 @@ def inertia_section(outdir):
     each change of INERTIA_VARIATIONS, per phi the mean over the packings of eta_r, eta_22, eta_33,
     their difference in combined standard errors, the paired relative change (Student's t test) and
     the cost of a unit of strain (steps per strain, 1/dt)."""
-    runs = [(axis, value, sweep.read_results(inertia_file(outdir, axis, value), numeric=True))
-            for axis, value in INERTIA_VARIATIONS]
+    runs = []
+    for v in INERTIA_VARIATIONS:
+        axis, value, extra = _variation(v)
+        f = inertia_file(outdir, axis, value, extra)
+        runs.append((_axis_label(axis, extra), value,
+                     sweep.read_results(f, numeric=True) if f.exists() else []))
     runs = [r for r in runs if r[2]]
     if not runs:
         return []
@@ -388,7 +421,7 @@ def inertia_section(outdir):
         base += [r for r in sweep.read_results(inertia_base_file(outdir), numeric=True)
                  if int(r["N"]) == n]
     lines = ["", "## Inertia and stiffness with several packings: St = Re_p = 3e-3 and k~ 1e7 "
-             "against " + ", ".join(f"{axis} {_sci(value)}" for axis, value, _ in runs), "",
+             "against " + ", ".join(_row_name(axis, value) for axis, value, _ in runs), "",
              f"The N = {n} rolling-on points above (the same packings) again with one setting "
              "changed, and for the St changes more packings run at both settings (the "
              "campaign's Re_p named; paper_shear_inertia_base_rolling_yes.csv) "
@@ -428,7 +461,7 @@ def inertia_section(outdir):
             cost = np.mean([float(r["dt"]) for r in old]) / np.mean([float(r["dt"]) for r in new])
             verdicts.setdefault((phi, axis), []).append((value, within, cost, resolved))
             npack[(axis, value)] = max(npack.get((axis, value), 0), len(new))
-            lines.append(f"| {phi:.2f} | {axis} {_sci(value)} | {len(new)} | " + " | ".join(cells)
+            lines.append(f"| {phi:.2f} | {_row_name(axis, value)} | {len(new)} | " + " | ".join(cells)
                          + f" | {', '.join(f'{z:+.1f}' for z in zs)} | {'yes' if within else 'no'} | "
                          f"{', '.join(paired)} | {cost:.2f} | "
                          + ("" if within_camp is None else ("yes" if within_camp else "no")) + " |")
@@ -453,7 +486,7 @@ def inertia_section(outdir):
               "its axis, after it), with the 95 % half-width of its largest paired error: a pass "
               "says the change is smaller than that, not that it is zero: "
               + "; ".join(summary) + "."]
-    counts = "; ".join(f"{axis} {_sci(value)}: {k}" for (axis, value), k in npack.items())
+    counts = "; ".join(f"{_row_name(axis, value)}: {k}" for (axis, value), k in npack.items())
     lines += ["", "The examples keep St = Re_p = 3e-3 and k~ 1e7: St 3e-3 is the paper's criterion "
               "(Re_p < 5e-3, from its finding that inertia enhances resuspension from Re_p ~ 5e-3 "
               "on, in the resuspension scenes, which this check does not cover), both are the one "

@@ -997,7 +997,7 @@ def _default_workdir(out):
 def run_points(input, points, out, outputs=None, series=None, series_every=None, derive=None,
                steady=None, nblocks=10, files=(), workdir=None, resume=True, nprocs=1, jobs=1,
                runner=None, lmp=None, mpiexec=None, mpiexec_args=(), timeout=None, progress=True,
-               checkpoint=None, truncation="mser"):
+               checkpoint=None, truncation="mser", unkeyed=None):
     """Run a list of points of a LAMMPS input and append one result row per point to ``out``.
 
     Parameters
@@ -1020,6 +1020,11 @@ def run_points(input, points, out, outputs=None, series=None, series_every=None,
     progress : show a tqdm progress bar on stderr.
     truncation : the series mode's transient cut, 'mser' (default) or 'pymbar'
         (:func:`series_statistics`).
+    unkeyed : dict {variable: value} passed to every point's run (``-var``) where the point does
+        not name the variable itself, but not part of its key, its work directory or its row: the
+        settings a table's stored points ran with by the input's defaults, held fixed when a
+        default changes (a stored point then stays the point it was, and a resumed one runs on
+        with the same values).
     checkpoint : (series mode, an input with ``checkpoint``/``resume`` variables such as
         examples/in.shear) a restart file every ``checkpoint`` strain units in the point's work
         directory; a point cut before its end (a killed job, a reboot, a wall-time limit) continues
@@ -1070,17 +1075,20 @@ def run_points(input, points, out, outputs=None, series=None, series_every=None,
     errors_path = out.with_name(out.name + ".errors.jsonl")
     ran, failed = [], {}
 
+    unkeyed = dict(unkeyed or {})
+
     def execute(p):
         wd = workdir / _slug(p)
+        run_as = dict(unkeyed, **p)
         with _PointLock(wd):
             # another process may have finished the point since this one read the results file
             if resume and point_key(p) in {r.get("key") for r in read_results(out, numeric=False)}:
                 return None
             if callable(runner):
-                res = dict(runner(dict(p), wd))
+                res = dict(runner(run_as, wd))
                 res.setdefault("workdir", str(wd))
                 return res
-            return run_point(job, p, wd, runner, nprocs, lmp, mpiexec, mpiexec_args, timeout)
+            return run_point(job, run_as, wd, runner, nprocs, lmp, mpiexec, mpiexec_args, timeout)
 
     def record(p, k, res=None, exc=None):
         if exc is None and res is None:     # finished by another process meanwhile

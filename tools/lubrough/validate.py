@@ -104,7 +104,7 @@ def shear_file(outdir, rolling):
 def run_shear(outdir, c, rolling):
     sweep.phi_sweep(c.phis, [0.5], c.N, c.strain_for(rolling), out=shear_file(outdir, rolling),
                     kappa=1e7, mode="series", extra={"rolling": rolling}, progress=False,
-                    jobs=c.jobs)
+                    jobs=c.jobs, unkeyed=paper.SHEAR_UNKEYED)
 
 
 #: the resuspension series: the mean height of the mobile spheres, for the steady-state check
@@ -198,10 +198,15 @@ def stress_points(outdir, c):
     return pts
 
 
+#: examples/in.shear.stress's automatic step as its stored points ran it: without the cap of fix
+#: lubrough/timestep bound (in.shear.stress's dtbound), which came after them
+STRESS_UNKEYED = {"dtbound": 0.0}
+
+
 def run_stress(outdir, c):
     sweep.run_points(REPO / "examples" / "in.shear.stress", stress_points(outdir, c), stress_file(outdir),
                      outputs=STRESS_OUTPUTS, series=STRESS_SERIES, series_every="100", files=(),
-                     progress=False, jobs=c.jobs)
+                     progress=False, jobs=c.jobs, unkeyed=STRESS_UNKEYED)
 
 
 def run_part(outdir, c, part):
