@@ -283,7 +283,7 @@ def section_dt_limit(suffix):
                                                                      float(r["smallest"]))
                  for r in track}
     refreshed = {}
-    ratios = {}
+    ratios, ex_step = {}, {}
     for (phi, kappa, seed), v in table.items():
         rows = v["rows"]
         e = estm.get((phi, kappa, seed), float("nan"))
@@ -301,6 +301,9 @@ def section_dt_limit(suffix):
             ratio_b, ratio_e = f"{lim / bound:.2f}", f"{lim / e:.2f}"
             if np.isfinite(e):
                 ratios[(phi, kappa, seed)] = lim / e
+                # examples/in.shear's step on this packing: the estimate's fraction, capped
+                ex_step[(phi, kappa, seed)] = benchrun.DT_FACTOR * min(
+                    e, benchrun.DT_BOUND * bound if benchrun.DT_BOUND > 0 else e) / lim
             r = rows[v["limit_stat"]]
             if np.isfinite(r["estimate_min"]) and np.isfinite(r["estimate_engaged"]):
                 low = f"{r['estimate_min'] / r['estimate_engaged']:.2f}"
@@ -326,7 +329,10 @@ def section_dt_limit(suffix):
                       "the estimate is above the limit at some packing, ")
                      + f"and the ratio spreads by {hi / lo:.2f}x (1.25x targeted).")
                   + f" examples/in.shear uses fix lubrough/timestep {benchrun.DT_FACTOR:g}, i.e. "
-                  f"{benchrun.DT_FACTOR / hi:.2f} to {benchrun.DT_FACTOR / lo:.2f} of the limit B."]
+                  f"{benchrun.DT_FACTOR / hi:.2f} to {benchrun.DT_FACTOR / lo:.2f} of the limit B, "
+                  f"and at most {benchrun.DT_FACTOR:g} x {benchrun.DT_BOUND:g} x the bound (bound "
+                  f"{benchrun.DT_BOUND:g}, in.shear's dtbound): {min(ex_step.values()):.2f} to "
+                  f"{max(ex_step.values()):.2f} of the limit B on these packings."]
         _, cal = read("dt_calibration" + suffix)
         if cal:
             vals = [float(r["limit_over_sqrt_m_K"]) for r in cal]
@@ -429,7 +435,13 @@ def section_inertia(suffix):
              "sqrt(St/k~); 'relative cost' is dt(3e-3, 1e7)/dt from the steps the runs took, the "
              "wall time per unit strain is the single run's (the other core was busy, so it is noisy). "
              "A value is 'within' when eta_r, eta_22 and eta_33 are all within 2 combined standard "
-             "errors of the axis' converged end (St 1e-3, k~ 1e8).", "",
+             "errors of the axis' converged end (St 1e-3, k~ 1e8)."
+             + (" These runs predate the cap of fix lubrough/timestep (bound 2.5, examples/in.shear's "
+                "dtbound): their steps are 0.8 x the uncapped estimate, which at St 0.03 is 3.2 to "
+                "4.7 times the bound for 12 fully engaged springs on the validation campaign's "
+                "packings, where the cap holds it to 2.5 (doc/validation.md measures St 0.03 with "
+                "and without it)." if benchrun.before_bound(machine)
+                else ""), "",
              "| phi | varied | St | k~ | dt | eta_r | eta_22 | eta_33 | relative cost | s per unit strain | within |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     ends = {"Rep": min, "kappa": max}
@@ -505,7 +517,11 @@ def section_yade(suffix):
              "200, both codes at the same step. Per unit strain: each code at its own automatic step "
              f"(ours: fix lubrough/timestep {benchrun.DT_FACTOR}, the examples' setting; Yade: "
              "GlobalStiffnessTimeStepper with its default safety 0.8). sigma_xy after the timed run "
-             "at the same step shows that the two codes integrate the same physics.", "",
+             "at the same step shows that the two codes integrate the same physics."
+             + (" Our steps predate the cap of fix lubrough/timestep (bound 2.5, the examples' "
+                "setting since): they are the uncapped estimate's; bench/run.py yade measures the "
+                "capped one."
+                if benchrun.before_bound(machine) else ""), "",
              "| N | phi | code | ranks | dt (source) | pairs in range | us per particle-step (min; median) | s per unit strain | sigma_xy at the end |",
              "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:

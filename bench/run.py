@@ -690,6 +690,17 @@ def estimate_constant(machine=None):
     return float(re.search(r"DT_ENGAGED = ([0-9.]+);", src).group(1))
 
 
+# the date from which fix lubrough/timestep caps the step (keyword bound, default 2.5)
+BOUNDED_FROM = "2026-12-18 05:50"
+
+
+def before_bound(machine):
+    """Whether a results file (its machine-and-date line) was written before the cap of fix
+    lubrough/timestep existed: its automatic steps are the uncapped estimate's."""
+    m = re.search(r"(\d{4}-\d\d-\d\d \d\d:\d\d) UTC", machine or "")
+    return bool(m) and m.group(1) < BOUNDED_FROM
+
+
 def log_number(pattern, log):
     m = re.findall(pattern, log)
     return m[0] if m else ""
@@ -970,6 +981,9 @@ RACE = dict(E=1e7, ktratio=0.5, mu=0.5, eps=1e-3, cutlub=2.0, theta=0.55)
 # the factor of fix lubrough/timestep the examples use: examples/in.shear's default dtfactor
 DT_FACTOR = float(re.search(r"^variable\s+dtfactor\s+index\s+(\S+)",
                             (REPO / "examples" / "in.shear").read_text(), re.M).group(1))
+# and its cap (fix lubrough/timestep bound): examples/in.shear's default dtbound
+DT_BOUND = float(re.search(r"^variable\s+dtbound\s+index\s+(\S+)",
+                           (REPO / "examples" / "in.shear").read_text(), re.M).group(1))
 
 
 def ensure_yade():
