@@ -5,7 +5,10 @@ d = c/dt), the fixed point the fix sets, the imposed strain rate after a reset u
 and bad input."""
 
 import math
+import os
 import re
+import subprocess
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -304,3 +307,46 @@ def test_every_warns_once_when_the_step_exceeds_the_estimate(tmp_path):
     assert int(step) == 10 and float(used) == pytest.approx(dt, rel=1e-5)
     # the estimate at the step in use (it grows with the step, more slowly than the step)
     assert float(est) == pytest.approx(independent_estimate(0.05, dt), rel=1e-5) and float(est) < dt
+
+
+def _shear(tmp_path, name, **var):
+    """examples/in.shear with these variables: (return code, log text, time step of the shear,
+    eta_r or None)."""
+    repo = Path(__file__).resolve().parents[2]
+    lmp = os.environ.get("LUBROUGH_LMP", str(repo / "build" / "lmp"))
+    wd = tmp_path / name
+    wd.mkdir()
+    cmd = [lmp, "-in", str(repo / "examples" / "in.shear"), "-log", "log.lammps", "-screen", "none",
+           "-nocite"]
+    for k, v in var.items():
+        cmd += ["-var", k, str(v)]
+    res = subprocess.run(cmd, cwd=wd, capture_output=True, text=True, timeout=600,
+                         env=dict(os.environ, OMP_NUM_THREADS="1"))
+    log = (wd / "log.lammps").read_text()
+    steps = (re.findall(r"Fix lubrough/timestep: time step ([0-9.eE+-]+)", log)
+             or re.findall(r"^timestep\s+([0-9.eE+-]+)", log, re.M))
+    dt = float(steps[-1])
+    m = re.search(r"^  eta_r  = ([0-9.eE+-]+)", log, re.M)
+    return res.returncode, log, dt, (float(m.group(1)) if m else None)
+
+
+def test_the_bound_keeps_a_heavy_suspension_right(tmp_path):
+    """A shear from rest at St = Re_p = 0.3 (examples/in.shear, N 200, phi 0.5, 1 strain unit):
+    the estimate of its start (few contacts engaged, the dashpots of the close pairs soft over a
+    long step) is far above what the contacts the shear forms allow. Without the cap this packing
+    loses atoms; with the default cap it runs, and its eta_r is that of a run at about half its
+    step (in.shear's fixed step dtfrac 1) within 15 % (the two trajectories part after a few
+    tenths of a strain, and the means of 200 spheres over half a strain unit scatter by ~8 %)."""
+    case = dict(N=200, phi=0.5, Rep=0.3, strain=1.0, seed=4928)
+    rc, log, dt, eta = _shear(tmp_path, "capped", **case)
+    assert rc == 0 and eta is not None and math.isfinite(eta), log[-2000:]
+    assert "x 2.5 x the bound for 12 fully engaged springs" in log
+    bound = float(re.findall(r"bound for 12 fully engaged springs: ([0-9.eE+-]+)", log)[-1])
+    assert dt == pytest.approx(0.8 * 2.5 * bound, rel=1e-5)
+    rc2, log2, dt2, eta2 = _shear(tmp_path, "finer", dtfrac=1.0, **case)
+    assert rc2 == 0 and dt2 < 0.6 * dt
+    assert eta == pytest.approx(eta2, rel=0.15)
+    # the uncapped step: 4.9 times larger here, and the run is lost
+    rc3, log3, dt3, eta3 = _shear(tmp_path, "uncapped", dtbound=0, **case)
+    assert dt3 > 3.0 * dt
+    assert rc3 != 0 and "Lost atoms" in log3, (rc3, eta3, log3[-1000:])
