@@ -19,7 +19,9 @@ import pytest
 from lubrough import sweep
 
 REPO = Path(__file__).resolve().parents[2]
-POINT = {"N": 150, "phi": 0.45, "mu": 0.5, "strain": 0.3, "seed": 777}
+# at Re_p 3e-3 (the paper's; in.shear's default is 3e-2): the step, and with it the kick of a resumed
+# run below, as the tolerance was measured
+POINT = {"N": 150, "phi": 0.45, "mu": 0.5, "strain": 0.3, "seed": 777, "Rep": 3e-3}
 CKPT = 0.05
 
 

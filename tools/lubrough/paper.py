@@ -487,17 +487,43 @@ def inertia_section(outdir):
               "says the change is smaller than that, not that it is zero: "
               + "; ".join(summary) + "."]
     counts = "; ".join(f"{_row_name(axis, value)}: {k}" for (axis, value), k in npack.items())
-    lines += ["", "The examples keep St = Re_p = 3e-3 and k~ 1e7: St 3e-3 is the paper's criterion "
-              "(Re_p < 5e-3, from its finding that inertia enhances resuspension from Re_p ~ 5e-3 "
-              "on, in the resuspension scenes, which this check does not cover), both are the one "
-              "setting of every scene of this report, and the campaign's points leave Re_p to the "
-              "example's default (a test ties that default to the value they ran with). For "
-              "homogeneous shear at these phi the table is what a cheaper setting costs in "
-              f"accuracy (packings per setting, {counts}; 4.5 strain units each): "
-              "`examples/in.shear -var Rep R` at an R whose row passes is the measured cheaper "
-              "choice there. The last column is the test on the campaign's packings alone where "
-              "more were run: where it says no and the row yes, the spread of a few packings' "
-              "paired changes understated their error.", ""]
+    text = (REPO / "examples" / "in.shear").read_text()
+    ex = {name: float(re.search(rf"^variable\s+{name}\s+index\s+(\S+)", text, re.M).group(1))
+          for name in ("Rep", "dtbound")}
+    axis = _axis_label("St", {"dtbound": ex["dtbound"]} if ex["dtbound"] > 0 else {})
+    at = {phi: w for (phi, a), v in verdicts.items() if a == axis
+          for value, w, _, _ in v if math.isclose(value, ex["Rep"])}
+    passes = ", ".join(f"{phi:.2f}" for phi, w in sorted(at.items()) if w) or "none"
+    fails = ", ".join(f"{phi:.2f}" for phi, w in sorted(at.items()) if not w)
+    lines += ["", f"examples/in.shear runs at St = Re_p = {ex['Rep']:g} by default, its step "
+              f"capped at 0.8 x {ex['dtbound']:g} x the bound for 12 fully engaged springs (fix "
+              "lubrough/timestep bound, in.shear's dtbound): that setting's rows (St "
+              f"{_sci(ex['Rep'])}, bound {ex['dtbound']:g}) pass at phi {passes}"
+              + (f" and fail at {fails}" if fails else "") + ". It is the cheapest St of the "
+              "range examined for the default (1e-3 ... 3e-2) whose rows pass; St 0.1 and 0.3 with "
+              "the cap pass too at this resolution, cheaper still, but they lie 20 to 60 times "
+              "above the paper's criterion, where effects below the resolution of 6 to 12 % are "
+              "not excluded, so they are not the default (`-var Rep 0.1` is the measured choice "
+              "within those bounds). With the cap, where the cheaper St stops holding lies beyond "
+              "0.3; without it, at 0.1 (below). The campaign's points (all the "
+              "tables of this report) run at 3e-3 without the cap, which their runs pass to "
+              "in.shear outside the points' keys (lubrough.paper.SHEAR_UNKEYED), and the "
+              "resuspension examples keep 3e-3: the paper's criterion Re_p < 5e-3 comes from its "
+              "finding that inertia enhances resuspension from Re_p ~ 5e-3 on, which this check of "
+              "homogeneous shear does not cover. The rows without the cap at St 0.1 are what the "
+              "automatic step did there before the cap: the estimate of a packing at rest counts "
+              "the springs engaged there, the contacts the shear forms come later, and at large "
+              "St the dashpots of the close pairs, soft over the long step, stand in for them "
+              "less and less, so the step grew past what the contacts allow (the estimate was "
+              "3.3 to 6.1 times the bound, the step 0.8 of it) and the viscosities came out 33 to "
+              "64 % low without an error (one of these runs lost an atom, so phi 0.45 has 8 "
+              "packings); at St 0.3 the uncapped runs lost atoms "
+              "(e.g. `examples/in.shear -var N 1000 -var phi 0.45 -var Rep 0.3 -var strain 4.5 "
+              "-var dtbound 0`), so they have no row. k~ 1e7 stays: k~ 3e6 rests on 3 packings "
+              f"(packings per setting: {counts}; 4.5 strain units each). The last column is the "
+              "test on the campaign's packings alone where more were run: where it says no and "
+              "the row yes, the spread of a few packings' paired changes understated their "
+              "error.", ""]
     return lines
 
 
