@@ -314,13 +314,13 @@ BOUNDED = {"dtbound": 2.5}
 INERTIA_VARIATIONS = (("St", 1e-2), ("St", 3e-2), ("St", 1e-1), ("k~", 3e6), ("St", 3e-2, BOUNDED),
                       ("St", 1e-1, BOUNDED), ("St", 3e-1, BOUNDED))
 INERTIA_PHIS = (0.45, 0.50, 0.55)
-#: packings beyond the campaign's for the St changes (the cheapest settings): with 3 packings a
+#: packings beyond the campaign's for every change: with 3 packings a
 #: pass bounds its paired change only to 19-66 % (t(0.975, 2) = 4.3); these run both at the
 #: campaign's setting (naming its Re_p, 3e-3, so that no default of examples/in.shear decides
-#: it) and at each St of INERTIA_EXTRA_VARIATIONS, so that both sides of every pair are the same
+#: it) and at each change of INERTIA_EXTRA_VARIATIONS, so that both sides of every pair are the same
 #: packing
 INERTIA_EXTRA_SEEDS = (1201, 2333, 3571, 5003, 6151, 8089)
-INERTIA_EXTRA_VARIATIONS = tuple(v for v in INERTIA_VARIATIONS if v[0] == "St")
+INERTIA_EXTRA_VARIATIONS = INERTIA_VARIATIONS
 INERTIA_BASE_REP = SHEAR_UNKEYED["Rep"]
 
 
@@ -423,10 +423,12 @@ def inertia_section(outdir):
     lines = ["", "## Inertia and stiffness with several packings: St = Re_p = 3e-3 and k~ 1e7 "
              "against " + ", ".join(_row_name(axis, value) for axis, value, _ in runs), "",
              f"The N = {n} rolling-on points above (the same packings) again with one setting "
-             "changed, and for the St changes more packings run at both settings (the "
+             "changed, and more packings run at both settings (the "
              "campaign's Re_p named; paper_shear_inertia_base_rolling_yes.csv) "
              "(part paper-shear-inertia: the same packings, setting and statistics otherwise; "
-             "the time step from fix lubrough/timestep 0.8 grows with St and falls with k~). "
+             "the time step from fix lubrough/timestep 0.8 grows with St and falls with k~; "
+             "capped at 0.8 x 2.5 x the bound for 12 fully engaged springs where the row says "
+             "bound 2.5, uncapped elsewhere). "
              "'difference' is (changed - campaign) over the two standard errors (of the packings' "
              "means) combined; 'paired' the mean relative change of each packing's value and its "
              "standard error (the same packings in both, so the packing-to-packing spread cancels); "
@@ -493,6 +495,13 @@ def inertia_section(outdir):
     axis = _axis_label("St", {"dtbound": ex["dtbound"]} if ex["dtbound"] > 0 else {})
     at = {phi: w for (phi, a), v in verdicts.items() if a == axis
           for value, w, _, _ in v if math.isclose(value, ex["Rep"])}
+    kv = {phi: w for (phi, a), v in verdicts.items() if a == "k~" for _, w, _, _ in v}
+    kpass = [f"{phi:.2f}" for phi, w in sorted(kv.items()) if w]
+    kfail = [f"{phi:.2f}" for phi, w in sorted(kv.items()) if not w]
+    kline = ("k~ stays 1e7 in the examples: k~ 3e6 "
+             + (f"fails at phi {', '.join(kfail)}" if kfail else "passes at every phi here")
+             + (f" (passes at {', '.join(kpass)})" if kfail and kpass else "")
+             + ", and its combination with the default's St is not measured")
     passes = ", ".join(f"{phi:.2f}" for phi, w in sorted(at.items()) if w) or "none"
     fails = ", ".join(f"{phi:.2f}" for phi, w in sorted(at.items()) if not w)
     lines += ["", f"examples/in.shear runs at St = Re_p = {ex['Rep']:g} by default, its step "
@@ -519,8 +528,8 @@ def inertia_section(outdir):
               "64 % low without an error (one of these runs lost an atom, so phi 0.45 has 8 "
               "packings); at St 0.3 the uncapped runs lost atoms "
               "(e.g. `examples/in.shear -var N 1000 -var phi 0.45 -var Rep 0.3 -var strain 4.5 "
-              "-var dtbound 0`), so they have no row. k~ 1e7 stays: k~ 3e6 rests on 3 packings "
-              f"(packings per setting: {counts}; 4.5 strain units each). The last column is the "
+              "-var dtbound 0`), so they have no row. " + kline
+              + f" (packings per setting: {counts}; 4.5 strain units each). The last column is the "
               "test on the campaign's packings alone where more were run: where it says no and "
               "the row yes, the spread of a few packings' paired changes understated their "
               "error.", ""]
