@@ -437,10 +437,9 @@ def section_inertia(suffix):
              "A value is 'within' when eta_r, eta_22 and eta_33 are all within 2 combined standard "
              "errors of the axis' converged end (St 1e-3, k~ 1e8)."
              + (" These runs predate the cap of fix lubrough/timestep (bound 2.5, examples/in.shear's "
-                "dtbound): their steps are 0.8 x the uncapped estimate, which at St 0.03 is 3.2 to "
-                "4.7 times the bound for 12 fully engaged springs on the validation campaign's "
-                "packings, where the cap holds it to 2.5 (doc/validation.md measures St 0.03 with "
-                "and without it)." if benchrun.before_bound(machine)
+                "dtbound): their steps are 0.8 x the uncapped estimate, which at St 0.03 lies above "
+                "the cap on the validation campaign's packings (doc/validation.md measures St "
+                "0.03 with and without it)." if benchrun.before_bound(machine)
                 else ""), "",
              "| phi | varied | St | k~ | dt | eta_r | eta_22 | eta_33 | relative cost | s per unit strain | within |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]

@@ -191,21 +191,18 @@ void FixLubroughTimestep::setup(int)
   }
   output->reset_dt();
   if (comm->me == 0) {
-    if (capped)
-      utils::logmesg(lmp,
-                     "Fix lubrough/timestep: time step {:.6g} = {} x {} x the bound for 12 fully "
-                     "engaged springs {:.6g}, below {} x the estimated stable step {:.6g} from the "
-                     "springs engaged at step {} (stiffest sphere K = {:.6g}, mass {:.6g}; the "
-                     "contacts a shear engages later are not counted there){}; was {:.6g}\n",
-                     dt, factor, bound_mult, bound, factor, estimate, update->ntimestep, k, m,
-                     (dtmax > 0.0 && dt >= dtmax) ? ", capped by max" : "", old);
-    else
-      utils::logmesg(lmp,
-                     "Fix lubrough/timestep: time step {:.6g} = {} x the estimated stable step "
-                     "{:.6g} from the springs engaged at step {} (stiffest sphere K = {:.6g}, mass "
-                     "{:.6g}){}; was {:.6g}\n",
-                     dt, factor, estimate, update->ntimestep, k, m,
-                     (dtmax > 0.0 && dt >= dtmax) ? ", capped by max" : "", old);
+    // what the step is a fraction of: the estimate, or the cap below it
+    const std::string of = capped
+        ? fmt::format("{} x the bound for 12 fully engaged springs {:.6g}, below {} x ", bound_mult,
+                      bound, factor)
+        : std::string();
+    utils::logmesg(lmp,
+                   "Fix lubrough/timestep: time step {:.6g} = {} x {}the estimated stable step "
+                   "{:.6g} from the springs engaged at step {} (stiffest sphere K = {:.6g}, mass "
+                   "{:.6g}{}){}; was {:.6g}\n",
+                   dt, factor, of, estimate, update->ntimestep, k, m,
+                   capped ? "; the contacts a shear engages later are not counted there" : "",
+                   (dtmax > 0.0 && dt >= dtmax) ? ", capped by max" : "", old);
   }
 }
 

@@ -317,10 +317,8 @@ INERTIA_PHIS = (0.45, 0.50, 0.55)
 #: packings beyond the campaign's for every change: with 3 packings a
 #: pass bounds its paired change only to 19-66 % (t(0.975, 2) = 4.3); these run both at the
 #: campaign's setting (naming its Re_p, 3e-3, so that no default of examples/in.shear decides
-#: it) and at each change of INERTIA_EXTRA_VARIATIONS, so that both sides of every pair are the same
-#: packing
+#: it) and at each change, so that both sides of every pair are the same packing
 INERTIA_EXTRA_SEEDS = (1201, 2333, 3571, 5003, 6151, 8089)
-INERTIA_EXTRA_VARIATIONS = INERTIA_VARIATIONS
 INERTIA_BASE_REP = SHEAR_UNKEYED["Rep"]
 
 
@@ -329,10 +327,15 @@ def _variation(v):
     return v[0], v[1], dict(v[2]) if len(v) > 2 else {}
 
 
+def _setting(name):
+    """How the report and the file names call a variable of in.shear that a change names."""
+    return "bound" if name == "dtbound" else name
+
+
 def _axis_label(axis, extra):
     """The axis of the report's summary: a change with settings of its own is an axis of its own,
     'St (bound 2.5)'."""
-    return axis + "".join(f" ({'bound' if k == 'dtbound' else k} {val:g})"
+    return axis + "".join(f" ({_setting(k)} {val:g})"
                           for k, val in sorted(extra.items()))
 
 
@@ -344,7 +347,7 @@ def _row_name(label, value):
 
 def inertia_file(outdir, axis, value, extra=None):
     tag = f"rep{value:g}" if axis == "St" else f"kappa{_sci(value)}"
-    tag += "".join(f"_{'bound' if k == 'dtbound' else k}{val:g}"
+    tag += "".join(f"_{_setting(k)}{val:g}"
                    for k, val in sorted((extra or {}).items()))
     return Path(outdir) / f"paper_shear_{tag}_rolling_yes.csv"
 
@@ -364,8 +367,8 @@ def run_inertia(outdir, phis=INERTIA_PHIS, seeds=SEEDS, strain=STRAIN, checkpoin
                 N=1000, jobs=1, variations=INERTIA_VARIATIONS, extra_seeds=INERTIA_EXTRA_SEEDS):
     """The paper-scale points of N = 1000, rolling on, with each change of ``variations`` (one
     rank each; checkpointed and resumable as the others); then, on the ``extra_seeds``, the
-    campaign's setting (Re_p named) and each change of INERTIA_EXTRA_VARIATIONS, packing by
-    packing so that every finished packing adds a pair."""
+    campaign's setting (Re_p named) and each change again, packing by packing so that every
+    finished packing adds a pair."""
     for v in variations:
         axis, value, extra = _variation(v)
         run_shear_points(inertia_points(axis, value, phis, seeds, strain, N, extra),
@@ -373,18 +376,18 @@ def run_inertia(outdir, phis=INERTIA_PHIS, seeds=SEEDS, strain=STRAIN, checkpoin
     for seed in extra_seeds:
         run_shear_points(inertia_points("St", INERTIA_BASE_REP, phis, (seed,), strain, N),
                          inertia_base_file(outdir), checkpoint, jobs=jobs)
-        for v in INERTIA_EXTRA_VARIATIONS:
-            if v in variations:
-                axis, value, extra = _variation(v)
-                run_shear_points(inertia_points(axis, value, phis, (seed,), strain, N, extra),
-                                 inertia_file(outdir, axis, value, extra), checkpoint, jobs=jobs)
+        for v in variations:
+            axis, value, extra = _variation(v)
+            run_shear_points(inertia_points(axis, value, phis, (seed,), strain, N, extra),
+                             inertia_file(outdir, axis, value, extra), checkpoint, jobs=jobs)
 
 
 def _paired_verdict(new, by_seed, zs):
     """Student's t test at 95 % of the per-packing relative changes of STEADY (rows ``new``, their
-    base runs ``by_seed``): (all within, the 'mean +- error %' texts, the largest 95 % half-width);
-    with one packing, the unpaired differences ``zs`` (in combined errors) within 2."""
-    paired, ts, ses = [], [], []
+    base runs ``by_seed``): (all within, the 'mean +- error %' texts, the largest 95 % half-width,
+    the mean relative changes); with one packing, the unpaired differences ``zs`` (in combined
+    errors) within 2."""
+    paired, ts, ses, means = [], [], [], []
     for name in STEADY:
         rel = np.array([float(r[name]) / float(by_seed[r["seed"]][name]) - 1.0 for r in new])
         se = rel.std(ddof=1) / math.sqrt(rel.size) if rel.size > 1 else float("nan")
@@ -393,11 +396,12 @@ def _paired_verdict(new, by_seed, zs):
         m = abs(rel.mean())
         ts.append(m / se if se > 0 else (0.0 if m == 0 else float("inf")))
         ses.append(se)
+        means.append(float(rel.mean()))
     if len(new) > 1:
         from scipy.stats import t as student_t
         tcrit = student_t.ppf(0.975, len(new) - 1)
-        return all(t <= tcrit for t in ts), paired, tcrit * max(ses)
-    return all(abs(z) <= 2.0 for z in zs), paired, float("nan")
+        return all(t <= tcrit for t in ts), paired, tcrit * max(ses), means
+    return all(abs(z) <= 2.0 for z in zs), paired, float("nan"), means
 
 
 def inertia_section(outdir):
@@ -439,7 +443,7 @@ def inertia_section(outdir):
              "eta_33 (campaign) | eta_33 | difference (eta_r, eta_22, eta_33) | within | "
              "paired (eta_r, eta_22, eta_33) | cost | within, the campaign's packings alone |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    verdicts, npack = {}, {}
+    verdicts, npack, stats = {}, {}, {}
     for phi in sorted({float(r["phi"]) for _, _, rows in runs for r in rows}):
         for axis, value, rows in runs:
             by_seed = {r["seed"]: r for r in base if math.isclose(float(r["phi"]), phi)}
@@ -454,7 +458,9 @@ def inertia_section(outdir):
                 (m0, e0, _), (m1, e1, _) = combine(old, name), combine(new, name)
                 zs.append((m1 - m0) / math.hypot(e0, e1))
                 cells += [_fmt(m0, e0, 4), _fmt(m1, e1, 4)]
-            within, paired, resolved = _paired_verdict(new, by_seed, zs)
+            within, paired, resolved, means = _paired_verdict(new, by_seed, zs)
+            stats[(phi, axis, value)] = (means, resolved, len(new),
+                                         {r["seed"]: float(r["dt"]) for r in new})
             # the same test on the campaign's packings alone, where more were run: what the
             # verdict was before them
             camp = [r for r in new if int(float(r["seed"])) in SEEDS]
@@ -504,31 +510,65 @@ def inertia_section(outdir):
              + ", and its combination with the default's St is not measured")
     passes = ", ".join(f"{phi:.2f}" for phi, w in sorted(at.items()) if w) or "none"
     fails = ", ".join(f"{phi:.2f}" for phi, w in sorted(at.items()) if not w)
+    phis = sorted({phi for phi, _ in verdicts})
+    def holds(a, value):    # the row passes at every phi measured
+        return all(w for phi in phis for val, w, _, _ in verdicts.get((phi, a), [])
+                   if math.isclose(val, value)) and any((phi, a, value) in stats for phi in phis)
+    # the cheaper St with the cap that hold too, and their resolution
+    cheaper = sorted({val for (phi, a, val) in stats if a == axis and val > ex["Rep"]
+                      and holds(a, val)})
+    res = [stats[(phi, axis, val)][1] for val in cheaper for phi in phis if (phi, axis, val) in stats]
+    cheaper_text = ""
+    if cheaper:
+        cheaper_text = (
+            f" St {' and '.join(f'{v:g}' for v in cheaper)} with the cap pass too at this "
+            f"resolution, cheaper still, but they lie {min(cheaper) / 5e-3:.0f} to "
+            f"{max(cheaper) / 5e-3:.0f} times above the paper's criterion, where effects below "
+            f"the resolution of {100 * min(res):.0f} to {100 * max(res):.0f} % are not excluded, so "
+            f"they are not the default (`-var Rep {cheaper[0]:g}` is the measured choice within "
+            "those bounds).")
+    # the uncapped St whose rows fail where the capped twin holds: what the step did before the cap
+    wrong = sorted({val for (phi, a, val) in stats if a == "St" and not holds(a, val)
+                    and holds(axis, val)})
+    wrong_text = ""
+    for val in wrong:
+        ch = [100 * m for phi in phis if (phi, "St", val) in stats
+              for m in stats[(phi, "St", val)][0]]
+        # the uncapped step over the capped one of the same packing: 0.8 E / (0.8 x 2.5 x B), so
+        # the estimate E over the bound B is 2.5 times that ratio
+        eb = [ex["dtbound"] * dt / stats[(phi, axis, val)][3][seed]
+              for phi in phis if (phi, "St", val) in stats and (phi, axis, val) in stats
+              for seed, dt in stats[(phi, "St", val)][3].items()
+              if seed in stats[(phi, axis, val)][3]]
+        npk = {phi: stats[(phi, "St", val)][2] for phi in phis if (phi, "St", val) in stats}
+        short = [f"{phi:.2f} has {k}" for phi, k in npk.items() if k < max(npk.values())]
+        wrong_text += (
+            f" The rows without the cap at St {val:g} are what the automatic step did there before "
+            "the cap: the estimate of a packing at rest counts the springs engaged there, the "
+            "contacts the shear forms come later, and at large St the dashpots of the close pairs, "
+            "soft over the long step, stand in for them less and less, so the step grew past what "
+            f"the contacts allow (the estimate was {min(eb):.1f} to {max(eb):.1f} times the bound, "
+            "from the steps of the same packings with and without the cap) and the viscosities "
+            f"changed by {min(ch):+.0f} to {max(ch):+.0f} % without an error"
+            + (f" (runs that lost atoms have no row: phi {', '.join(short)} packings)"
+               if short else "") + ".")
     lines += ["", f"examples/in.shear runs at St = Re_p = {ex['Rep']:g} by default, its step "
               f"capped at 0.8 x {ex['dtbound']:g} x the bound for 12 fully engaged springs (fix "
               "lubrough/timestep bound, in.shear's dtbound): that setting's rows (St "
               f"{_sci(ex['Rep'])}, bound {ex['dtbound']:g}) pass at phi {passes}"
               + (f" and fail at {fails}" if fails else "") + ". It is the cheapest St of the "
-              "range examined for the default (1e-3 ... 3e-2) whose rows pass; St 0.1 and 0.3 with "
-              "the cap pass too at this resolution, cheaper still, but they lie 20 to 60 times "
-              "above the paper's criterion, where effects below the resolution of 6 to 12 % are "
-              "not excluded, so they are not the default (`-var Rep 0.1` is the measured choice "
-              "within those bounds). With the cap, where the cheaper St stops holding lies beyond "
-              "0.3; without it, at 0.1 (below). The campaign's points (all the "
-              "tables of this report) run at 3e-3 without the cap, which their runs pass to "
-              "in.shear outside the points' keys (lubrough.paper.SHEAR_UNKEYED), and the "
-              "resuspension examples keep 3e-3: the paper's criterion Re_p < 5e-3 comes from its "
-              "finding that inertia enhances resuspension from Re_p ~ 5e-3 on, which this check of "
-              "homogeneous shear does not cover. The rows without the cap at St 0.1 are what the "
-              "automatic step did there before the cap: the estimate of a packing at rest counts "
-              "the springs engaged there, the contacts the shear forms come later, and at large "
-              "St the dashpots of the close pairs, soft over the long step, stand in for them "
-              "less and less, so the step grew past what the contacts allow (the estimate was "
-              "3.3 to 6.1 times the bound, the step 0.8 of it) and the viscosities came out 33 to "
-              "64 % low without an error (one of these runs lost an atom, so phi 0.45 has 8 "
-              "packings); at St 0.3 the uncapped runs lost atoms "
-              "(e.g. `examples/in.shear -var N 1000 -var phi 0.45 -var Rep 0.3 -var strain 4.5 "
-              "-var dtbound 0`), so they have no row. " + kline
+              "range examined for the default (1e-3 ... 3e-2) whose rows pass." + cheaper_text
+              + (f" With the cap, where the cheaper St stops holding lies beyond {max(cheaper):g}"
+                 + (f"; without it, at {min(wrong):g} (below)." if wrong else ".")
+                 if cheaper else "")
+              + " The campaign's points (all the tables of this report) run at 3e-3 without the "
+              "cap, which their runs pass to in.shear outside the points' keys "
+              "(lubrough.paper.SHEAR_UNKEYED), and the resuspension examples keep 3e-3: the "
+              "paper's criterion Re_p < 5e-3 comes from its finding that inertia enhances "
+              "resuspension from Re_p ~ 5e-3 on, which this check of homogeneous shear does not "
+              "cover." + wrong_text + " At St 0.3 the uncapped runs lost atoms (e.g. "
+              "`examples/in.shear -var N 1000 -var phi 0.45 -var Rep 0.3 -var strain 4.5 "
+              "-var dtbound 0`), so that setting has no rows. " + kline
               + f" (packings per setting: {counts}; 4.5 strain units each). The last column is the "
               "test on the campaign's packings alone where more were run: where it says no and "
               "the row yes, the spread of a few packings' paired changes understated their "
