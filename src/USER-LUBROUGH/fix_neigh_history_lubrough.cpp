@@ -17,6 +17,7 @@
 #include "comm.h"
 #include "domain.h"
 #include "modify.h"
+#include "pair_lubrough.h"
 #include "update.h"
 
 using namespace LAMMPS_NS;
@@ -57,6 +58,9 @@ void FixNeighHistoryLubrough::post_neighbor()
 {
   FixNeighHistory::post_neighbor();
   lists_current = 1;
+  // the pair's batch kernel selects the neighbors that can come into range until the next build
+  auto *lub = dynamic_cast<PairLubrough *>(pair);
+  if (lub) lub->neighbors_built();
 }
 
 /* ---------------------------------------------------------------------- */

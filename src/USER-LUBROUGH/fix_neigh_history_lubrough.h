@@ -20,8 +20,9 @@ FixStyle(NEIGH_HISTORY/LUBROUGH,FixNeighHistoryLubrough);
 
 namespace LAMMPS_NS {
 
-// The per-pair history store of pair lubrough. It is FixNeighHistory except for one thing:
-// FixNeighHistory::write_restart() copies the per-neighbor data into the per-atom partner lists
+// The per-pair history store of pair lubrough. It is FixNeighHistory except for two things.
+// After every build of the neighbor list it tells the pair (PairLubrough::neighbors_built()).
+// And FixNeighHistory::write_restart() copies the per-neighbor data into the per-atom partner lists
 // (pre_exchange()) unconditionally. Between runs those lists are already current (post_run() did
 // it), while the command write_restart has just re-exchanged and re-bordered the atoms, so the
 // neighbor list it reads is stale and the histories are given to the wrong partners. Here that

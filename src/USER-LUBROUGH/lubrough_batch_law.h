@@ -55,6 +55,8 @@ struct PairBatch {
   double fcx[BATCH], fcy[BATCH], fcz[BATCH];
   // flags as doubles (0 or 1), the lane width of the rest (SSE2 selects doubles, not int64)
   double incontact[BATCH], collapsed[BATCH];
+  // u/h_c (the counters' smallest gap ratio)
+  double gr[BATCH];
   // 1: the lane is left to the scalar law (set by the caller for pairs without history, by the
   // normal pass for a failed, floored or status-changing gap step)
   double slow[BATCH];
@@ -185,6 +187,7 @@ template <int EFF> struct BatchLaw {
       b.fnc[k] = fnc;
       b.incontact[k] = contact ? detail::truth(u < hc) : 0.0;
       b.collapsed[k] = detail::truth(u < COLLAPSE_RATIO * hc);
+      b.gr[k] = u / hc;
       const double fn = fnl + fnc;
       b.fx[k] = fn * nx;
       b.fy[k] = fn * ny;

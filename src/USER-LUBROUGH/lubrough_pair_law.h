@@ -108,7 +108,7 @@ struct HistoryLayout {
   int u = -1, q = -1, ft = -1, mr = -1, tw = -1;
   int size = 1;    // doubles per pair (at least one, as FixNeighHistory needs)
 
-  static HistoryLayout of(int effects)
+  static constexpr HistoryLayout of(int effects)
   {
     HistoryLayout h;
     int next = 0;

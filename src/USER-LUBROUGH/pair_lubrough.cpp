@@ -33,10 +33,13 @@
 
 #include "lubrough_law.h"
 
+#include <algorithm>
 #include <array>
+#include <cfloat>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -86,9 +89,17 @@ PairLubrough::PairLubrough(LAMMPS *lmp) :
   kernel_mode = KERNEL_BATCH;
   use_wide = 0;
   batch = new LubRough::PairBatch;
-  cand_jj = nullptr;
-  cand_rsq = nullptr;
+  cand_j = cand_jj = nullptr;
   ncand_max = 0;
+  sub_off = sub_j = sub_jj = nullptr;
+  nsub_off_max = nsub_max = 0;
+  sub_valid = 0;
+  sub_for = nullptr;
+  sub_lastcall = -1;
+  sub_nall = 0;
+  sub_radius = nullptr;
+  sub_type = nullptr;
+  nsub_atom_max = 0;
   split_now = 1;
   split_step = -1;
   set_history_layout();
@@ -111,8 +122,13 @@ PairLubrough::~PairLubrough()
   delete[] svector;
   delete[] pvector;
   delete batch;
+  memory->destroy(cand_j);
   memory->destroy(cand_jj);
-  memory->destroy(cand_rsq);
+  memory->destroy(sub_off);
+  memory->destroy(sub_j);
+  memory->destroy(sub_jj);
+  memory->destroy(sub_radius);
+  memory->destroy(sub_type);
   pvector = nullptr;
   memory->destroy(vsplit);
   memory->destroy(kstiff);
@@ -255,11 +271,13 @@ LUBROUGH_INLINE void tally_split(double (*w)[9], double **vs, int i, int j, bool
   }
 }
 
-/* the smallest u/h_c seen (0: none yet) */
+/* the smallest u/h_c seen (0: none yet): the smallest of the ratios, so the same value in any
+   order (the batch kernel takes it in vector lanes) */
 
 LUBROUGH_INLINE void track_gap(double &umin, double u, double hc)
 {
-  if (umin == 0.0 || u < umin * hc) umin = u / hc;
+  const double g = u / hc;
+  if (umin == 0.0 || g < umin) umin = g;
 }
 
 /* the counters of pvector: pairs, contacts, extra sub-steps, fallbacks (read on tallied steps
@@ -278,6 +296,14 @@ LUBROUGH_INLINE void count_pair(double *cnt, double &umin, const LubRough::PairF
   if (o.stats.floored) cnt[5] += wgt;
   if (lubn) track_gap(umin, o.u, hc);
 }
+
+/* a branch rarely taken, for the compiler's layout of the code (no effect on any result) */
+
+#if defined(__GNUC__)
+#define LUBROUGH_UNLIKELY(c) __builtin_expect(!!(c), 0)
+#else
+#define LUBROUGH_UNLIKELY(c) (c)
+#endif
 
 /* a hint to fetch the cache line of p for writing (no effect on any result) */
 
@@ -533,8 +559,9 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
   const int newton_pair = force->newton_pair;
   const LubRough::LawStep step{update->dt, 1};
   const LubRough::LawSettings &s = law;
-  const LubRough::HistoryLayout &hl = hlayout;
-  const int nhist = hl.size;
+  // the history layout of these effects (hlayout), known to the compiler
+  static constexpr LubRough::HistoryLayout hl = LubRough::HistoryLayout::of(EFF);
+  constexpr int nhist = hl.size;
   const bool split = split_now;
 
   const int inum = list->inum;
@@ -547,9 +574,12 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
   Tallies tl = new_tallies();
 
   LubRough::PairBatch &b = *batch;
-  int bi[B], bj[B];
-  int *bt[B];
+  // per lane: j, j's index in i's neighbor list, the history; per run of lanes of one i: i and
+  // its first lane
+  int bj[B], bjj[B];
   double *bh[B];
+  int run_i[B + 1], run_start[B + 1];
+  int nruns = 0;
   b.n = 0;
 
   // one type: every pair has the coefficients of type pair (1,1), derived per batch in vector
@@ -558,6 +588,8 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
   const TypeCoeff &cu = tcoeff[ntp + 1];
   // (evflag is a member: read once, not after every store of the loops below)
   const bool tally = split || evflag;
+  // the neighbors to test: the sub-list's (those that can be in range), or all of the list's
+  const bool sub = sublist_current();
 
   // (inlined, so that it is compiled with the target of the loop that calls it)
   auto flush = [&]() LUBROUGH_LAMBDA_INLINE {
@@ -569,11 +601,15 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
       for (int k = 0; k < n; k++) b.mu[k] = (EFF & FRICTION) ? cu.mu : 0.0;
     }
     Batch::evaluate(s, step.dt, b);
+    double nslow = 0.0;
+#pragma omp simd reduction(+ : nslow)
+    for (int k = 0; k < n; k++) nslow += b.slow[k];
     // the counters the lanes update, in registers (tl escapes into tally_pair)
     double umin = tl.umin, ncollapsed = 0.0;
-    // i's force and torque sums in registers over its run of lanes, stored when i changes: no
+    // i's force and torque sums in registers over its run of lanes, stored at its end: no
     // other store reaches them in the run (j != i), so the same sums in the same order
-    int icur = bi[0];
+    run_start[nruns] = n;
+    int icur = run_i[0];
     double fs[3], ts[3] = {0.0, 0.0, 0.0};
     auto load_i = [&]() LUBROUGH_LAMBDA_INLINE {
       for (int a = 0; a < 3; a++) fs[a] = f[icur][a];
@@ -585,88 +621,114 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
       if (tangential || rot)
         for (int a = 0; a < 3; a++) torque[icur][a] = ts[a];
     };
-    load_i();
-    for (int k = 0; k < n; k++) {
-      const int i = bi[k], j = bj[k];
-      if (i != icur) {
-        store_i();
-        icur = i;
-        load_i();
-      }
+    // a lane of the batch: its history and forces straight from the arrays
+    auto scatter_lane = [&](int k, int j, bool jown) LUBROUGH_LAMBDA_INLINE {
       double *hp = bh[k];
-      const bool jown = newton_pair || j < nlocal;
-      LubRough::PairForces o;
-      if (b.slow[k] != 0.0) {
-        // a pair without history, or a gap step the batch does not take: the scalar law
-        LubRough::PairInput in;
-        in.del = {b.dx[k], b.dy[k], b.dz[k]};
-        in.v = {b.vx[k], b.vy[k], b.vz[k]};
-        if (tangential || rot) {
-          in.wi = {b.wix[k], b.wiy[k], b.wiz[k]};
-          in.wj = {b.wjx[k], b.wjy[k], b.wjz[k]};
-        }
-        in.r = b.r[k];
-        in.un = b.un[k];
-        in.ri = b.ri[k];
-        in.rj = b.rj[k];
-        in.kn = b.kn[k];
-        in.kt = b.kt[k];
-        in.mu = b.mu[k];
-        in.hc = b.hc[k];
-        int t = *bt[k];
-        Law::evaluate(s, hl, step, in, hp, t, o);
-        *bt[k] = t;
-        add_pair_forces<tangential || rot>(fs, ts, f, torque, j, jown, o.fi, o.ti, o.tj);
-      } else {
-        // a lane of the batch: its results straight from the arrays
-        hp[hl.u] = b.hu[k];
-        hp[hl.q] = b.hq[k];
-        if (tangential) {
-          hp[hl.ft] = b.hfx[k];
-          hp[hl.ft + 1] = b.hfy[k];
-          hp[hl.ft + 2] = b.hfz[k];
-        }
-        if (Law::roll) {
-          hp[hl.mr] = b.hmx[k];
-          hp[hl.mr + 1] = b.hmy[k];
-          hp[hl.mr + 2] = b.hmz[k];
-        }
-        if (Law::twist) hp[hl.tw] = b.htw[k];
-        const LubRough::Vec3 fi{b.fx[k], b.fy[k], b.fz[k]};
-        if (tangential || rot)
-          add_pair_forces<true>(fs, ts, f, torque, j, jown, fi, {b.tix[k], b.tiy[k], b.tiz[k]},
-                                {b.tjx[k], b.tjy[k], b.tjz[k]});
-        else
-          add_pair_forces<false>(fs, ts, f, torque, j, jown, fi, fi, fi);
-        if (!tally) {
-          // count_pair() of a lane (one solve, never floored)
-          if (b.collapsed[k] != 0.0) ncollapsed += jown ? 1.0 : 0.5;
-          track_gap(umin, b.u[k], b.hc[k]);
-          continue;
-        }
-        o.fi = fi;
-        o.n = {b.nx[k], b.ny[k], b.nz[k]};
-        o.u = b.u[k];
-        o.fn_lub = b.fnl[k];
-        o.fn_con = b.fnc[k];
-        o.stats = {1, 0, 0};
-        o.incontact = b.incontact[k] != 0.0;
-        o.collapsed = b.collapsed[k] != 0.0;
-        if (tangential) {
-          o.ft = {b.hfx[k], b.hfy[k], b.hfz[k]};
-          o.ftc = {b.fcx[k], b.fcy[k], b.fcz[k]};
-        }
+      hp[hl.u] = b.hu[k];
+      hp[hl.q] = b.hq[k];
+      if (tangential) {
+        hp[hl.ft] = b.hfx[k];
+        hp[hl.ft + 1] = b.hfy[k];
+        hp[hl.ft + 2] = b.hfz[k];
       }
-      const double l[3] = {b.dx[k], b.dy[k], b.dz[k]};
-      tl.umin = umin;
-      tally_pair<EFF>(tl, o, l, i, j, jown, b.hc[k]);
-      umin = tl.umin;
+      if (Law::roll) {
+        hp[hl.mr] = b.hmx[k];
+        hp[hl.mr + 1] = b.hmy[k];
+        hp[hl.mr + 2] = b.hmz[k];
+      }
+      if (Law::twist) hp[hl.tw] = b.htw[k];
+      const LubRough::Vec3 fi{b.fx[k], b.fy[k], b.fz[k]};
+      if (tangential || rot)
+        add_pair_forces<true>(fs, ts, f, torque, j, jown, fi, {b.tix[k], b.tiy[k], b.tiz[k]},
+                              {b.tjx[k], b.tjy[k], b.tjz[k]});
+      else
+        add_pair_forces<false>(fs, ts, f, torque, j, jown, fi, fi, fi);
+    };
+    if (nslow == 0.0 && !tally) {
+      // every lane from the batch and nothing tallied: the counters in vector lanes (the
+      // smallest ratio and a sum of halves and ones: the same values in any order)
+      // (track_gap() over the lanes: their ratios are finite, h_c > 0)
+      double gmin = (umin == 0.0) ? DBL_MAX : umin;
+#pragma omp simd reduction(min : gmin) reduction(+ : ncollapsed)
+      for (int k = 0; k < n; k++) {
+        gmin = std::min(gmin, b.gr[k]);
+        ncollapsed += b.collapsed[k] * ((newton_pair || bj[k] < nlocal) ? 1.0 : 0.5);
+      }
+      if (gmin < DBL_MAX) umin = gmin;
+      for (int r = 0; r < nruns; r++) {
+        icur = run_i[r];
+        load_i();
+        for (int k = run_start[r]; k < run_start[r + 1]; k++) {
+          const int j = bj[k];
+          scatter_lane(k, j, newton_pair || j < nlocal);
+        }
+        store_i();
+      }
+    } else {
+      for (int r = 0; r < nruns; r++) {
+        icur = run_i[r];
+        const int i = icur;
+        load_i();
+        for (int k = run_start[r]; k < run_start[r + 1]; k++) {
+          const int j = bj[k];
+          const bool jown = newton_pair || j < nlocal;
+          LubRough::PairForces o;
+          if (b.slow[k] != 0.0) {
+            // a pair without history, or a gap step the batch does not take: the scalar law
+            LubRough::PairInput in;
+            in.del = {b.dx[k], b.dy[k], b.dz[k]};
+            in.v = {b.vx[k], b.vy[k], b.vz[k]};
+            if (tangential || rot) {
+              in.wi = {b.wix[k], b.wiy[k], b.wiz[k]};
+              in.wj = {b.wjx[k], b.wjy[k], b.wjz[k]};
+            }
+            in.r = b.r[k];
+            in.un = b.un[k];
+            in.ri = b.ri[k];
+            in.rj = b.rj[k];
+            in.kn = b.kn[k];
+            in.kt = b.kt[k];
+            in.mu = b.mu[k];
+            in.hc = b.hc[k];
+            int &t = firsttouch[i][bjj[k]];
+            int tt = t;
+            Law::evaluate(s, hl, step, in, bh[k], tt, o);
+            t = tt;
+            add_pair_forces<tangential || rot>(fs, ts, f, torque, j, jown, o.fi, o.ti, o.tj);
+          } else {
+            scatter_lane(k, j, jown);
+            if (!tally) {
+              // count_pair() of a lane (one solve, never floored)
+              if (b.collapsed[k] != 0.0) ncollapsed += jown ? 1.0 : 0.5;
+              track_gap(umin, b.u[k], b.hc[k]);
+              continue;
+            }
+            o.fi = {b.fx[k], b.fy[k], b.fz[k]};
+            o.n = {b.nx[k], b.ny[k], b.nz[k]};
+            o.u = b.u[k];
+            o.fn_lub = b.fnl[k];
+            o.fn_con = b.fnc[k];
+            o.stats = {1, 0, 0};
+            o.incontact = b.incontact[k] != 0.0;
+            o.collapsed = b.collapsed[k] != 0.0;
+            if (tangential) {
+              o.ft = {b.hfx[k], b.hfy[k], b.hfz[k]};
+              o.ftc = {b.fcx[k], b.fcy[k], b.fcz[k]};
+            }
+          }
+          const double l[3] = {b.dx[k], b.dy[k], b.dz[k]};
+          tl.umin = umin;
+          tally_pair<EFF>(tl, o, l, i, j, jown, b.hc[k]);
+          umin = tl.umin;
+        }
+        store_i();
+      }
     }
-    store_i();
     // (a sum of halves and ones: exact in any order)
     tl.cnt[4] += ncollapsed;
     tl.umin = umin;
     b.n = 0;
+    nruns = 0;
   };
 
   for (int ii = 0; ii < inum; ii++) {
@@ -674,8 +736,6 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
     const double xi = x[i][0], yi = x[i][1], zi = x[i][2];
     const double ri = radius[i];
     const TypeCoeff *ci = &tcoeff[type[i] * ntp];
-    const int *jlist = firstneigh[i];
-    const int jnum = numneigh[i];
     int *touch = firsttouch[i];
     double *allhistory = firsthistory[i];
     // i's velocities once (the batch's stores could alias them for the compiler)
@@ -686,112 +746,265 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
       wiy = omega[i][1];
       wiz = omega[i][2];
     }
+    // the neighbors to test (atom index, index in the neighbor list), in neighbor order
+    const int *nj, *njj;
+    int nn;
+    if (sub) {
+      nj = sub_j + sub_off[ii];
+      njj = sub_jj + sub_off[ii];
+      nn = sub_off[ii + 1] - sub_off[ii];
+    } else {
+      const int *jlist = firstneigh[i];
+      nn = numneigh[i];
+      if (nn > ncand_max) {
+        ncand_max = nn;
+        memory->grow(cand_j, ncand_max, "pair:cand_j");
+        memory->grow(cand_jj, ncand_max, "pair:cand_jj");
+      }
+      for (int jj = 0; jj < nn; jj++) {
+        cand_j[jj] = jlist[jj] & NEIGHMASK;
+        cand_jj[jj] = jj;
+      }
+      nj = cand_j;
+      njj = cand_jj;
+    }
 
     // (batches need normal lubrication, BatchLaw::available: a tracked pair stays in the loop)
     static_assert(lubn, "the batch kernel evaluates laws with normal lubrication only");
-    // the rejection of eval() in a pass of its own, without branches: the neighbors within the
-    // skin fail it, a large share in a dense packing, so as a branch its outcome is unpredictable.
-    // The neighbors that pass (in neighbor order) and their r^2, then r, go to cand_jj / cand_rsq
-    if (jnum > ncand_max) {
-      ncand_max = jnum;
-      memory->grow(cand_jj, ncand_max, "pair:cand_jj");
-      memory->grow(cand_rsq, ncand_max, "pair:cand_rsq");
-    }
-    int ncand = 0;
-    for (int jj = 0; jj < jnum; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const double l[3] = {xi - x[j][0], yi - x[j][1], zi - x[j][2]};
-      const double radsum = ri + radius[j];
-      const double rsq = l[0] * l[0] + l[1] * l[1] + l[2] * l[2];
-      // (a tracked pair passes: nothing to forget here)
-      const double cutsq = uniform ? cu.cutsq : ci[type[j]].cutsq;
-      const bool pass = !(rsq >= cutsq * radsum * radsum) | (touch[jj] != 0);
-      cand_jj[ncand] = jj;
-      cand_rsq[ncand] = rsq;
-      ncand += pass;
-    }
-    // their distances in vector lanes (sqrt is correctly rounded: the same r as one at a time)
-    for (int m = 0; m < ncand; m++) cand_rsq[m] = std::sqrt(cand_rsq[m]);
-
-    for (int m = 0; m < ncand; m++) {
-      const int jj = cand_jj[m];
-      const int j = jlist[jj] & NEIGHMASK;
-      double *hp = &allhistory[nhist * jj];
-      const double l[3] = {xi - x[j][0], yi - x[j][1], zi - x[j][2]};
-      const double rj = radius[j];
-      const double radsum = ri + rj;
-      const double r = cand_rsq[m];
-      const double un = r - radsum;
-      // (the range of a law with normal lubrication does not read h_c)
-      if (!Law::in_range(r, un, Law::range(s, ri, rj, 0.0), touch[jj], hp, hl)) {
-        drop_pair(touch[jj], hp, nhist);
-        continue;
-      }
-      const int k = b.n;
-      b.dx[k] = l[0];
-      b.dy[k] = l[1];
-      b.dz[k] = l[2];
-      const double *vj = v[j];
-      b.vx[k] = vix - vj[0];
-      b.vy[k] = viy - vj[1];
-      b.vz[k] = viz - vj[2];
-      if (tangential || rot) {
-        const double *wj = omega[j];
-        b.wix[k] = wix;
-        b.wiy[k] = wiy;
-        b.wiz[k] = wiz;
-        b.wjx[k] = wj[0];
-        b.wjy[k] = wj[1];
-        b.wjz[k] = wj[2];
-      }
-      b.r[k] = r;
-      b.un[k] = un;
-      b.ri[k] = ri;
-      b.rj[k] = rj;
-      if (!uniform) {
-        const TypeCoeff &c = ci[type[j]];
-        b.hc[k] = coeff_hc(c, ri, rj);
-        const double kn = coeff_kn(c, ri, rj);
-        b.kn[k] = kn;
-        b.kt[k] = (tangential || rot) ? coeff_kt(c, kn) : 0.0;
-        b.mu[k] = (EFF & FRICTION) ? c.mu : 0.0;
-      }
-      const int t = touch[jj];
-      b.slow[k] = t ? 0.0 : 1.0;
-      if (t) {
-        b.hu[k] = hp[hl.u];
-        b.hq[k] = hp[hl.q];
-        if (tangential) {
-          b.hfx[k] = hp[hl.ft];
-          b.hfy[k] = hp[hl.ft + 1];
-          b.hfz[k] = hp[hl.ft + 2];
+    // the neighbors in runs that fill the batch: the batch is evaluated full (no lanes that
+    // are computed for nothing, no scalar remainder of the vector loops) except the last
+    for (int c = 0; c < nn;) {
+      const int n0 = b.n;
+      // at most the room left, so that every lane written is in the batch
+      const int cend = c + std::min(nn - c, B - n0);
+      // the rejection of eval() without branches, straight into the batch's lanes: the
+      // neighbors within the skin fail it, a large share in a dense packing, so as a branch its
+      // outcome is unpredictable. A lane that fails is overwritten by the next neighbor
+      int n = n0;
+      auto candidates = [&](auto one_type) LUBROUGH_LAMBDA_INLINE {
+        for (; c < cend; c++) {
+          const int j = nj[c], jj = njj[c];
+          const double l[3] = {xi - x[j][0], yi - x[j][1], zi - x[j][2]};
+          const double rj = radius[j];
+          const double radsum = ri + rj;
+          const double rsq = l[0] * l[0] + l[1] * l[1] + l[2] * l[2];
+          // (a tracked pair passes: nothing to forget here)
+          const double cutsq = decltype(one_type)::value ? cu.cutsq : ci[type[j]].cutsq;
+          const bool pass = !(rsq >= cutsq * radsum * radsum) | (touch[jj] != 0);
+          b.dx[n] = l[0];
+          b.dy[n] = l[1];
+          b.dz[n] = l[2];
+          b.r[n] = rsq;
+          b.rj[n] = rj;
+          bj[n] = j;
+          bjj[n] = jj;
+          n += pass;
         }
-        if (Law::roll) {
-          b.hmx[k] = hp[hl.mr];
-          b.hmy[k] = hp[hl.mr + 1];
-          b.hmz[k] = hp[hl.mr + 2];
-        }
-        if (Law::twist) b.htw[k] = hp[hl.tw];
-      } else {
-        // (the scalar law evaluates this lane; the batch's values only have to be finite)
-        b.hu[k] = un > 0.0 ? un : coeff_hc(uniform ? cu : ci[type[j]], ri, rj);
-        b.hq[k] = b.hfx[k] = b.hfy[k] = b.hfz[k] = 0.0;
-        b.hmx[k] = b.hmy[k] = b.hmz[k] = b.htw[k] = 0.0;
+      };
+      if (uniform)
+        candidates(std::true_type());
+      else
+        candidates(std::false_type());
+      // their distances and gaps in vector lanes (sqrt is correctly rounded: the same r as one at
+      // a time), and in_range()'s first test (slow: 1 where it fails)
+      for (int k = n0; k < n; k++) {
+        const double r = std::sqrt(b.r[k]);
+        const double radsum = ri + b.rj[k];
+        const double un = r - radsum;
+        b.r[k] = r;
+        b.un[k] = un;
+        b.slow[k] = (un < Law::range(s, ri, b.rj[k], 0.0) && r != 0.0) ? 0.0 : 1.0;
       }
-      bi[k] = i;
-      bj[k] = j;
-      bt[k] = &touch[jj];
-      bh[k] = hp;
-      // j's force and torque rows are written when the batch is scattered, up to a batch later:
-      // asked for now, they are in cache by then (nothing else in the loop reads them)
-      lubrough_prefetch_write(f[j]);
-      if (tangential || rot) lubrough_prefetch_write(torque[j]);
-      if (++b.n == B) flush();
+      // the pairs in range (those that fail the first test are few: in_range() decides), their
+      // velocities and history
+      int w = n0;
+      for (int k = n0; k < n; k++) {
+        const int j = bj[k], jj = bjj[k];
+        double *hp = &allhistory[nhist * jj];
+        if (LUBROUGH_UNLIKELY(b.slow[k] != 0.0)) {
+          if (!Law::in_range(b.r[k], b.un[k], Law::range(s, ri, b.rj[k], 0.0), touch[jj], hp, hl)) {
+            drop_pair(touch[jj], hp, nhist);
+            continue;
+          }
+        }
+        if (w != k) {
+          b.dx[w] = b.dx[k];
+          b.dy[w] = b.dy[k];
+          b.dz[w] = b.dz[k];
+          b.r[w] = b.r[k];
+          b.un[w] = b.un[k];
+          b.rj[w] = b.rj[k];
+          bj[w] = j;
+          bjj[w] = jj;
+        }
+        const double *vj = v[j];
+        b.vx[w] = vix - vj[0];
+        b.vy[w] = viy - vj[1];
+        b.vz[w] = viz - vj[2];
+        if (tangential || rot) {
+          const double *wj = omega[j];
+          b.wjx[w] = wj[0];
+          b.wjy[w] = wj[1];
+          b.wjz[w] = wj[2];
+        }
+        if (!uniform) {
+          const TypeCoeff &c = ci[type[j]];
+          const double rj = b.rj[w];
+          b.hc[w] = coeff_hc(c, ri, rj);
+          const double kn = coeff_kn(c, ri, rj);
+          b.kn[w] = kn;
+          b.kt[w] = (tangential || rot) ? coeff_kt(c, kn) : 0.0;
+          b.mu[w] = (EFF & FRICTION) ? c.mu : 0.0;
+        }
+        const int t = touch[jj];
+        b.slow[w] = t ? 0.0 : 1.0;
+        if (t) {
+          b.hu[w] = hp[hl.u];
+          b.hq[w] = hp[hl.q];
+          if (tangential) {
+            b.hfx[w] = hp[hl.ft];
+            b.hfy[w] = hp[hl.ft + 1];
+            b.hfz[w] = hp[hl.ft + 2];
+          }
+          if (Law::roll) {
+            b.hmx[w] = hp[hl.mr];
+            b.hmy[w] = hp[hl.mr + 1];
+            b.hmz[w] = hp[hl.mr + 2];
+          }
+          if (Law::twist) b.htw[w] = hp[hl.tw];
+        } else {
+          // (the scalar law evaluates this lane; the batch's values only have to be finite)
+          const double un = b.un[w];
+          b.hu[w] = un > 0.0 ? un : coeff_hc(uniform ? cu : ci[type[j]], ri, b.rj[w]);
+          b.hq[w] = b.hfx[w] = b.hfy[w] = b.hfz[w] = 0.0;
+          b.hmx[w] = b.hmy[w] = b.hmz[w] = b.htw[w] = 0.0;
+        }
+        bh[w] = hp;
+        // j's force and torque rows are written when the batch is scattered, up to a batch later:
+        // asked for now, they are in cache by then (nothing else in the loop reads them)
+        lubrough_prefetch_write(f[j]);
+        if (tangential || rot) lubrough_prefetch_write(torque[j]);
+        w++;
+      }
+      // what i's lanes share; a run of lanes of i (continued, or a new one)
+      for (int k = n0; k < w; k++) b.ri[k] = ri;
+      if (w > n0 && (nruns == 0 || run_i[nruns - 1] != i)) {
+        run_i[nruns] = i;
+        run_start[nruns] = n0;
+        nruns++;
+      }
+      if (tangential || rot)
+        for (int k = n0; k < w; k++) {
+          b.wix[k] = wix;
+          b.wiy[k] = wiy;
+          b.wiz[k] = wiz;
+        }
+      b.n = w;
+      if (b.n == B) flush();
     }
   }
   if (b.n) flush();
 
   accumulate(tl.w, tl.cnt, tl.umin, 1);
+}
+
+/* ----------------------------------------------------------------------
+   the batch kernel's sub-list, after every build of the neighbor list: the
+   neighbors of each local atom whose distance is below its range plus the
+   skin (LAMMPS rebuilds the list before any pair distance has changed by the
+   skin, so no other neighbor can come into range before the next build), and
+   those with history, in neighbor order. Without it (other kernels) or while
+   not current (radii or types changed since: fix adapt, set) the batch kernel
+   tests all of the list's neighbors.
+------------------------------------------------------------------------- */
+
+void PairLubrough::neighbors_built()
+{
+  sub_valid = 0;
+  if (kernel_mode != KERNEL_BATCH || !(law.effects & LUBN) || !list || !fix_history) return;
+  // LAMMPS rebuilds the list before any atom has moved by half the skin only with 'neigh_modify
+  // check yes' (the default); with 'check no' or 'once yes' all neighbors are tested
+  if (!neighbor->dist_check || neighbor->build_once) return;
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+  int **firsttouch = fix_history->firstflag;
+  double **x = atom->x;
+  double *radius = atom->radius;
+  int *type = atom->type;
+  const int ntp = atom->ntypes + 1;
+  const double skin = neighbor->skin;
+
+  if (inum + 1 > nsub_off_max) {
+    nsub_off_max = inum + 1;
+    memory->grow(sub_off, nsub_off_max, "pair:sub_off");
+  }
+  bigint total = 0;
+  for (int ii = 0; ii < inum; ii++) total += numneigh[ilist[ii]];
+  if (total > MAXSMALLINT) return;    // (the full list stays in use)
+  if (total > nsub_max) {
+    nsub_max = static_cast<int>(total);
+    memory->grow(sub_j, nsub_max, "pair:sub_j");
+    memory->grow(sub_jj, nsub_max, "pair:sub_jj");
+  }
+  int m = 0;
+  sub_off[0] = 0;
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const double ri = radius[i];
+    const TypeCoeff *ci = &tcoeff[type[i] * ntp];
+    const int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    const int *touch = firsttouch[i];
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+      const double rsq = dx * dx + dy * dy + dz * dz;
+      // the range in distance, r < factor (r_i + r_j), plus the skin (a relative 1e-12 more
+      // against rounding)
+      const double lim = (std::sqrt(ci[type[j]].cutsq) * (ri + radius[j]) + skin) * (1.0 + 1e-12);
+      if (rsq < lim * lim || touch[jj]) {
+        sub_j[m] = j;
+        sub_jj[m] = jj;
+        m++;
+      }
+    }
+    sub_off[ii + 1] = m;
+  }
+
+  const int nall = atom->nlocal + atom->nghost;
+  if (nall > nsub_atom_max) {
+    nsub_atom_max = atom->nmax;
+    memory->destroy(sub_radius);
+    memory->destroy(sub_type);
+    memory->create(sub_radius, nsub_atom_max, "pair:sub_radius");
+    memory->create(sub_type, nsub_atom_max, "pair:sub_type");
+  }
+  if (nall > 0) {
+    std::memcpy(sub_radius, radius, sizeof(double) * nall);
+    std::memcpy(sub_type, type, sizeof(int) * nall);
+  }
+  sub_nall = nall;
+  sub_for = list;
+  sub_lastcall = neighbor->lastcall;
+  sub_valid = 1;
+}
+
+/* whether the sub-list belongs to the current neighbor list and the radii and types it was
+   built with are unchanged (else it is dropped until the next build) */
+
+bool PairLubrough::sublist_current()
+{
+  if (!sub_valid) return false;
+  const int nall = atom->nlocal + atom->nghost;
+  if (sub_for != list || sub_lastcall != neighbor->lastcall || sub_nall != nall ||
+      sub_off == nullptr || list->inum + 1 > nsub_off_max ||
+      (nall > 0 &&
+       (std::memcmp(sub_radius, atom->radius, sizeof(double) * nall) != 0 ||
+        (atom->ntypes > 1 && std::memcmp(sub_type, atom->type, sizeof(int) * nall) != 0))))
+    sub_valid = 0;
+  return sub_valid != 0;
 }
 
 /* ----------------------------------------------------------------------

@@ -82,6 +82,9 @@ class PairLubrough : public Pair {
   double engaged_timestep(double dt, double &kmax, double &mass);
   double bound_timestep(double &kmax, double &mmin);
   void report_timestep();
+  // after every build of the neighbor list (FixNeighHistoryLubrough::post_neighbor(), the history
+  // moved to the new list): the batch kernel's sub-list of the neighbors within range + skin
+  void neighbors_built();
 
   template <int EFF> void eval(int history_update);
   // the batched force loop: its body, the default build's instance and the wide one (AVX-512,
@@ -125,10 +128,23 @@ class PairLubrough : public Pair {
   int kernel_mode;
   LubRough::PairBatch *batch;    // the pairs of the batch being gathered
   int split_now;                 // 1: this step tallies the virial split
-  // eval_batch(): the neighbors of one atom that pass the range test, their r^2 (then r)
-  int *cand_jj;
-  double *cand_rsq;
+  // eval_batch() without a current sub-list: the neighbors of one atom and their indices
+  int *cand_j, *cand_jj;
   int ncand_max;
+
+  // the sub-list of the batch kernel (neighbors_built()): per local atom of the list (ilist
+  // order) the neighbors that can come into range before the next build, as atom index and
+  // index in the neighbor list (where the history is), in neighbor order
+  int *sub_off, *sub_j, *sub_jj;
+  int nsub_off_max, nsub_max;
+  int sub_valid;    // 1: built for the current list, radii and types unchanged since
+  NeighList *sub_for;
+  bigint sub_lastcall;
+  int sub_nall;
+  double *sub_radius;    // the radii (and types) of local and ghost atoms at the build
+  int *sub_type;
+  int nsub_atom_max;
+  bool sublist_current();
 
   // per type pair input (as given by pair_coeff; 0 if mixed)
   double **kn_in, **kt_in, **mu_in, **eps_in;

@@ -36,6 +36,7 @@ compute         W all pair lubrough
 compute         S all lubrough/stress
 group           half id 1:150
 compute         SH half lubrough/stress
+${extra}
 thermo_style    custom step c_W[2] c_W[11] c_W[23] c_W[32] c_W[37] c_W[38] c_W[41] c_S[2][4] c_S[3][5] c_SH[1][2] c_SH[2][2] c_SH[4][5] pxy
 thermo_modify   norm no format float %.17g lost error
 thermo          10
@@ -62,11 +63,15 @@ TWO_TYPES = {"readopt": "extra/atom/types 1", "settype": "set atom 1*120 type 2"
              "coeff2": "pair_coeff 2 2 E 2.5e4 ktratio 0.3 mu 0.3 eps 2e-2"}
 
 
-def _run(tmp_path, packing, kernel, newton, nprocs, effects, simd="auto", types=None):
+def _run(tmp_path, packing, kernel, newton, nprocs, effects, simd="auto", types=None, extra=""):
     types = types or ONE_TYPE
     d = tmp_path / f"{kernel}_{newton}_{nprocs}_{simd}_{'two' if types is TWO_TYPES else 'one'}"
     d.mkdir()
-    (d / "in.batch").write_text(INPUT)
+    text = INPUT.replace("${extra}", extra)
+    if "adapt" in extra:
+        # radii that change during a run: communicated every step (atom_style sphere 1)
+        text = text.replace("atom_style      sphere", "atom_style      sphere 1")
+    (d / "in.batch").write_text(text)
     log = run_lmp(d / "in.batch", nprocs, {"data": packing, "newton": newton, "effects": effects,
                                            "kernel": "kernel " + kernel, **types}, cwd=d,
                   env={"LUBROUGH_SIMD": simd})
@@ -102,10 +107,31 @@ def test_batch_kernel_equals_generic(tmp_path, packing, newton, nprocs, effects,
         np.testing.assert_array_equal(gdump[c], bdump[c], err_msg=c)
 
 
+# the spheres at rest and the radii growing by 15 % during the run (fix adapt): the neighbor list
+# is rarely rebuilt, and pairs come into range that were beyond their range plus the skin at the
+# last build, so the batch kernel's sub-list of the neighbors that can come into range (built
+# from the radii at the build) no longer holds them: the batch kernel must see that the radii
+# changed and test every neighbor
+GROW = ("unfix shear\nvelocity all set 0.0 0.0 0.0\nvariable s equal 1.0+0.15*elapsed/400\n"
+        "fix grow all adapt 1 atom diameter v_s scale yes")
+
+
+@pytest.mark.parametrize("nprocs", [1, 2], ids=["1rank", "2ranks"])
+def test_batch_kernel_equals_generic_with_growing_radii(tmp_path, packing, nprocs):
+    gen, gdump = _run(tmp_path, packing, "generic", "on", nprocs, "", extra=GROW)
+    bat, bdump = _run(tmp_path, packing, "batch", "on", nprocs, "", extra=GROW)
+    assert gen.shape == bat.shape and gen.shape[0] == 41
+    # the growth brought pairs into range: more pairs at the end than at the start
+    assert gen[-1, 5] > 1.5 * gen[0, 5]
+    np.testing.assert_array_equal(gen, bat)
+    for c in COLS:
+        np.testing.assert_array_equal(gdump[c], bdump[c], err_msg=c)
+
+
 def test_unknown_vector_width_is_an_error(tmp_path, packing):
     d = tmp_path / "badsimd"
     d.mkdir()
-    (d / "in.batch").write_text(INPUT)
+    (d / "in.batch").write_text(INPUT.replace("${extra}", ""))
     rc, log, out = run_lmp(d / "in.batch", 1, {"data": packing, "newton": "on", "effects": "",
                                               "kernel": "", **ONE_TYPE}, cwd=d,
                            env={"LUBROUGH_SIMD": "avx1024"}, check=False)
