@@ -169,6 +169,18 @@ def section_before_after(suffix):
              "skip the type lookup; i's force and torque sums stay in registers over its run of "
              "batched pairs (no other store reaches them, so the same sums in the same order); "
              "bitwise the round-9 kernel (the comparison with the build tagged 'round11' below). "
+             "Round 16: after each build of the neighbor list the batch kernel keeps per atom the "
+             "neighbors within their pair's range plus the skin (and those with history), and "
+             "between builds tests only those (the list, built with the largest pair's range, "
+             "holds more neighbors of the smaller spheres; every neighbor where that does not hold: "
+             "check no, changed radii or types); the range test writes the neighbors straight into "
+             "the batch's lanes (a lane that fails is overwritten), the batch is filled exactly, "
+             "the history layout is known to the compiler, i's run of lanes is kept per run instead "
+             "of per lane, and on steps that tally nothing a batch without slow lanes takes its "
+             "counters (smallest u/h_c, collapsed gaps) in vector lanes; the smallest u/h_c is now "
+             "the smallest of the ratios in every kernel (the plain kernel divides for each pair, "
+             "which it did only for a new minimum before); bitwise the round-15 kernel otherwise "
+             "(the comparison with the build tagged 'round15' below). "
              "Instructions per particle-step of the pair style's compute(), libm "
              "calls included (inclusive), and of the pair style's own functions (exclusive), same "
              "command and packing (the before build is commit b74b1a0; the after build is "
@@ -774,6 +786,21 @@ def section_recommendation(suffix):
                          "x the instructions of the plain kernel that has no code of them; tangential "
                          f"lubrication off {float([r for r in ir if r['effects'].startswith('tangential')][0]['pair_instructions_per_particle_step']) / full:.2f}, "
                          f"extras off {float(off[0]['pair_instructions_per_particle_step']) / full:.2f} of the full model.")
+    _, irb = read("effects_ir_kernel_before")
+    _, kab = read("kernel_ab")
+    if ir and irb and kab:
+        col = "pair_inclusive_instructions_per_particle_step"
+        fb = [r for r in irb if r["effects"] == "full model"]
+        t = {r["build"]: r for r in kab}
+        if fb and col in ir[0] and "before" in t and "after" in t:
+            ratio = float(ir[0][col]) / float(fb[0][col])
+            tb, ta = t["before"], t["after"]
+            lines.append(f"- Kernel (full model, against the issue's kernel, commit b74b1a0): "
+                         f"{ratio:.3f} x the instructions per particle-step of the pair style's "
+                         f"compute() ({1 / ratio:.2f} x fewer; AVX2 path, valgrind), "
+                         f"{float(ta['pair_min_s_per_particle_step']) / float(tb['pair_min_s_per_particle_step']):.2f} x "
+                         f"the pair time (min; median {float(ta['pair_median']) / float(tb['pair_median']):.2f}; "
+                         "bench/run.py kernel-ab, the two builds alternating in one run).")
     if bl:
         g = [r for r in bl if r["case"] == "granular hooke + linear_history"]
         lub = [r for r in bl if r["case"] == "lubrough full model"]
