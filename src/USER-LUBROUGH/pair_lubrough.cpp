@@ -92,6 +92,7 @@ PairLubrough::PairLubrough(LAMMPS *lmp) :
   cand_j = cand_jj = nullptr;
   ncand_max = 0;
   sub_off = sub_j = sub_jj = nullptr;
+  sub_lim = nullptr;
   nsub_off_max = nsub_max = 0;
   sub_valid = 0;
   sub_for = nullptr;
@@ -127,6 +128,7 @@ PairLubrough::~PairLubrough()
   memory->destroy(sub_off);
   memory->destroy(sub_j);
   memory->destroy(sub_jj);
+  memory->destroy(sub_lim);
   memory->destroy(sub_radius);
   memory->destroy(sub_type);
   pvector = nullptr;
@@ -342,6 +344,116 @@ LUBROUGH_INLINE void add_pair_forces(double *fi_row, double *ti_row, double **f,
       torque[j][2] += tj.z;
     }
   }
+}
+
+/* the batch's history columns in the order of the layout of the effects EFF: column f holds
+   the f-th double of each lane's history */
+
+using HistColumn = double (LubRough::PairBatch::*)[LubRough::BATCH];
+
+template <int EFF> constexpr std::array<HistColumn, 9> history_columns()
+{
+  constexpr LubRough::HistoryLayout h = LubRough::HistoryLayout::of(EFF);
+  std::array<HistColumn, 9> c{};
+  if (h.u >= 0) c[h.u] = &LubRough::PairBatch::hu;
+  if (h.q >= 0) c[h.q] = &LubRough::PairBatch::hq;
+  if (h.ft >= 0) {
+    c[h.ft] = &LubRough::PairBatch::hfx;
+    c[h.ft + 1] = &LubRough::PairBatch::hfy;
+    c[h.ft + 2] = &LubRough::PairBatch::hfz;
+  }
+  if (h.mr >= 0) {
+    c[h.mr] = &LubRough::PairBatch::hmx;
+    c[h.mr + 1] = &LubRough::PairBatch::hmy;
+    c[h.mr + 2] = &LubRough::PairBatch::hmz;
+  }
+  if (h.tw >= 0) c[h.tw] = &LubRough::PairBatch::htw;
+  return c;
+}
+
+/* four lanes' rows of four history doubles into four columns of four lanes (and back: the
+   transpose is its own inverse), in vector registers: 4 loads, 8 shuffles and 4 stores for 16
+   doubles instead of 16 loads and 16 stores. GCC's vector extensions; other compilers copy
+   one double at a time (the same values) */
+
+#if defined(__GNUC__) && !defined(__clang__)
+#define LUBROUGH_TRANSPOSE 1
+typedef double v4d_t __attribute__((vector_size(32)));
+typedef long long v4i_t __attribute__((vector_size(32)));
+
+LUBROUGH_INLINE v4d_t load4(const double *p)
+{
+  v4d_t v;
+  std::memcpy(&v, p, sizeof(v));
+  return v;
+}
+
+LUBROUGH_INLINE void store4(double *p, const v4d_t &v)
+{
+  std::memcpy(p, &v, sizeof(v));
+}
+
+LUBROUGH_INLINE void transpose4(v4d_t &a, v4d_t &b, v4d_t &c, v4d_t &d)
+{
+  const v4d_t t0 = __builtin_shuffle(a, b, v4i_t{0, 4, 2, 6});
+  const v4d_t t1 = __builtin_shuffle(a, b, v4i_t{1, 5, 3, 7});
+  const v4d_t t2 = __builtin_shuffle(c, d, v4i_t{0, 4, 2, 6});
+  const v4d_t t3 = __builtin_shuffle(c, d, v4i_t{1, 5, 3, 7});
+  a = __builtin_shuffle(t0, t2, v4i_t{0, 1, 4, 5});
+  b = __builtin_shuffle(t1, t3, v4i_t{0, 1, 4, 5});
+  c = __builtin_shuffle(t0, t2, v4i_t{2, 3, 6, 7});
+  d = __builtin_shuffle(t1, t3, v4i_t{2, 3, 6, 7});
+}
+#else
+#define LUBROUGH_TRANSPOSE 0
+#endif
+
+/* the history of lanes [0, n) from their rows hp[k] into the batch's columns (TO_ROWS false),
+   or from the columns into the rows (TO_ROWS true) */
+
+template <int EFF, bool TO_ROWS>
+LUBROUGH_INLINE void move_history(LubRough::PairBatch &b, double *const *hp, int n)
+{
+  constexpr int nh = LubRough::HistoryLayout::of(EFF).size;
+  constexpr std::array<HistColumn, 9> col = history_columns<EFF>();
+  int k = 0;
+#if LUBROUGH_TRANSPOSE
+  for (; k + 4 <= n; k += 4) {
+    for (int f = 0; f + 4 <= nh; f += 4) {
+      if (TO_ROWS) {
+        v4d_t r0 = load4(&(b.*col[f])[k]), r1 = load4(&(b.*col[f + 1])[k]);
+        v4d_t r2 = load4(&(b.*col[f + 2])[k]), r3 = load4(&(b.*col[f + 3])[k]);
+        transpose4(r0, r1, r2, r3);
+        store4(hp[k] + f, r0);
+        store4(hp[k + 1] + f, r1);
+        store4(hp[k + 2] + f, r2);
+        store4(hp[k + 3] + f, r3);
+      } else {
+        v4d_t r0 = load4(hp[k] + f), r1 = load4(hp[k + 1] + f);
+        v4d_t r2 = load4(hp[k + 2] + f), r3 = load4(hp[k + 3] + f);
+        transpose4(r0, r1, r2, r3);
+        store4(&(b.*col[f])[k], r0);
+        store4(&(b.*col[f + 1])[k], r1);
+        store4(&(b.*col[f + 2])[k], r2);
+        store4(&(b.*col[f + 3])[k], r3);
+      }
+    }
+    for (int f = nh - nh % 4; f < nh; f++)
+      for (int q = 0; q < 4; q++) {
+        if (TO_ROWS)
+          hp[k + q][f] = (b.*col[f])[k + q];
+        else
+          (b.*col[f])[k + q] = hp[k + q][f];
+      }
+  }
+#endif
+  for (; k < n; k++)
+    for (int f = 0; f < nh; f++) {
+      if (TO_ROWS)
+        hp[k][f] = (b.*col[f])[k];
+      else
+        (b.*col[f])[k] = hp[k][f];
+    }
 }
 
 /* forget the state of a pair that left the range */
@@ -576,7 +688,7 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
   LubRough::PairBatch &b = *batch;
   // per lane: j, j's index in i's neighbor list, the history; per run of lanes of one i: i and
   // its first lane
-  int bj[B], bjj[B];
+  int bj[B], bjj[B], btc[B];
   double *bh[B];
   int run_i[B + 1], run_start[B + 1];
   int nruns = 0;
@@ -600,6 +712,13 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
       for (int k = 0; k < n; k++) b.kt[k] = (tangential || rot) ? coeff_kt(cu, b.kn[k]) : 0.0;
       for (int k = 0; k < n; k++) b.mu[k] = (EFF & FRICTION) ? cu.mu : 0.0;
     }
+    // the lanes' history. A pair without one yet (slow) has zeros or the finite values of an
+    // earlier pair there: the scalar law evaluates its lane, the batch's values only have to be
+    // finite, its gap that of the pair at rest
+    move_history<EFF, false>(b, bh, n);
+#pragma omp simd
+    for (int k = 0; k < n; k++)
+      b.hu[k] = (b.slow[k] != 0.0) ? ((b.un[k] > 0.0) ? b.un[k] : b.hc[k]) : b.hu[k];
     Batch::evaluate(s, step.dt, b);
     double nslow = 0.0;
 #pragma omp simd reduction(+ : nslow)
@@ -622,21 +741,23 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
         for (int a = 0; a < 3; a++) torque[icur][a] = ts[a];
     };
     // a lane of the batch: its history and forces straight from the arrays
-    auto scatter_lane = [&](int k, int j, bool jown) LUBROUGH_LAMBDA_INLINE {
-      double *hp = bh[k];
-      hp[hl.u] = b.hu[k];
-      hp[hl.q] = b.hq[k];
-      if (tangential) {
-        hp[hl.ft] = b.hfx[k];
-        hp[hl.ft + 1] = b.hfy[k];
-        hp[hl.ft + 2] = b.hfz[k];
+    auto scatter_lane = [&](int k, int j, bool jown, auto with_history) LUBROUGH_LAMBDA_INLINE {
+      if (decltype(with_history)::value) {
+        double *hp = bh[k];
+        hp[hl.u] = b.hu[k];
+        hp[hl.q] = b.hq[k];
+        if (tangential) {
+          hp[hl.ft] = b.hfx[k];
+          hp[hl.ft + 1] = b.hfy[k];
+          hp[hl.ft + 2] = b.hfz[k];
+        }
+        if (Law::roll) {
+          hp[hl.mr] = b.hmx[k];
+          hp[hl.mr + 1] = b.hmy[k];
+          hp[hl.mr + 2] = b.hmz[k];
+        }
+        if (Law::twist) hp[hl.tw] = b.htw[k];
       }
-      if (Law::roll) {
-        hp[hl.mr] = b.hmx[k];
-        hp[hl.mr + 1] = b.hmy[k];
-        hp[hl.mr + 2] = b.hmz[k];
-      }
-      if (Law::twist) hp[hl.tw] = b.htw[k];
       const LubRough::Vec3 fi{b.fx[k], b.fy[k], b.fz[k]};
       if (tangential || rot)
         add_pair_forces<true>(fs, ts, f, torque, j, jown, fi, {b.tix[k], b.tiy[k], b.tiz[k]},
@@ -655,12 +776,13 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
         ncollapsed += b.collapsed[k] * ((newton_pair || bj[k] < nlocal) ? 1.0 : 0.5);
       }
       if (gmin < DBL_MAX) umin = gmin;
+      move_history<EFF, true>(b, bh, n);
       for (int r = 0; r < nruns; r++) {
         icur = run_i[r];
         load_i();
         for (int k = run_start[r]; k < run_start[r + 1]; k++) {
           const int j = bj[k];
-          scatter_lane(k, j, newton_pair || j < nlocal);
+          scatter_lane(k, j, newton_pair || j < nlocal, std::false_type());
         }
         store_i();
       }
@@ -696,7 +818,7 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
             t = tt;
             add_pair_forces<tangential || rot>(fs, ts, f, torque, j, jown, o.fi, o.ti, o.tj);
           } else {
-            scatter_lane(k, j, jown);
+            scatter_lane(k, j, jown, std::true_type());
             if (!tally) {
               // count_pair() of a lane (one solve, never floored)
               if (b.collapsed[k] != 0.0) ncollapsed += jown ? 1.0 : 0.5;
@@ -748,10 +870,12 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
     }
     // the neighbors to test (atom index, index in the neighbor list), in neighbor order
     const int *nj, *njj;
+    const double *nlim = nullptr;
     int nn;
     if (sub) {
       nj = sub_j + sub_off[ii];
       njj = sub_jj + sub_off[ii];
+      nlim = sub_lim + sub_off[ii];
       nn = sub_off[ii + 1] - sub_off[ii];
     } else {
       const int *jlist = firstneigh[i];
@@ -781,16 +905,25 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
       // neighbors within the skin fail it, a large share in a dense packing, so as a branch its
       // outcome is unpredictable. A lane that fails is overwritten by the next neighbor
       int n = n0;
-      auto candidates = [&](auto one_type) LUBROUGH_LAMBDA_INLINE {
+      // (with the sub-list: its r^2 limit of the pair, the same expression evaluated at the build
+      // with the same radii and types)
+      auto candidates = [&](auto one_type, auto from_sub) LUBROUGH_LAMBDA_INLINE {
         for (; c < cend; c++) {
           const int j = nj[c], jj = njj[c];
           const double l[3] = {xi - x[j][0], yi - x[j][1], zi - x[j][2]};
           const double rj = radius[j];
-          const double radsum = ri + rj;
           const double rsq = l[0] * l[0] + l[1] * l[1] + l[2] * l[2];
+          double lim;
+          if (decltype(from_sub)::value) {
+            lim = nlim[c];
+          } else {
+            const double radsum = ri + rj;
+            const double cutsq = decltype(one_type)::value ? cu.cutsq : ci[type[j]].cutsq;
+            lim = cutsq * radsum * radsum;
+          }
           // (a tracked pair passes: nothing to forget here)
-          const double cutsq = decltype(one_type)::value ? cu.cutsq : ci[type[j]].cutsq;
-          const bool pass = !(rsq >= cutsq * radsum * radsum) | (touch[jj] != 0);
+          const int t = touch[jj];
+          const bool pass = !(rsq >= lim) | (t != 0);
           b.dx[n] = l[0];
           b.dy[n] = l[1];
           b.dz[n] = l[2];
@@ -798,22 +931,26 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
           b.rj[n] = rj;
           bj[n] = j;
           bjj[n] = jj;
+          btc[n] = t;
           n += pass;
         }
       };
-      if (uniform)
-        candidates(std::true_type());
+      if (sub)
+        candidates(std::true_type(), std::true_type());
+      else if (uniform)
+        candidates(std::true_type(), std::false_type());
       else
-        candidates(std::false_type());
+        candidates(std::false_type(), std::false_type());
       // their distances and gaps in vector lanes (sqrt is correctly rounded: the same r as one at
-      // a time), and in_range()'s first test (slow: 1 where it fails)
+      // a time), and in_range()'s first test: slow is 1 where it fails, else 2 for a pair without
+      // history yet (left to the scalar law), 0 for the others
       for (int k = n0; k < n; k++) {
         const double r = std::sqrt(b.r[k]);
         const double radsum = ri + b.rj[k];
         const double un = r - radsum;
         b.r[k] = r;
         b.un[k] = un;
-        b.slow[k] = (un < Law::range(s, ri, b.rj[k], 0.0) && r != 0.0) ? 0.0 : 1.0;
+        b.slow[k] = (un < Law::range(s, ri, b.rj[k], 0.0) && r != 0.0) ? (btc[k] ? 0.0 : 2.0) : 1.0;
       }
       // the pairs in range (those that fail the first test are few: in_range() decides), their
       // velocities and history
@@ -821,11 +958,12 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
       for (int k = n0; k < n; k++) {
         const int j = bj[k], jj = bjj[k];
         double *hp = &allhistory[nhist * jj];
-        if (LUBROUGH_UNLIKELY(b.slow[k] != 0.0)) {
+        if (LUBROUGH_UNLIKELY(b.slow[k] == 1.0)) {
           if (!Law::in_range(b.r[k], b.un[k], Law::range(s, ri, b.rj[k], 0.0), touch[jj], hp, hl)) {
             drop_pair(touch[jj], hp, nhist);
             continue;
           }
+          b.slow[k] = touch[jj] ? 0.0 : 2.0;
         }
         if (w != k) {
           b.dx[w] = b.dx[k];
@@ -834,8 +972,16 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
           b.r[w] = b.r[k];
           b.un[w] = b.un[k];
           b.rj[w] = b.rj[k];
+          b.slow[w] = b.slow[k];
           bj[w] = j;
           bjj[w] = jj;
+        }
+        // what i's lanes share
+        b.ri[w] = ri;
+        if (tangential || rot) {
+          b.wix[w] = wix;
+          b.wiy[w] = wiy;
+          b.wiz[w] = wiz;
         }
         const double *vj = v[j];
         b.vx[w] = vix - vj[0];
@@ -856,29 +1002,7 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
           b.kt[w] = (tangential || rot) ? coeff_kt(c, kn) : 0.0;
           b.mu[w] = (EFF & FRICTION) ? c.mu : 0.0;
         }
-        const int t = touch[jj];
-        b.slow[w] = t ? 0.0 : 1.0;
-        if (t) {
-          b.hu[w] = hp[hl.u];
-          b.hq[w] = hp[hl.q];
-          if (tangential) {
-            b.hfx[w] = hp[hl.ft];
-            b.hfy[w] = hp[hl.ft + 1];
-            b.hfz[w] = hp[hl.ft + 2];
-          }
-          if (Law::roll) {
-            b.hmx[w] = hp[hl.mr];
-            b.hmy[w] = hp[hl.mr + 1];
-            b.hmz[w] = hp[hl.mr + 2];
-          }
-          if (Law::twist) b.htw[w] = hp[hl.tw];
-        } else {
-          // (the scalar law evaluates this lane; the batch's values only have to be finite)
-          const double un = b.un[w];
-          b.hu[w] = un > 0.0 ? un : coeff_hc(uniform ? cu : ci[type[j]], ri, b.rj[w]);
-          b.hq[w] = b.hfx[w] = b.hfy[w] = b.hfz[w] = 0.0;
-          b.hmx[w] = b.hmy[w] = b.hmz[w] = b.htw[w] = 0.0;
-        }
+        // (the lanes' history is read when the batch is evaluated)
         bh[w] = hp;
         // j's force and torque rows are written when the batch is scattered, up to a batch later:
         // asked for now, they are in cache by then (nothing else in the loop reads them)
@@ -886,19 +1010,12 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
         if (tangential || rot) lubrough_prefetch_write(torque[j]);
         w++;
       }
-      // what i's lanes share; a run of lanes of i (continued, or a new one)
-      for (int k = n0; k < w; k++) b.ri[k] = ri;
+      // a run of lanes of i (continued, or a new one)
       if (w > n0 && (nruns == 0 || run_i[nruns - 1] != i)) {
         run_i[nruns] = i;
         run_start[nruns] = n0;
         nruns++;
       }
-      if (tangential || rot)
-        for (int k = n0; k < w; k++) {
-          b.wix[k] = wix;
-          b.wiy[k] = wiy;
-          b.wiz[k] = wiz;
-        }
       b.n = w;
       if (b.n == B) flush();
     }
@@ -947,6 +1064,7 @@ void PairLubrough::neighbors_built()
     nsub_max = static_cast<int>(total);
     memory->grow(sub_j, nsub_max, "pair:sub_j");
     memory->grow(sub_jj, nsub_max, "pair:sub_jj");
+    memory->grow(sub_lim, nsub_max, "pair:sub_lim");
   }
   int m = 0;
   sub_off[0] = 0;
@@ -967,6 +1085,9 @@ void PairLubrough::neighbors_built()
       if (rsq < lim * lim || touch[jj]) {
         sub_j[m] = j;
         sub_jj[m] = jj;
+        // the r^2 limit of the range test (eval_batch_body()), the same expression
+        const double radsum = ri + radius[j];
+        sub_lim[m] = ci[type[j]].cutsq * radsum * radsum;
         m++;
       }
     }

@@ -136,6 +136,7 @@ class PairLubrough : public Pair {
   // order) the neighbors that can come into range before the next build, as atom index and
   // index in the neighbor list (where the history is), in neighbor order
   int *sub_off, *sub_j, *sub_jj;
+  double *sub_lim;    // the range test's limit of r^2 of each (cutsq (r_i + r_j)^2)
   int nsub_off_max, nsub_max;
   int sub_valid;    // 1: built for the current list, radii and types unchanged since
   NeighList *sub_for;
