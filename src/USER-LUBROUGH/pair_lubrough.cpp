@@ -381,11 +381,10 @@ template <int EFF> constexpr std::array<HistColumn, 9> history_columns()
 typedef double v4d_t __attribute__((vector_size(32)));
 typedef long long v4i_t __attribute__((vector_size(32)));
 
-LUBROUGH_INLINE v4d_t load4(const double *p)
+// (vectors by reference only: by value they would change the ABI where AVX is not enabled)
+LUBROUGH_INLINE void load4(v4d_t &v, const double *p)
 {
-  v4d_t v;
   std::memcpy(&v, p, sizeof(v));
-  return v;
 }
 
 LUBROUGH_INLINE void store4(double *p, const v4d_t &v)
@@ -421,16 +420,22 @@ LUBROUGH_INLINE void move_history(LubRough::PairBatch &b, double *const *hp, int
   for (; k + 4 <= n; k += 4) {
     for (int f = 0; f + 4 <= nh; f += 4) {
       if (TO_ROWS) {
-        v4d_t r0 = load4(&(b.*col[f])[k]), r1 = load4(&(b.*col[f + 1])[k]);
-        v4d_t r2 = load4(&(b.*col[f + 2])[k]), r3 = load4(&(b.*col[f + 3])[k]);
+        v4d_t r0, r1, r2, r3;
+        load4(r0, &(b.*col[f])[k]);
+        load4(r1, &(b.*col[f + 1])[k]);
+        load4(r2, &(b.*col[f + 2])[k]);
+        load4(r3, &(b.*col[f + 3])[k]);
         transpose4(r0, r1, r2, r3);
         store4(hp[k] + f, r0);
         store4(hp[k + 1] + f, r1);
         store4(hp[k + 2] + f, r2);
         store4(hp[k + 3] + f, r3);
       } else {
-        v4d_t r0 = load4(hp[k] + f), r1 = load4(hp[k + 1] + f);
-        v4d_t r2 = load4(hp[k + 2] + f), r3 = load4(hp[k + 3] + f);
+        v4d_t r0, r1, r2, r3;
+        load4(r0, hp[k] + f);
+        load4(r1, hp[k + 1] + f);
+        load4(r2, hp[k + 2] + f);
+        load4(r3, hp[k + 3] + f);
         transpose4(r0, r1, r2, r3);
         store4(&(b.*col[f])[k], r0);
         store4(&(b.*col[f + 1])[k], r1);
