@@ -57,8 +57,8 @@ struct PairBatch {
   double incontact[BATCH], collapsed[BATCH];
   // u/h_c (the counters' smallest gap ratio)
   double gr[BATCH];
-  // 1: the lane is left to the scalar law (set by the caller for pairs without history, by the
-  // normal pass for a failed, floored or status-changing gap step)
+  // not 0: the lane is left to the scalar law (set by the caller for pairs without history, by
+  // the normal pass to 1 for a failed, floored or status-changing gap step)
   double slow[BATCH];
   // between the passes
   double undot[BATCH], lt[BATCH], lg[BATCH];

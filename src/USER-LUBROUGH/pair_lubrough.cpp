@@ -407,58 +407,48 @@ LUBROUGH_INLINE void transpose4(v4d_t &a, v4d_t &b, v4d_t &c, v4d_t &d)
 #define LUBROUGH_TRANSPOSE 0
 #endif
 
-/* the history of lanes [0, n) from their rows hp[k] into the batch's columns (TO_ROWS false),
+/* the history of lanes [k0, k1) from their rows hp[k] into the batch's columns (TO_ROWS false),
    or from the columns into the rows (TO_ROWS true) */
 
 template <int EFF, bool TO_ROWS>
-LUBROUGH_INLINE void move_history(LubRough::PairBatch &b, double *const *hp, int n)
+LUBROUGH_INLINE void move_history(LubRough::PairBatch &b, double *const *hp, int k0, int k1)
 {
   constexpr int nh = LubRough::HistoryLayout::of(EFF).size;
   constexpr std::array<HistColumn, 9> col = history_columns<EFF>();
-  int k = 0;
+  // one double of lane k, field f
+  auto one = [&](int k, int f) LUBROUGH_LAMBDA_INLINE {
+    double &row = hp[k][f], &column = (b.*col[f])[k];
+    if (TO_ROWS)
+      row = column;
+    else
+      column = row;
+  };
+  int k = k0;
 #if LUBROUGH_TRANSPOSE
-  for (; k + 4 <= n; k += 4) {
+  for (; k + 4 <= k1; k += 4) {
     for (int f = 0; f + 4 <= nh; f += 4) {
-      if (TO_ROWS) {
-        v4d_t r0, r1, r2, r3;
-        load4(r0, &(b.*col[f])[k]);
-        load4(r1, &(b.*col[f + 1])[k]);
-        load4(r2, &(b.*col[f + 2])[k]);
-        load4(r3, &(b.*col[f + 3])[k]);
-        transpose4(r0, r1, r2, r3);
-        store4(hp[k] + f, r0);
-        store4(hp[k + 1] + f, r1);
-        store4(hp[k + 2] + f, r2);
-        store4(hp[k + 3] + f, r3);
-      } else {
-        v4d_t r0, r1, r2, r3;
-        load4(r0, hp[k] + f);
-        load4(r1, hp[k + 1] + f);
-        load4(r2, hp[k + 2] + f);
-        load4(r3, hp[k + 3] + f);
-        transpose4(r0, r1, r2, r3);
-        store4(&(b.*col[f])[k], r0);
-        store4(&(b.*col[f + 1])[k], r1);
-        store4(&(b.*col[f + 2])[k], r2);
-        store4(&(b.*col[f + 3])[k], r3);
-      }
+      double *rows[4] = {hp[k] + f, hp[k + 1] + f, hp[k + 2] + f, hp[k + 3] + f};
+      double *columns[4] = {&(b.*col[f])[k], &(b.*col[f + 1])[k], &(b.*col[f + 2])[k],
+                            &(b.*col[f + 3])[k]};
+      double *const *from = TO_ROWS ? columns : rows;
+      double *const *to = TO_ROWS ? rows : columns;
+      v4d_t r0, r1, r2, r3;
+      load4(r0, from[0]);
+      load4(r1, from[1]);
+      load4(r2, from[2]);
+      load4(r3, from[3]);
+      transpose4(r0, r1, r2, r3);
+      store4(to[0], r0);
+      store4(to[1], r1);
+      store4(to[2], r2);
+      store4(to[3], r3);
     }
     for (int f = nh - nh % 4; f < nh; f++)
-      for (int q = 0; q < 4; q++) {
-        if (TO_ROWS)
-          hp[k + q][f] = (b.*col[f])[k + q];
-        else
-          (b.*col[f])[k + q] = hp[k + q][f];
-      }
+      for (int q = 0; q < 4; q++) one(k + q, f);
   }
 #endif
-  for (; k < n; k++)
-    for (int f = 0; f < nh; f++) {
-      if (TO_ROWS)
-        hp[k][f] = (b.*col[f])[k];
-      else
-        (b.*col[f])[k] = hp[k][f];
-    }
+  for (; k < k1; k++)
+    for (int f = 0; f < nh; f++) one(k, f);
 }
 
 /* forget the state of a pair that left the range */
@@ -691,8 +681,8 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
   Tallies tl = new_tallies();
 
   LubRough::PairBatch &b = *batch;
-  // per lane: j, j's index in i's neighbor list, the history; per run of lanes of one i: i and
-  // its first lane
+  // per lane: j, j's index in i's neighbor list, its touch flag, the history; per run of lanes of
+  // one i: i and its first lane
   int bj[B], bjj[B], btc[B];
   double *bh[B];
   int run_i[B + 1], run_start[B + 1];
@@ -720,7 +710,7 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
     // the lanes' history. A pair without one yet (slow) has zeros or the finite values of an
     // earlier pair there: the scalar law evaluates its lane, the batch's values only have to be
     // finite, its gap that of the pair at rest
-    move_history<EFF, false>(b, bh, n);
+    move_history<EFF, false>(b, bh, 0, n);
 #pragma omp simd
     for (int k = 0; k < n; k++)
       b.hu[k] = (b.slow[k] != 0.0) ? ((b.un[k] > 0.0) ? b.un[k] : b.hc[k]) : b.hu[k];
@@ -747,22 +737,7 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
     };
     // a lane of the batch: its history and forces straight from the arrays
     auto scatter_lane = [&](int k, int j, bool jown, auto with_history) LUBROUGH_LAMBDA_INLINE {
-      if (decltype(with_history)::value) {
-        double *hp = bh[k];
-        hp[hl.u] = b.hu[k];
-        hp[hl.q] = b.hq[k];
-        if (tangential) {
-          hp[hl.ft] = b.hfx[k];
-          hp[hl.ft + 1] = b.hfy[k];
-          hp[hl.ft + 2] = b.hfz[k];
-        }
-        if (Law::roll) {
-          hp[hl.mr] = b.hmx[k];
-          hp[hl.mr + 1] = b.hmy[k];
-          hp[hl.mr + 2] = b.hmz[k];
-        }
-        if (Law::twist) hp[hl.tw] = b.htw[k];
-      }
+      if (decltype(with_history)::value) move_history<EFF, true>(b, bh, k, k + 1);
       const LubRough::Vec3 fi{b.fx[k], b.fy[k], b.fz[k]};
       if (tangential || rot)
         add_pair_forces<true>(fs, ts, f, torque, j, jown, fi, {b.tix[k], b.tiy[k], b.tiz[k]},
@@ -781,7 +756,7 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
         ncollapsed += b.collapsed[k] * ((newton_pair || bj[k] < nlocal) ? 1.0 : 0.5);
       }
       if (gmin < DBL_MAX) umin = gmin;
-      move_history<EFF, true>(b, bh, n);
+      move_history<EFF, true>(b, bh, 0, n);
       for (int r = 0; r < nruns; r++) {
         icur = run_i[r];
         load_i();
