@@ -16,9 +16,14 @@
 #include "atom.h"
 #include "comm.h"
 #include "domain.h"
+#include "error.h"
+#include "lubrough_pair_law.h"
 #include "modify.h"
+#include "my_page.h"
 #include "pair_lubrough.h"
 #include "update.h"
+
+#include <algorithm>
 
 using namespace LAMMPS_NS;
 
@@ -82,5 +87,47 @@ void FixNeighHistoryLubrough::write_restart(FILE *fp)
   if (comm->me == 0) {
     int size = 0;
     fwrite(&size, sizeof(int), 1, fp);
+  }
+}
+
+/* ----------------------------------------------------------------------
+   as FixNeighHistory::unpack_restart(), and the per-pair values of a
+   restart file of an older LubRough: without the separation, which is
+   zeroed (one double per pair where no law field was stored)
+------------------------------------------------------------------------- */
+
+void FixNeighHistoryLubrough::unpack_restart(int nlocal, int nth)
+{
+  double **extra = atom->extra;
+  int m = 0;
+  for (int i = 0; i < nth; i++) m += static_cast<int>(extra[nlocal][m]);
+  const int size = static_cast<int>(extra[nlocal][m]);
+  const int np = static_cast<int>(extra[nlocal][m + 1]);
+  const int per = (np > 0) ? (size - 2) / np - 1 : dnum;
+  if (per == dnum) {
+    FixNeighHistory::unpack_restart(nlocal, nth);
+    return;
+  }
+  const int nlaw = dnum - LubRough::GEO_SIZE;
+  const int legacy = nlaw > 0 ? nlaw : 1;
+  if (per != legacy || size != 2 + np * (per + 1))
+    error->one(FLERR,
+               "Pair style lubrough: the restart file holds {} values per pair where this "
+               "version stores {} (or {} in older files) for these effects; was it written with "
+               "other pair_style lubrough effects?",
+               per, dnum, legacy);
+
+  if (ipage_atom == nullptr) allocate_pages();
+  m += 2;
+  npartner[nlocal] = np;
+  maxpartner = std::max(maxpartner, np);
+  partner[nlocal] = ipage_atom->get(np);
+  valuepartner[nlocal] = dpage_atom->get(dnum * np);
+  const int ncopy = nlaw < per ? nlaw : per;
+  for (int n = 0; n < np; n++) {
+    partner[nlocal][n] = static_cast<tagint>(ubuf(extra[nlocal][m++]).i);
+    double *vals = &valuepartner[nlocal][dnum * n];
+    for (int k = 0; k < dnum; k++) vals[k] = (k < ncopy) ? extra[nlocal][m + k] : 0.0;
+    m += per;
   }
 }

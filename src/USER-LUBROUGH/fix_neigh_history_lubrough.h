@@ -27,6 +27,8 @@ namespace LAMMPS_NS {
 // it), while the command write_restart has just re-exchanged and re-bordered the atoms, so the
 // neighbor list it reads is stale and the histories are given to the wrong partners. Here that
 // copy is made only while the neighbor data are current (restart files written during a run).
+// And restart files of LubRough before the stored separation (GEO_SIZE doubles fewer per pair)
+// are read with the separation set to zero (the pair does not use it for them).
 
 class FixNeighHistoryLubrough : public FixNeighHistory {
  public:
@@ -36,6 +38,7 @@ class FixNeighHistoryLubrough : public FixNeighHistory {
   void post_neighbor() override;
   void post_run() override;
   void write_restart(FILE *) override;
+  void unpack_restart(int, int) override;
 
  protected:
   int lists_current;    // 1 while the per-neighbor data match the current atoms

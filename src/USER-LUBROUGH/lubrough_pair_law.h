@@ -101,12 +101,19 @@ LUBROUGH_INLINE double first_contact_gap(const NormalParams &np, double un)
 
 /* ----------------------------------------------------------------------
    the per-pair history: u, q (normal lubrication), F_t (friction or
-   tangential lubrication), M_roll (rolling), T_twist (twisting); -1 if absent
+   tangential lubrication), M_roll (rolling), T_twist (twisting); -1 if absent.
+   The law's fields come first (nlaw doubles); then, for every set of
+   effects, the pair's separation l = x_i - x_j at the last step that
+   stored it (geo): the step before a setup, whose force the setup returns
 ------------------------------------------------------------------------- */
+
+static constexpr int GEO_SIZE = 3;
 
 struct HistoryLayout {
   int u = -1, q = -1, ft = -1, mr = -1, tw = -1;
-  int size = 1;    // doubles per pair (at least one, as FixNeighHistory needs)
+  int nlaw = 0;           // doubles the law reads and writes (the batch kernel moves these)
+  int geo = 0;            // first of the GEO_SIZE doubles of the stored separation
+  int size = GEO_SIZE;    // doubles per pair
 
   static constexpr HistoryLayout of(int effects)
   {
@@ -125,11 +132,15 @@ struct HistoryLayout {
       next += 3;
     }
     if (effects & TWIST) h.tw = next++;
-    h.size = next > 0 ? next : 1;
+    h.nlaw = next;
+    h.geo = next;
+    h.size = next + GEO_SIZE;
     return h;
   }
-  // the effects that decide the layout (contact alone stores nothing)
+  // the effects that decide the layout (contact alone stores the separation only)
   static int key(int effects) { return effects & (LUBN | FRICTION | LUBT | ROLL | TWIST); }
+  // doubles per pair of the restart files of LubRough before the stored separation
+  int legacy_size() const { return nlaw > 0 ? nlaw : 1; }
 };
 
 /* ----------------------------------------------------------------------

@@ -29,6 +29,7 @@
 #include "modify.h"
 #include "neigh_list.h"
 #include "neighbor.h"
+#include "output.h"
 #include "update.h"
 
 #include "lubrough_law.h"
@@ -73,7 +74,7 @@ PairLubrough::PairLubrough(LAMMPS *lmp) :
   single_enable = 1;
   no_virial_fdotr_compute = 1;
   centroidstressflag = CENTROID_NOTAVAIL;
-  hlayout.size = 1;
+  hlayout.size = LubRough::GEO_SIZE;
   beyond_contact = 1;
   nondefault_history_transfer = 1;
   single_extra = 6;
@@ -106,6 +107,10 @@ PairLubrough::PairLubrough(LAMMPS *lmp) :
   set_history_layout();
   umin_ratio = 0.0;
   ncollapse_run = nfloor_run = 0;
+  store_geo = use_geo = 0;
+  geo_step = -1;
+  for (double &g : geo_box) g = 0.0;
+  geo_tol2 = 0.0;
   dt_warned = 0;
   dt_check = 0;
 
@@ -207,10 +212,21 @@ void PairLubrough::compute(int eflag, int vflag)
 
   if (neighbor->ago == 0) check_box_width();
 
+  const int history_update = update->setupflag == 0;
+  prepare_geometry(history_update);
   if (kernel_mode == KERNEL_PLAIN)
-    eval_plain(update->setupflag == 0);
+    eval_plain(history_update);
   else
-    (this->*kernel_table[law.effects])(update->setupflag == 0);
+    (this->*kernel_table[law.effects])(history_update);
+  if (store_geo) {
+    geo_step = update->ntimestep;
+    geo_box[0] = domain->xprd;
+    geo_box[1] = domain->yprd;
+    geo_box[2] = domain->zprd;
+    geo_box[3] = domain->xy;
+    geo_box[4] = domain->xz;
+    geo_box[5] = domain->yz;
+  }
 
   if (dt_check) report_timestep();
 
@@ -225,6 +241,42 @@ void PairLubrough::compute(int eflag, int vflag)
   double *p = pvector;
   for (int k = 0; k < NPART; k++)
     for (int m = 0; m < 9; m++) *p++ = wsplit[k][m];
+}
+
+/* ----------------------------------------------------------------------
+   which separations this force computation uses and stores (see
+   pair_lubrough.h): a step that a setup may follow stores them; a setup at
+   the stored step uses them within twice the box's change since then
+------------------------------------------------------------------------- */
+
+void PairLubrough::prepare_geometry(int history_update)
+{
+  const bigint step = update->ntimestep;
+  store_geo = history_update &&
+      (step == update->laststep || (output->restart_flag && output->next_restart == step));
+  use_geo = !history_update && geo_step >= 0 && geo_step == step;
+  if (use_geo) {
+    const double now[6] = {domain->xprd, domain->yprd, domain->zprd,
+                           domain->xy,   domain->xz,   domain->yz};
+    double change = 0.0;
+    for (int k = 0; k < 6; k++) change += std::fabs(now[k] - geo_box[k]);
+    // and the rounding of a wrap into the box at the setup's neighbor build
+    const double tol = 2.0 * change + 1.0e-10 * (now[0] + now[1] + now[2]);
+    geo_tol2 = tol * tol;
+  }
+}
+
+/* the separation l of a tracked pair at a setup: the stored one where it is the last step's (it
+   differs from the current one by the lag of the images only) */
+
+static LUBROUGH_INLINE void stored_separation(double *l, const double *g, double tol2)
+{
+  const double d0 = g[0] - l[0], d1 = g[1] - l[1], d2 = g[2] - l[2];
+  if (d0 * d0 + d1 * d1 + d2 * d2 <= tol2) {
+    l[0] = g[0];
+    l[1] = g[1];
+    l[2] = g[2];
+  }
 }
 
 /* ----------------------------------------------------------------------
@@ -413,7 +465,7 @@ LUBROUGH_INLINE void transpose4(v4d_t &a, v4d_t &b, v4d_t &c, v4d_t &d)
 template <int EFF, bool TO_ROWS>
 LUBROUGH_INLINE void move_history(LubRough::PairBatch &b, double *const *hp, int k0, int k1)
 {
-  constexpr int nh = LubRough::HistoryLayout::of(EFF).size;
+  constexpr int nh = LubRough::HistoryLayout::of(EFF).nlaw;
   constexpr std::array<HistColumn, 9> col = history_columns<EFF>();
   // one double of lane k, field f
   auto one = [&](int k, int f) LUBROUGH_LAMBDA_INLINE {
@@ -521,7 +573,7 @@ template <int EFF> void PairLubrough::eval(int history_update)
 {
   // steps that advance the history evaluate the pairs in batches (bitwise the same forces)
   if constexpr (LubRough::BatchLaw<EFF>::available) {
-    if (history_update && kernel_mode == KERNEL_BATCH) {
+    if (history_update && kernel_mode == KERNEL_BATCH && !store_geo) {
       // (a build without the wide path does not instantiate it)
       if constexpr (LUBROUGH_HAVE_WIDE) {
         if (use_wide) {
@@ -577,7 +629,8 @@ template <int EFF> void PairLubrough::eval(int history_update)
       double *hp = &allhistory[nhist * jj];
 
       // cheap rejection before anything else
-      const double l[3] = {xi - x[j][0], yi - x[j][1], zi - x[j][2]};
+      double l[3] = {xi - x[j][0], yi - x[j][1], zi - x[j][2]};
+      if (use_geo && touch[jj]) stored_separation(l, hp + hl.geo, geo_tol2);
       const double rj = radius[j];
       const double radsum = ri + rj;
       const TypeCoeff &c = ci[type[j]];
@@ -612,6 +665,7 @@ template <int EFF> void PairLubrough::eval(int history_update)
       int t = touch[jj];
       Law::evaluate(s, hl, step, in, hp, t, o);
       touch[jj] = t;
+      if (store_geo) LubRough::store(hp + hl.geo, in.del);
 
       const bool jown = newton_pair || j < nlocal;
       add_pair_forces<tangential || rot>(f[i], torque[i], f, torque, j, jown, o.fi, o.ti, o.tj);
@@ -1173,7 +1227,8 @@ void PairLubrough::eval_plain(int history_update)
       const int j = jlist[jj] & NEIGHMASK;
       double *hp = &allhistory[nhist * jj];
       const TypeCoeff &c = ci[type[j]];
-      const double l[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
+      double l[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
+      if (use_geo && touch[jj]) stored_separation(l, hp + hlayout.geo, geo_tol2);
       const double ri = radius[i], rj = radius[j], radsum = ri + rj;
       const double rsq = l[0] * l[0] + l[1] * l[1] + l[2] * l[2];
       bool inrange = rsq < c.cutsq * radsum * radsum || touch[jj];
@@ -1199,6 +1254,7 @@ void PairLubrough::eval_plain(int history_update)
       o.stats = {0, 0, 0};
       o.u = Law::normal_lub_element(np, in.un, dot(n, dv), step, hp, hlayout, touch[jj], o);
       if (history_update) touch[jj] = 1;
+      if (store_geo) LubRough::store(hp + hlayout.geo, Vec3{l[0], l[1], l[2]});
       o.incontact = o.u < in.hc;
       o.collapsed = o.u < LubRough::COLLAPSE_RATIO * in.hc;
 
@@ -1863,7 +1919,7 @@ void PairLubrough::finish()
 }
 
 /* ----------------------------------------------------------------------
-   the gap state and twist torque are symmetric; F_t and M_roll flip sign
+   the gap state and twist torque are symmetric; F_t, M_roll and the separation flip sign
 ------------------------------------------------------------------------- */
 
 void PairLubrough::transfer_history(double *source, double *target, int, int)
@@ -1873,6 +1929,7 @@ void PairLubrough::transfer_history(double *source, double *target, int, int)
     for (int m = 0; m < 3; m++) target[hlayout.ft + m] = -source[hlayout.ft + m];
   if (hlayout.mr >= 0)
     for (int m = 0; m < 3; m++) target[hlayout.mr + m] = -source[hlayout.mr + m];
+  for (int m = 0; m < LubRough::GEO_SIZE; m++) target[hlayout.geo + m] = -source[hlayout.geo + m];
 }
 
 /* ---------------------------------------------------------------------- */
@@ -1924,8 +1981,14 @@ void PairLubrough::read_restart(FILE *fp)
   }
 }
 
+// the restart format: written first, as -RESTART_FORMAT (format 1, before the stored separation,
+// began with eta > 0)
+static constexpr double RESTART_FORMAT = 2.0;
+
 void PairLubrough::write_restart_settings(FILE *fp)
 {
+  const double format = -RESTART_FORMAT;
+  fwrite(&format, sizeof(double), 1, fp);
   fwrite(&law.eta, sizeof(double), 1, fp);
   fwrite(&law.cut_lub, sizeof(double), 1, fp);
   fwrite(&law.theta, sizeof(double), 1, fp);
@@ -1933,18 +1996,37 @@ void PairLubrough::write_restart_settings(FILE *fp)
   fwrite(&law.kroll, sizeof(double), 1, fp);
   fwrite(&law.effects, sizeof(int), 1, fp);
   fwrite(&law.exact, sizeof(int), 1, fp);
+  // the step whose separations the histories hold, and its box
+  fwrite(&geo_step, sizeof(bigint), 1, fp);
+  fwrite(geo_box, sizeof(double), 6, fp);
 }
 
 void PairLubrough::read_restart_settings(FILE *fp)
 {
+  double first = 0.0;
+  if (comm->me == 0) utils::sfread(FLERR, &first, sizeof(double), 1, fp, nullptr, error);
+  MPI_Bcast(&first, 1, MPI_DOUBLE, 0, world);
+  const int legacy = first > 0.0;
+  if (!legacy && first != -RESTART_FORMAT)
+    error->all(FLERR,
+               "Pair style lubrough: the restart file has pair settings of format {} which this "
+               "version ({}) cannot read; write it again with a matching LubRough",
+               -first, RESTART_FORMAT);
   if (comm->me == 0) {
-    utils::sfread(FLERR, &law.eta, sizeof(double), 1, fp, nullptr, error);
+    if (legacy)
+      law.eta = first;
+    else
+      utils::sfread(FLERR, &law.eta, sizeof(double), 1, fp, nullptr, error);
     utils::sfread(FLERR, &law.cut_lub, sizeof(double), 1, fp, nullptr, error);
     utils::sfread(FLERR, &law.theta, sizeof(double), 1, fp, nullptr, error);
     utils::sfread(FLERR, &law.keps_ratio, sizeof(double), 1, fp, nullptr, error);
     utils::sfread(FLERR, &law.kroll, sizeof(double), 1, fp, nullptr, error);
     utils::sfread(FLERR, &law.effects, sizeof(int), 1, fp, nullptr, error);
     utils::sfread(FLERR, &law.exact, sizeof(int), 1, fp, nullptr, error);
+    if (!legacy) {
+      utils::sfread(FLERR, &geo_step, sizeof(bigint), 1, fp, nullptr, error);
+      utils::sfread(FLERR, geo_box, sizeof(double), 6, fp, nullptr, error);
+    }
   }
   MPI_Bcast(&law.eta, 1, MPI_DOUBLE, 0, world);
   MPI_Bcast(&law.cut_lub, 1, MPI_DOUBLE, 0, world);
@@ -1953,6 +2035,17 @@ void PairLubrough::read_restart_settings(FILE *fp)
   MPI_Bcast(&law.kroll, 1, MPI_DOUBLE, 0, world);
   MPI_Bcast(&law.effects, 1, MPI_INT, 0, world);
   MPI_Bcast(&law.exact, 1, MPI_INT, 0, world);
+  if (legacy) {
+    geo_step = -1;
+    if (comm->me == 0)
+      error->warning(FLERR,
+                     "Pair style lubrough: restart file of an older LubRough (format 1, without "
+                     "the pairs' separations): the first force computation of the next run uses "
+                     "the current separations, so pairs across a sheared boundary start with a "
+                     "small kick; a restart file written by this version continues exactly");
+  }
+  MPI_Bcast(&geo_step, 1, MPI_LMP_BIGINT, 0, world);
+  MPI_Bcast(geo_box, 6, MPI_DOUBLE, 0, world);
 
   law.set_derived();
   set_history_layout();

@@ -128,6 +128,21 @@ class PairLubrough : public Pair {
   int kernel_mode;
   LubRough::PairBatch *batch;    // the pairs of the batch being gathered
   int split_now;                 // 1: this step tallies the virial split
+
+  // the force of a setup is the force of the last step (a continued run is the same run): on a
+  // step that a setup may follow (the last of a run, one that writes a restart file) every pair
+  // stores its separation l in its history (store_geo; the generic kernel, bitwise the batch's),
+  // and a setup at that step (use_geo) evaluates each tracked pair at it. The separations of
+  // the setup differ from it only for pairs across a sheared boundary: fix deform moves the box
+  // after the forces, so a step's images lag the box by one step. geo_box: the box (xprd, yprd,
+  // zprd, xy, xz, yz) at geo_step; a stored separation is used where it differs from the
+  // current one by at most twice the box's change since then (geo_tol; atoms moved between the
+  // runs are evaluated where they are)
+  void prepare_geometry(int history_update);
+  int store_geo, use_geo;
+  bigint geo_step;
+  double geo_box[6];
+  double geo_tol2;
   // eval_batch() without a current sub-list: the neighbors of one atom and their indices
   int *cand_j, *cand_jj;
   int ncand_max;

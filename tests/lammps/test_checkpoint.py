@@ -1,12 +1,12 @@
 """Points longer than a job may run: a sheared point of examples/in.shear cut by a kill and resumed
 from its newest restart file (lubrough.sweep's checkpoints) must give the series of an uncut run:
 the same samples up to the restart's step (bit for bit: the same code on the same state), the
-same time steps after it (none lost, none twice), the stresses of the first samples after the
-restart to 3e-3 of their scale (a resumed run starts from the full-step velocities of the restart
-file, where the running step had its half-step ones: a small kick, proportional to the step, not
-a new trajectory), and means within the
-statistical error. A restart file cut while it was written is set aside and the one
-before it used. And the input's own errors: a restart beyond the end of the run."""
+same time steps after it (none lost, none twice), and after it the same samples to roundoff (a
+continued run is the same run: the setup after read_restart returns the force of the step the
+file was written at; 1e-10 of each column's scale measured, 1e-8 allowed, where the setup's
+spring kick across the sheared boundary gave 1.6e-3 before pair lubrough stored the pairs'
+separations), so the same means. A restart file cut while it was written is set aside and the
+one before it used. And the input's own errors: a restart beyond the end of the run."""
 
 import os
 import subprocess
@@ -19,8 +19,7 @@ import pytest
 from lubrough import sweep
 
 REPO = Path(__file__).resolve().parents[2]
-# at Re_p 3e-3 (the paper's; in.shear's default is 3e-2): the step, and with it the kick of a resumed
-# run below, as the tolerance was measured
+# at Re_p 3e-3 (the paper's; in.shear's default is 3e-2)
 POINT = {"N": 150, "phi": 0.45, "mu": 0.5, "strain": 0.3, "seed": 777, "Rep": 3e-3}
 CKPT = 0.05
 
@@ -84,18 +83,15 @@ def test_resumed_point_equals_uncut_run(uncut, tmp_path):
     before = a[:, 0] <= resumed_at
     assert before.sum() >= 5 and (~before).sum() >= 5
     assert np.array_equal(a[before], b[before])
-    first = ~before & (a[:, 0] <= resumed_at + 2 * (a[1, 0] - a[0, 0]))
-    assert first.sum() == 2
     scale = np.abs(a[:, 1:]).max(axis=0)
-    # the kick grows with the step: 1.6e-3 of the scale at the examples' step of 0.8 x the estimate
-    # calibrated against the measured limit (below 1e-3 at the former, 1.9x smaller step)
-    assert np.all(np.abs(a[first, 1:] - b[first, 1:]) <= 3e-3 * scale)
+    dev = np.abs(a[~before, 1:] - b[~before, 1:]) / scale
+    print(f"resumed vs uncut after the cut: {dev.max(axis=0)}")
+    assert np.all(dev <= 1e-8), dev.max(axis=0)
     for q in ("etar", "eta22", "eta33"):
-        err = np.hypot(float(uncut[q + "_err"]), float(row[q + "_err"]))
-        assert abs(float(uncut[q]) - float(row[q])) <= 3.0 * err + 1e-9 * abs(float(uncut[q])), q
+        assert abs(float(uncut[q]) - float(row[q])) <= 1e-8 * abs(float(uncut[q])), q
     # the window average of the resumed run covers the whole last half (resumed before it)
     assert abs(float(row["window_etar"]) - float(uncut["window_etar"])) <= \
-        3.0 * float(uncut["etar_err"]) + 1e-9
+        1e-8 * abs(float(uncut["window_etar"]))
     # a finished point keeps its newest restart file as final.restart, no checkpoint
     assert sweep.checkpoints(wd) == [] and (wd / sweep.FINAL_RESTART).is_file()
 

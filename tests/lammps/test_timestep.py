@@ -335,18 +335,27 @@ def test_the_bound_keeps_a_heavy_suspension_right(tmp_path):
     the estimate of its start (few contacts engaged, the dashpots of the close pairs soft over a
     long step) is far above what the contacts the shear forms allow. Without the cap this packing
     loses atoms; with the default cap it runs, and its eta_r is that of a run at about half its
-    step (in.shear's fixed step dtfrac 1) within 15 % (the two trajectories part after a few
-    tenths of a strain, and the means of 200 spheres over half a strain unit scatter by ~8 %)."""
-    case = dict(N=200, phi=0.5, Rep=0.3, strain=1.0, seed=4928)
-    rc, log, dt, eta = _shear(tmp_path, "capped", **case)
-    assert rc == 0 and eta is not None and math.isfinite(eta), log[-2000:]
-    assert "x 2.5 x the bound for 12 fully engaged springs" in log
-    bound = float(re.findall(r"bound for 12 fully engaged springs: ([0-9.eE+-]+)", log)[-1])
-    assert dt == pytest.approx(0.8 * 2.5 * bound, rel=1e-5)
-    rc2, log2, dt2, eta2 = _shear(tmp_path, "finer", dtfrac=1.0, **case)
-    assert rc2 == 0 and dt2 < 0.6 * dt
-    assert eta == pytest.approx(eta2, rel=0.15)
+    step (in.shear's fixed step dtfrac 1): the mean over 6 packings of ln(eta_capped/eta_finer)
+    within 0.15 plus twice its standard error. One packing is no test of that: the two
+    trajectories part after a few tenths of a strain, and eta_r of 200 spheres over half a strain
+    unit scatters by ~20 % between packings (13 packings: capped/finer 1.11, paired ln ratio
+    0.10 +- 0.06)."""
+    case = dict(N=200, phi=0.5, Rep=0.3, strain=1.0)
+    ratios = []
+    for seed in (4928, 11, 12, 21, 22, 23):
+        rc, log, dt, eta = _shear(tmp_path, f"capped{seed}", seed=seed, **case)
+        assert rc == 0 and eta is not None and math.isfinite(eta), log[-2000:]
+        assert "x 2.5 x the bound for 12 fully engaged springs" in log
+        bound = float(re.findall(r"bound for 12 fully engaged springs: ([0-9.eE+-]+)", log)[-1])
+        assert dt == pytest.approx(0.8 * 2.5 * bound, rel=1e-5)
+        rc2, log2, dt2, eta2 = _shear(tmp_path, f"finer{seed}", dtfrac=1.0, seed=seed, **case)
+        assert rc2 == 0 and dt2 < 0.6 * dt and eta2 is not None
+        ratios.append(math.log(eta / eta2))
+    mean = sum(ratios) / len(ratios)
+    sem = math.sqrt(sum((r - mean) ** 2 for r in ratios) / (len(ratios) - 1) / len(ratios))
+    print(f"ln(eta capped / eta finer): {mean:.3f} +- {sem:.3f} over {len(ratios)} packings")
+    assert abs(mean) <= 0.15 + 2.0 * sem, (mean, sem, ratios)
     # the uncapped step: 4.9 times larger here, and the run is lost
-    rc3, log3, dt3, eta3 = _shear(tmp_path, "uncapped", dtbound=0, **case)
+    rc3, log3, dt3, eta3 = _shear(tmp_path, "uncapped", dtbound=0, seed=4928, **case)
     assert dt3 > 3.0 * dt
     assert rc3 != 0 and "Lost atoms" in log3, (rc3, eta3, log3[-1000:])

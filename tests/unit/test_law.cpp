@@ -355,14 +355,22 @@ PairInput pair_input(double un, const Vec3 &v, const Vec3 &wi, const Vec3 &wj)
 
 TEST(HistoryLayout, FollowsTheEffects)
 {
-  EXPECT_EQ(HistoryLayout::of(ALL_EFFECTS).size, 9);
-  EXPECT_EQ(HistoryLayout::of(LUBN | CONTACT).size, 2);
-  EXPECT_EQ(HistoryLayout::of(CONTACT).size, 1);    // FixNeighHistory needs at least one
+  EXPECT_EQ(HistoryLayout::of(ALL_EFFECTS).size, 12);
+  EXPECT_EQ(HistoryLayout::of(LUBN | CONTACT).size, 5);
+  // contact alone: the separation only; the legacy size of older restart files was 1
+  EXPECT_EQ(HistoryLayout::of(CONTACT).size, GEO_SIZE);
+  EXPECT_EQ(HistoryLayout::of(CONTACT).nlaw, 0);
+  EXPECT_EQ(HistoryLayout::of(CONTACT).legacy_size(), 1);
   const auto h = HistoryLayout::of(LUBN | LUBT | TWIST);
   EXPECT_EQ(h.u, 0);
   EXPECT_EQ(h.ft, 2);
   EXPECT_EQ(h.mr, -1);
   EXPECT_EQ(h.tw, 5);
+  // the separation follows the law's fields
+  EXPECT_EQ(h.nlaw, 6);
+  EXPECT_EQ(h.geo, 6);
+  EXPECT_EQ(h.size, 9);
+  EXPECT_EQ(h.legacy_size(), 6);
 }
 
 // references.md: steady sliding at a fixed gap, the Maxwell element's force tends to the dashpot

@@ -840,10 +840,9 @@ def truncate_series(path, step):
 
 def drop_repeated_samples(path):
     """Keep the first sample of every time step of a series file. A resumed run records the step
-    of its restart file again at its setup, and that sample is not one of the dynamics: the force
-    computation of a run's setup uses the full-step velocities of the restart file, not the
-    half-step ones a running velocity-Verlet step has (in a dense suspension at St = 3e-3 its
-    lubrication stress is several times the running one); the cut run's sample stays."""
+    of its restart file again at its setup; the cut run's sample of that step stays (the two agree
+    to round-off where pair lubrough stored the pairs' separations with the restart file, and
+    differ by the setup's kick in a restart file of format 1)."""
     path = Path(path)
     seen, kept = set(), []
     for line in path.read_text().splitlines(keepends=True):
