@@ -5,6 +5,8 @@
 #
 # Outputs: build/lmp, build/liblammps.so, build/python/lammps (the LAMMPS Python module with the library
 # beside it), and the test programs under build/tests.
+#
+#   cmake --install build --prefix P    # P/bin/lmp, P/lib/liblammps.so*, P/lib/python3/dist-packages/lammps
 cmake_minimum_required(VERSION 3.18)
 project(lubrough CXX)
 
@@ -201,6 +203,44 @@ add_custom_target(lammps-python ALL
   COMMAND ${CMAKE_COMMAND} -E create_symlink $<TARGET_FILE:lammps> ${LUBROUGH_PYDIR}/lammps/liblammps.so
   DEPENDS lammps
   COMMENT "LAMMPS Python module in ${LUBROUGH_PYDIR}")
+
+# ---------------------------------------------------------------------------------------------------
+# Install (cmake --install build --prefix P): LAMMPS' own rules put P/bin/lmp, P/lib/liblammps.so*
+# (and its headers, man page, bench and potentials under P/share/lammps); ours make the result
+# relocatable and add the Python module. LAMMPS' install-python target runs pip, which needs PyPI.
+# ---------------------------------------------------------------------------------------------------
+# lmp finds the library relative to itself ($ORIGIN/../lib): no LD_LIBRARY_PATH, any prefix, and a
+# prefix that is moved as a whole still works.
+file(RELATIVE_PATH _bin2lib "/${CMAKE_INSTALL_BINDIR}" "/${CMAKE_INSTALL_LIBDIR}")
+set_target_properties(lmp PROPERTIES INSTALL_RPATH "\$ORIGIN/${_bin2lib}")
+# The Python module in P/<dir>/lammps, Debian's site-directory naming (lib/python3/dist-packages) by
+# default, with a relative link lammps/liblammps.so -> P/lib/liblammps.so.0: the module loads the
+# library beside itself before it tries the system's search path.
+set(LUBROUGH_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
+    "Where 'cmake --install' puts the LAMMPS Python module, relative to the prefix")
+install(DIRECTORY ${LAMMPS_SOURCE_DIR}/python/lammps DESTINATION ${LUBROUGH_PYTHON_INSTALL_DIR}
+  PATTERN "__pycache__" EXCLUDE PATTERN "*.pyc" EXCLUDE)
+# Its distribution metadata, the version that the module checks against the library's
+# (lammps.__version__; without it the module takes the version of any other 'lammps' distribution on
+# sys.path, e.g. Debian's python3-lammps 20210929, and refuses to start).
+set(LUBROUGH_LAMMPS_PYVERSION 2025.2.4)    # LUBROUGH_LAMMPS_VERSION as the module writes it
+set(_distinfo ${CMAKE_CURRENT_BINARY_DIR}/lammps-${LUBROUGH_LAMMPS_PYVERSION}.dist-info)
+file(WRITE ${_distinfo}/METADATA
+  "Metadata-Version: 2.1\nName: lammps\nVersion: ${LUBROUGH_LAMMPS_PYVERSION}\n"
+  "Summary: LAMMPS ${LUBROUGH_LAMMPS_VERSION} Python module (with USER-LUBROUGH), installed by CMake\n")
+file(WRITE ${_distinfo}/INSTALLER "cmake\n")
+install(DIRECTORY ${_distinfo} DESTINATION ${LUBROUGH_PYTHON_INSTALL_DIR})
+install(CODE "
+  set(_pydir \"${LUBROUGH_PYTHON_INSTALL_DIR}\")
+  if(NOT IS_ABSOLUTE \"\${_pydir}\")
+    set(_pydir \"\${CMAKE_INSTALL_PREFIX}/\${_pydir}\")
+  endif()
+  file(RELATIVE_PATH _rel \"\${_pydir}/lammps\"
+       \"\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}/$<TARGET_SONAME_FILE_NAME:lammps>\")
+  set(_link \"\$ENV{DESTDIR}\${_pydir}/lammps/liblammps.so\")
+  message(STATUS \"Installing: \${_link} -> \${_rel}\")
+  file(CREATE_LINK \"\${_rel}\" \"\${_link}\" SYMBOLIC)
+")
 
 # ---------------------------------------------------------------------------------------------------
 # Tests

@@ -33,6 +33,7 @@ set(_pyenv
   "LUBROUGH_LAW_DRIVER=$<TARGET_FILE:lubrough_law_driver>"
   "LUBROUGH_MPIEXEC=${MPIEXEC_PROG}"
   "LUBROUGH_PYTHON=${Python3_EXECUTABLE}"
+  "LUBROUGH_BUILD_DIR=${CMAKE_BINARY_DIR}" "LUBROUGH_CMAKE=${CMAKE_COMMAND}"
   "OMPI_ALLOW_RUN_AS_ROOT=1" "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
   "OMPI_MCA_rmaps_base_oversubscribe=1" "OMP_NUM_THREADS=1"
   "MPLBACKEND=Agg")
@@ -51,7 +52,7 @@ foreach(_f ${_pyfiles})
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider -rfE ${_f}
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(${_group}.${_short} PROPERTIES ENVIRONMENT "${_pyenv}")
-  if(_name MATCHES "mpi")
+  if(_name MATCHES "mpi|continuation|fabric")
     set_tests_properties(${_group}.${_short} PROPERTIES PROCESSORS 2)
   endif()
 endforeach()
