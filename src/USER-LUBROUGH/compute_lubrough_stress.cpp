@@ -20,6 +20,7 @@
 #include "error.h"
 #include "force.h"
 #include "lubrough_affine.h"
+#include "lubrough_tensor.h"
 #include "memory.h"
 #include "pair_lubrough.h"
 #include "update.h"
@@ -29,8 +30,9 @@
 using namespace LAMMPS_NS;
 
 static const char *const STYLE = "Compute lubrough/stress";
-static constexpr int NPART = 4;         // parts of the pair's split
-static constexpr int NW = NPART + 1;    // 4 pair parts + kinetic, 9 components each
+static constexpr int NPART = 4;                        // parts of the pair's split
+static constexpr int NW = NPART + 1;                   // 4 pair parts + kinetic, 9 components each
+static constexpr int NP = LubRough::PRINCIPAL_SIZE;    // principal values (3) and axes (3 x 3)
 
 /* ---------------------------------------------------------------------- */
 
@@ -41,6 +43,7 @@ ComputeLubroughStress::ComputeLubroughStress(LAMMPS *lmp, int narg, char **arg) 
   binflag = 0;
   dim = 1;
   nbins = 1;
+  principal = 0;
 
   int iarg = 3;
   while (iarg < narg) {
@@ -63,6 +66,11 @@ ComputeLubroughStress::ComputeLubroughStress(LAMMPS *lmp, int narg, char **arg) 
         error->all(FLERR, "Compute lubrough/stress number of bins must be > 0, got {}", nbins);
       binflag = 1;
       iarg += 3;
+    } else if (kw == "principal") {
+      if (iarg + 2 > narg)
+        utils::missing_cmd_args(FLERR, "compute lubrough/stress principal", error);
+      principal = utils::logical(FLERR, arg[iarg + 1], false, lmp);
+      iarg += 2;
     } else {
       const int n = field->parse(iarg, narg, arg, STYLE, lmp);
       if (n == 0) error->all(FLERR, "Unknown compute lubrough/stress keyword '{}'", kw);
@@ -76,12 +84,14 @@ ComputeLubroughStress::ComputeLubroughStress(LAMMPS *lmp, int narg, char **arg) 
   // the pair tallies its split only on steps where the virial is tallied: ask for it
   pressflag = 1;
   timeflag = 1;
+  // principal yes appends NP columns per row (global) or per row block (bins) after the
+  // columns of the default layout, which stay where they are
   if (binflag) {
     size_array_rows = nbins;
-    size_array_cols = 1 + NROWS * 9;
+    size_array_cols = 1 + NROWS * 9 + (principal ? NROWS * NP : 0);
   } else {
     size_array_rows = NROWS;
-    size_array_cols = 9;
+    size_array_cols = 9 + (principal ? NP : 0);
   }
   peratom = binflag || (igroup != 0);
 
@@ -195,16 +205,23 @@ void ComputeLubroughStress::compute_array()
   double vol = domain->xprd * domain->yprd;
   if (domain->dimension == 3) vol *= domain->zprd;
 
-  if (!binflag)
-    assemble(global, vol, &out[0][0]);
-  else {
+  double s[NROWS * 9];
+  if (!binflag) {
+    assemble(global, vol, s);
+    for (int row = 0; row < NROWS; row++) {
+      for (int c = 0; c < 9; c++) out[row][c] = s[9 * row + c];
+      if (principal) LubRough::principal_row(&s[9 * row], &out[row][9]);
+    }
+  } else {
     const double vbin = vol / nbins;
     const double lo = domain->boxlo[dim], prd = domain->prd[dim];
-    double s[NROWS * 9];
     for (int b = 0; b < nbins; b++) {
       assemble(&global[b * NW * 9], vbin, s);
       out[b][0] = lo + (b + 0.5) * prd / nbins;
       for (int m = 0; m < NROWS * 9; m++) out[b][1 + m] = s[m];
+      if (principal)
+        for (int row = 0; row < NROWS; row++)
+          LubRough::principal_row(&s[9 * row], &out[b][1 + NROWS * 9 + NP * row]);
     }
   }
 }

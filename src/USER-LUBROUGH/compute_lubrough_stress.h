@@ -45,7 +45,8 @@ class ComputeLubroughStress : public Compute {
  protected:
   class PairLubrough *pair;
   int binflag, dim, nbins;
-  int peratom;    // 1: pair parts from the per-atom split (bins, or a group other than all)
+  int principal;    // 1: principal values and axes of each row appended (lubrough_tensor.h)
+  int peratom;      // 1: pair parts from the per-atom split (bins, or a group other than all)
   class LubroughAffine *field;
   double *local, *global;
   double **out;
