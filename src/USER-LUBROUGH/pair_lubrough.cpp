@@ -113,6 +113,7 @@ PairLubrough::PairLubrough(LAMMPS *lmp) :
   geo_tol2 = 0.0;
   dt_warned = 0;
   dt_check = 0;
+  overlap_warned = 0;
 
   // a deterministic ID keeps the history fix restartable; instance_me separates hybrid instances
   history_id = "NEIGH_HISTORY_LUBROUGH" + std::to_string(instance_me);
@@ -211,6 +212,9 @@ void PairLubrough::compute(int eflag, int vflag)
   }
 
   if (neighbor->ago == 0) check_box_width();
+  // (with normal lubrication: a contact-only pair style is what relaxes a packing, e.g. the
+  // compression stage of the examples, and its pairs overlap under the compression by design)
+  if (update->setupflag && !overlap_warned && (law.effects & LUBN)) check_overlaps();
 
   const int history_update = update->setupflag == 0;
   prepare_geometry(history_update);
@@ -1425,6 +1429,7 @@ void PairLubrough::settings(int narg, char **arg)
   law.exact = n_exact;
   law.set_derived();
   kernel_mode = n_kernel;
+  overlap_warned = 0;    // a new setting of the pair style warns again
 
   set_history_layout();
   if (fix_history && LubRough::HistoryLayout::key(law.effects) != old_layout) {
@@ -1671,6 +1676,50 @@ double PairLubrough::init_one(int i, int j)
    never both be neighbors of a sphere, i.e. every periodic width of the
    (possibly tilted) box must be at least twice the neighbor cutoff
 ------------------------------------------------------------------------- */
+
+void PairLubrough::check_overlaps()
+{
+  double **x = atom->x;
+  const double *radius = atom->radius;
+  const int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const int ntp = atom->ntypes + 1;
+  const int newton_pair = force->newton_pair;
+  // (count, deepest overlap / mean radius); a pair with a ghost counts half on each of its two
+  // ranks with newton off, as the virial does: the sums are those of one rank
+  double local[2] = {0.0, 0.0};
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    const int *jlist = list->firstneigh[i];
+    const TypeCoeff *ci = &tcoeff[type[i] * ntp];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+      const double radsum = radius[i] + radius[j];
+      const double hc = coeff_hc(ci[type[j]], radius[i], radius[j]);
+      const double lim = radsum - hc;
+      if (lim <= 0.0) continue;
+      const double rsq = dx * dx + dy * dy + dz * dz;
+      if (rsq >= lim * lim) continue;
+      local[0] += (newton_pair || j < nlocal) ? 1.0 : 0.5;
+      local[1] = std::max(local[1], (radsum - std::sqrt(rsq)) / (0.5 * radsum));
+    }
+  }
+  double count = 0.0, worst = 0.0;
+  MPI_Allreduce(&local[0], &count, 1, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(&local[1], &worst, 1, MPI_DOUBLE, MPI_MAX, world);
+  if (count > 0.0) {
+    overlap_warned = 1;
+    if (comm->me == 0)
+      error->warning(FLERR,
+                     "Pair style lubrough: {:.0f} pairs overlap by more than the asperity height "
+                     "h_c (undeformed gap below -h_c), the deepest by {:.3g} of its mean radius: "
+                     "their springs start far loaded and push them apart at once. Relax the "
+                     "packing first (e.g. the compression stage of examples/in.shear: contact "
+                     "only, fix viscous) or check the radii of the data file",
+                     count, worst);
+  }
+}
 
 void PairLubrough::check_box_width()
 {

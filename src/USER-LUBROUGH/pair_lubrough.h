@@ -188,6 +188,11 @@ class PairLubrough : public Pair {
   void set_history_layout();
   void fill_coeffs(LubRough::PairInput &, int, int) const;
   void check_box_width();
+  // at the setup of a run with normal lubrication, until it has warned once for the current
+  // settings: the pairs whose surfaces overlap by more than the asperity height (u_n < -h_c),
+  // their number and the deepest overlap over the pair's mean radius, in a warning (collective)
+  void check_overlaps();
+  int overlap_warned;
 };
 
 }    // namespace LAMMPS_NS
