@@ -9,7 +9,8 @@ import re
 import numpy as np
 import pytest
 
-from lubrough import paper, sweep
+from lubrough import sweep
+from lubrough.campaigns import common, paper_inertia, paper_shear, resusp_setting, shear, stress, yade
 
 
 def _ar1(rho, n, seed):
@@ -51,38 +52,38 @@ def test_extrapolation_in_one_over_n():
     Ns = [1000, 4000, 10000]
     vinf, b = 20.0, 3000.0
     vals = [vinf + b / n for n in Ns]
-    fit = paper.extrapolate(Ns, vals, [0.1, 0.1, 0.1])
+    fit = paper_shear.extrapolate(Ns, vals, [0.1, 0.1, 0.1])
     assert fit[0] == pytest.approx(vinf, rel=1e-12) and fit[2] == pytest.approx(b, rel=1e-10)
     # two sizes: the line through both, its intercept's error by error propagation
     e1, e2 = 0.3, 0.2
-    fit2 = paper.extrapolate([1000, 4000], [23.0, 20.75], [e1, e2])
+    fit2 = paper_shear.extrapolate([1000, 4000], [23.0, 20.75], [e1, e2])
     assert fit2[0] == pytest.approx(20.0, rel=1e-12)
     x1, x2 = 1 / 1000, 1 / 4000
     # v_inf = (x1 v2 - x2 v1) / (x1 - x2)
     err = math.hypot(x1 * e2, x2 * e1) / (x1 - x2)
     assert fit2[1] == pytest.approx(err, rel=1e-10)
-    assert paper.extrapolate([1000], [1.0], [0.1]) is None
+    assert paper_shear.extrapolate([1000], [1.0], [0.1]) is None
 
 
 def test_combining_packings_uses_their_spread():
     rows = [{"etar": v, "etar_err": 0.01} for v in (10.0, 11.0, 12.0)]
-    m, e, n = paper.combine(rows, "etar")
+    m, e, n = common.combine(rows, "etar")
     assert (m, n) == (11.0, 3) and e == pytest.approx(1.0 / math.sqrt(3))
-    m1, e1, n1 = paper.combine(rows[:1], "etar")
+    m1, e1, n1 = common.combine(rows[:1], "etar")
     assert (m1, e1, n1) == (10.0, 0.01, 1)
 
 
 def test_phim_of_maron_pierce_data():
     phi = np.array([0.40, 0.45, 0.50, 0.55])
-    assert paper.phim_fit(phi, (1 - phi / 0.6) ** -2) == pytest.approx(0.6, rel=1e-12)
+    assert common.phim_fit(phi, (1 - phi / 0.6) ** -2) == pytest.approx(0.6, rel=1e-12)
 
 
 def test_points_order_and_sizes():
-    pts = paper.points(1000, "yes")
-    assert len(pts) == len(paper.PHIS) * len(paper.SEEDS)
-    assert [p["seed"] for p in pts[:len(paper.PHIS)]] == [paper.SEEDS[0]] * len(paper.PHIS)
-    assert len(paper.points(4000, "no")) == len(paper.PHIS)
-    assert all(p["cutlub"] == 2.0 and p["rolling"] == "no" for p in paper.points(4000, "no"))
+    pts = common.points(1000, "yes")
+    assert len(pts) == len(common.PHIS) * len(common.SEEDS)
+    assert [p["seed"] for p in pts[:len(common.PHIS)]] == [common.SEEDS[0]] * len(common.PHIS)
+    assert len(common.points(4000, "no")) == len(common.PHIS)
+    assert all(p["cutlub"] == 2.0 and p["rolling"] == "no" for p in common.points(4000, "no"))
 
 
 def test_agreement_of_the_two_methods():
@@ -90,13 +91,13 @@ def test_agreement_of_the_two_methods():
     sp, se = [0.40, 0.55], [10.0, 100.0]
     ph = np.linspace(0.30, 0.57, 28)
     ref = np.exp(np.interp(ph, sp, np.log(se)))
-    n, frac, med, (lo, hi) = paper.agreement(ph, 1.2 * ref, sp, se)
+    n, frac, med, (lo, hi) = common.agreement(ph, 1.2 * ref, sp, se)
     inside = (ph / 0.58 > 0.6) & (ph / 0.58 < 0.95) & (ph >= 0.40) & (ph <= 0.55)
     assert n == inside.sum() and frac == 1.0 and med == pytest.approx(1.2)
     assert lo >= 0.40 and hi <= 0.55
-    n2, frac2, med2, _ = paper.agreement(ph, 1.5 * ref, sp, se)
+    n2, frac2, med2, _ = common.agreement(ph, 1.5 * ref, sp, se)
     assert frac2 == 0.0 and med2 == pytest.approx(1.5)
-    assert paper.agreement(ph, ref, [0.40], [10.0]) is None
+    assert common.agreement(ph, ref, [0.40], [10.0]) is None
 
 
 def test_pymbar_truncation_and_recomputing_a_results_file(tmp_path):
@@ -128,21 +129,21 @@ def test_tracking_strain():
     b = a.copy()
     b[0] = 0.0           # the set-up sample is skipped
     b[7:] += 0.05
-    assert paper.tracking_strain(s, a, b, 1.0, 0.01) == pytest.approx(0.7)
-    assert paper.tracking_strain(s, a, b, 1.0, 0.1) == 1.0
+    assert yade.tracking_strain(s, a, b, 1.0, 0.01) == pytest.approx(0.7)
+    assert yade.tracking_strain(s, a, b, 1.0, 0.1) == 1.0
 
 
 def test_lambda3_error_of_one_and_of_several_packings():
     # one packing: relative errors of eta_33 and eta_22 added in quadrature (3 % and 4 % -> 5 %);
     # several: the standard error of their ratios, as for the viscosities
-    lam, err = paper.lambda3_error([0.5], (100.0, 4.0), (50.0, 1.5))
+    lam, err = paper_shear.lambda3_error([0.5], (100.0, 4.0), (50.0, 1.5))
     assert lam == pytest.approx(0.5, rel=1e-15) and err == pytest.approx(0.025, rel=1e-12)
-    lam, err = paper.lambda3_error([0.5, 0.6, 0.7], (100.0, 4.0), (60.0, 1.5))
+    lam, err = paper_shear.lambda3_error([0.5, 0.6, 0.7], (100.0, 4.0), (60.0, 1.5))
     assert lam == pytest.approx(0.6, rel=1e-12) and err == pytest.approx(0.1 / math.sqrt(3), rel=1e-12)
 
 
 def _write_points(path, rows):
-    cols = ["phi", "N", "seed", "dt"] + [f"{n}{s}" for n in paper.STEADY for s in ("", "_err")]
+    cols = ["phi", "N", "seed", "dt"] + [f"{n}{s}" for n in common.STEADY for s in ("", "_err")]
     path.write_text(",".join(cols) + "\n" + "".join(
         ",".join(repr(float(r[c])) for c in cols) + "\n" for r in rows))
 
@@ -157,13 +158,13 @@ def test_inertia_section_pairs_the_packings(tmp_path):
     def rows(shift, dt, phi):
         return [dict(phi=phi, N=1000, seed=s, dt=dt,
                      **{n: v * (1 + shift + (scatter[s] if dt > 1e-5 else 0.0))
-                        for n in paper.STEADY},
-                     **{f"{n}_err": 2.0 for n in paper.STEADY}) for s, v in base_vals.items()]
+                        for n in common.STEADY},
+                     **{f"{n}_err": 2.0 for n in common.STEADY}) for s, v in base_vals.items()]
 
-    _write_points(paper.paper_file(tmp_path, "yes"), rows(0.0, 1e-5, 0.45) + rows(0.0, 1e-5, 0.50))
-    _write_points(paper.inertia_file(tmp_path, "St", 1e-2),
+    _write_points(common.paper_file(tmp_path, "yes"), rows(0.0, 1e-5, 0.45) + rows(0.0, 1e-5, 0.50))
+    _write_points(paper_inertia.inertia_file(tmp_path, "St", 1e-2),
                   rows(0.0, 2e-5, 0.45) + rows(0.05, 2e-5, 0.50))
-    text = "\n".join(paper.inertia_section(tmp_path))
+    text = "\n".join(paper_inertia.inertia_section(tmp_path))
     st = "St 0.01"
     row45 = next(l for l in text.splitlines() if l.startswith(f"| 0.45 | {st} | 3 |"))
     row50 = next(l for l in text.splitlines() if l.startswith(f"| 0.50 | {st} | 3 |"))
@@ -188,14 +189,14 @@ def test_inertia_section_adds_the_extra_packings(tmp_path):
     def rows(seeds, shift, dt):
         return [dict(phi=0.50, N=1000, seed=s, dt=dt,
                      **{n: base_vals[s] * (1 + (shift if s in (1201, 2333) else 0.0))
-                        for n in paper.STEADY},
-                     **{f"{n}_err": 2.0 for n in paper.STEADY}) for s in seeds]
+                        for n in common.STEADY},
+                     **{f"{n}_err": 2.0 for n in common.STEADY}) for s in seeds]
 
-    _write_points(paper.paper_file(tmp_path, "yes"), rows((4928, 7411, 9157), 0.0, 1e-5))
-    _write_points(paper.inertia_base_file(tmp_path), rows((1201, 2333), 0.0, 1e-5))
-    _write_points(paper.inertia_file(tmp_path, "St", 1e-2),
+    _write_points(common.paper_file(tmp_path, "yes"), rows((4928, 7411, 9157), 0.0, 1e-5))
+    _write_points(paper_inertia.inertia_base_file(tmp_path), rows((1201, 2333), 0.0, 1e-5))
+    _write_points(paper_inertia.inertia_file(tmp_path, "St", 1e-2),
                   rows((4928, 7411, 9157, 1201, 2333), 0.02, 2e-5))
-    text = "\n".join(paper.inertia_section(tmp_path))
+    text = "\n".join(paper_inertia.inertia_section(tmp_path))
     row = next(l for l in text.splitlines() if l.startswith("| 0.50 | St 0.01 |"))
     cells = [c.strip() for c in row.split("|")]
     assert cells[3] == "5"
@@ -203,8 +204,8 @@ def test_inertia_section_adds_the_extra_packings(tmp_path):
     # the campaign's 3 packings alone (no change on them) pass too
     assert cells[14] == "yes"
     # without their base runs the extra packings are not paired: the campaign's 3 remain
-    paper.inertia_base_file(tmp_path).unlink()
-    row = next(l for l in paper.inertia_section(tmp_path) if l.startswith("| 0.50 | St 0.01 |"))
+    paper_inertia.inertia_base_file(tmp_path).unlink()
+    row = next(l for l in paper_inertia.inertia_section(tmp_path) if l.startswith("| 0.50 | St 0.01 |"))
     cells = [c.strip() for c in row.split("|")]
     assert cells[3] == "3" and cells[12].startswith("+0.0 ±")
 
@@ -213,24 +214,25 @@ def test_campaign_runs_hold_the_stored_points_setting(tmp_path, monkeypatch):
     """The campaign's points leave Re_p, the step factor and theta out of their keys: every run of
     examples/in.shear the campaign makes passes the values its stored points ran with
     (SHEAR_UNKEYED), whatever the example's defaults are now."""
-    from lubrough import validate
     calls = []
     monkeypatch.setattr(sweep, "run_points", lambda *a, **kw: calls.append((a, kw)))
-    paper.run(tmp_path, "yes", sizes=(1000, 4000))
-    paper.run_resusp_setting(tmp_path)
-    paper.run_inertia(tmp_path)
-    validate.run_shear(tmp_path, validate.Campaign(), "yes")
+    # and where sweep.phi_sweep (shear.run_shear) looks it up
+    monkeypatch.setattr(sweep.presets, "run_points", lambda *a, **kw: calls.append((a, kw)))
+    paper_shear.run(tmp_path, "yes", sizes=(1000, 4000))
+    resusp_setting.run_resusp_setting(tmp_path)
+    paper_inertia.run_inertia(tmp_path)
+    shear.run_shear(tmp_path, common.Campaign(), "yes")
     assert len(calls) > 4
     for a, kw in calls:
         assert a[0] == sweep.SHEAR_INPUT
-        assert kw["unkeyed"] == paper.SHEAR_UNKEYED
-    for p in paper.points(1000, "yes"):
-        assert not set(paper.SHEAR_UNKEYED) & set(p)
+        assert kw["unkeyed"] == common.SHEAR_UNKEYED
+    for p in common.points(1000, "yes"):
+        assert not set(common.SHEAR_UNKEYED) & set(p)
     # examples/in.shear.stress: its stored points ran without the step's cap
     calls.clear()
-    validate.run_stress(tmp_path, validate.Campaign())
+    stress.run_stress(tmp_path, common.Campaign())
     assert calls and calls[0][0][0].name == "in.shear.stress"
-    assert calls[0][1]["unkeyed"] == validate.STRESS_UNKEYED == {"dtbound": 0.0}
+    assert calls[0][1]["unkeyed"] == stress.STRESS_UNKEYED == {"dtbound": 0.0}
 
 
 def test_stored_points_ran_at_the_unkeyed_re_p():
@@ -238,12 +240,12 @@ def test_stored_points_ran_at_the_unkeyed_re_p():
     (the masses), so the stored campaign points (Re_p unnamed) ran at the Re_p of
     SHEAR_UNKEYED if their steps are those of the points that name it, per phi, and not those of
     the next St tried (1e-2: sqrt(10/3) = 1.8x larger)."""
-    out = paper.REPO / "doc" / "validation"
-    camp = [r for r in sweep.read_results(paper.paper_file(out, "yes"), numeric=True)
+    out = common.REPO / "doc" / "validation"
+    camp = [r for r in sweep.read_results(common.paper_file(out, "yes"), numeric=True)
             if int(r["N"]) == 1000]
-    named = sweep.read_results(paper.inertia_base_file(out), numeric=True)
-    assert named and all(math.isclose(float(r["Rep"]), paper.SHEAR_UNKEYED["Rep"]) for r in named)
-    for phi in paper.INERTIA_PHIS:
+    named = sweep.read_results(paper_inertia.inertia_base_file(out), numeric=True)
+    assert named and all(math.isclose(float(r["Rep"]), common.SHEAR_UNKEYED["Rep"]) for r in named)
+    for phi in paper_inertia.INERTIA_PHIS:
         dt_c = np.median([float(r["dt"]) for r in camp if math.isclose(float(r["phi"]), phi)])
         dt_n = np.median([float(r["dt"]) for r in named if math.isclose(float(r["phi"]), phi)])
         assert abs(dt_c / dt_n - 1.0) < 0.15, (phi, dt_c, dt_n)

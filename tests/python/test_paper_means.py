@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from lubrough import paper
+from lubrough.campaigns import paper_shear
 
 REPO = Path(__file__).resolve().parents[2]
 FIGS = REPO / "doc" / "validation"
@@ -28,7 +28,7 @@ def test_every_size_gets_this_runs_means(tmp_path):
         (tmp_path / f"paper_shear_rolling_no_N{N}_mean.csv").write_text(
             "phi,N,rolling,etar,eta22,eta33,etar_err,eta22_err,eta33_err,eta11\n"
             f"0.4,{N}.0,no,1.0,1.0,1.0,0.1,0.1,0.1,nan\n")
-    paper.shear_section(tmp_path)
+    paper_shear.shear_section(tmp_path)
     for N in multi:
         got = list(csv.DictReader(open(tmp_path / f"paper_shear_rolling_no_N{N}_mean.csv")))
         assert {round(float(g["phi"]), 4) for g in got} == sizes[N]

@@ -1,4 +1,4 @@
-"""Tests of tools/lubrough/sweep.py: resume/skip logic with a fake runner, series statistics, input
+"""Tests of tools/lubrough/sweep/: resume/skip logic with a fake runner, series statistics, input
 generation, and tiny real in.shear points (LAMMPS Python module and build/lmp)."""
 
 import ast
@@ -273,13 +273,15 @@ def test_subprocess_command_uses_mpiexec_for_np_above_1(tmp_path):
 # ---------------------------------------------------------------------------------------------
 
 ALLOWED = {"numpy", "scipy", "matplotlib", "MDAnalysis", "tqdm", "lammps", "lubrough", "pymbar"}
-SOURCES = [REPO / "tools" / "lubrough" / f for f in ("sweep.py", "dumps.py", "plots.py", "paper.py")] + [
+SOURCES = [REPO / "tools" / "lubrough" / f for f in ("sweep/cli.py", "dumps.py", "plots.py", "campaigns/cli.py")] + [
     REPO / "tools" / "lubrough-sweep", REPO / "tools" / "lubrough-plot"]
+CAMPAIGNS = sorted((REPO / "tools" / "lubrough" / "campaigns").glob("*.py"))
+SWEEP = sorted((REPO / "tools" / "lubrough" / "sweep").glob("*.py"))
 
 
 def test_imports_are_available_to_usr_bin_python3():
     stdlib = set(sys.stdlib_module_names)
-    for src in SOURCES:
+    for src in SOURCES + CAMPAIGNS + SWEEP:
         tree = ast.parse(src.read_text())
         for node in ast.walk(tree):
             if isinstance(node, ast.Import):
@@ -294,7 +296,7 @@ def test_imports_are_available_to_usr_bin_python3():
         assert script.read_text().splitlines()[0] == "#!/usr/bin/python3", script
         assert os.access(script, os.X_OK), script
     code = ("import sys, lubrough.sweep, lubrough.dumps, lubrough.plots, lubrough.correlations;"
-            "import tqdm, MDAnalysis, matplotlib, pymbar.timeseries, lubrough.paper;"
+            "import tqdm, MDAnalysis, matplotlib, pymbar.timeseries, lubrough.campaigns.cli;"
             "mods = {m.split('.')[0] for m in sys.modules};"
             "print(sorted(mods - set(sys.stdlib_module_names)))")
     env = dict(os.environ, PYTHONPATH=os.pathsep.join([_TOOLS, str(REPO / "build" / "python")]))

@@ -7,6 +7,10 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
+
+from lubrough.campaigns import common
+
 REPO = Path(__file__).resolve().parents[2]
 
 
@@ -67,9 +71,6 @@ def test_window_inefficiency_of_an_ar1_height_series():
     # series of lag-one correlation rho per sample has g = (1 + rho) / (1 - rho) samples; windows
     # of 10 samples then count about g / 10 windows per independent sample (never below 1), and a
     # drift of the height does not lengthen the correlation time it reports
-    import numpy as np
-    sys.path.insert(0, str(REPO / "tools"))
-    from lubrough import validate
     rng = np.random.default_rng(7)
     rho, n, spacing = 0.95, 40000, 100
     x = np.empty(n)
@@ -78,11 +79,11 @@ def test_window_inefficiency_of_an_ar1_height_series():
         x[i] = rho * x[i - 1] + np.sqrt(1 - rho * rho) * rng.normal()
     steps = spacing * np.arange(n)
     g_exact = (1 + rho) / (1 - rho)                       # 39 samples
-    g = validate.window_inefficiency(np.column_stack([steps, 10.0 + x]), 10 * spacing)
+    g = common.window_inefficiency(np.column_stack([steps, 10.0 + x]), 10 * spacing)
     assert abs(g - g_exact / 10) < 0.25 * g_exact / 10
     drifting = np.column_stack([steps, 10.0 + x + 5.0 * steps / steps[-1]])
-    assert abs(validate.window_inefficiency(drifting, 10 * spacing) - g) < 0.05 * g
-    assert validate.window_inefficiency(np.column_stack([steps, 10.0 + x]), 1000 * spacing) == 1.0
+    assert abs(common.window_inefficiency(drifting, 10 * spacing) - g) < 0.05 * g
+    assert common.window_inefficiency(np.column_stack([steps, 10.0 + x]), 1000 * spacing) == 1.0
 
 
 def test_bins_inefficiency_of_correlated_windows():
@@ -90,9 +91,6 @@ def test_bins_inefficiency_of_correlated_windows():
     # windows with lag-one correlation rho has g = (1 + rho) / (1 - rho) windows; the pooled
     # estimate finds it, a drift of every bin does not lengthen it, independent windows give 1,
     # and bins without scatter (empty, or the frozen floor) are left out
-    import numpy as np
-    sys.path.insert(0, str(REPO / "tools"))
-    from lubrough import validate
     rng = np.random.default_rng(11)
     rho, k, nbins = 0.5, 400, 20
     x = np.empty((k, nbins))
@@ -102,11 +100,11 @@ def test_bins_inefficiency_of_correlated_windows():
     profile = np.linspace(0.6, 0.05, nbins)
     windows = profile + 0.01 * x
     g_exact = (1 + rho) / (1 - rho)                       # 3 windows
-    g = validate.bins_inefficiency(windows)
+    g = common.bins_inefficiency(windows)
     assert abs(g - g_exact) < 0.2 * g_exact
     drift = np.linspace(0.0, 0.05, k)[:, None] * np.ones(nbins)
-    assert abs(validate.bins_inefficiency(windows + drift) - g) < 0.02 * g
+    assert abs(common.bins_inefficiency(windows + drift) - g) < 0.02 * g
     white = profile + 0.01 * rng.normal(size=(k, nbins))
-    assert validate.bins_inefficiency(white) < 1.15
+    assert common.bins_inefficiency(white) < 1.15
     padded = np.hstack([windows, np.zeros((k, 3)), np.full((k, 2), 0.64)])
-    assert abs(validate.bins_inefficiency(padded) - g) < 1e-9 * g
+    assert abs(common.bins_inefficiency(padded) - g) < 1e-9 * g

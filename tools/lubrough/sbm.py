@@ -308,9 +308,9 @@ def profile_steady(windows, phi_min=0.01, p_min=0.01, g=1.0):
     variance of its k windows) and the Welch-Satterthwaite degrees of freedom use k / g samples
     per half (tests/python/test_sbm.py: a steady profile whose windows are correlated is called
     developing at no more than the nominal rate with the windows' g, at more than ten times that
-    rate without it). ``g`` must be below k (k windows per half). validate.window_inefficiency
-    estimates it from a finely sampled series of the run, validate.bins_inefficiency from the
-    windows' bins (both pymbar).
+    rate without it). ``g`` must be below k (k windows per half).
+    campaigns.common.window_inefficiency estimates it from a finely sampled series of the run,
+    campaigns.common.bins_inefficiency from the windows' bins (both pymbar).
 
     Returns a dict: ``steady`` (p >= p_min), ``chi2``, ``dof``, ``p`` (scipy.stats.chi2.sf),
     ``max_z`` (the largest |z| of one bin), ``worst`` (that bin's index), ``worst_change`` (its late
