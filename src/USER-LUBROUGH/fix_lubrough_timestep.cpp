@@ -111,6 +111,9 @@ void FixLubroughTimestep::init()
 {
   pair = dynamic_cast<PairLubrough *>(force->pair_match("^lubrough", 0));
   if (!pair) error->all(FLERR, "Fix lubrough/timestep requires pair style lubrough");
+  // the pair style's report at the setup force computation: no warning about the step that this
+  // fix replaces right after it
+  if (reset_flag) pair->timestep_reset = 1;
   if (utils::strmatch(update->integrate_style, "^respa"))
     error->all(FLERR, "Fix lubrough/timestep does not support run_style respa");
 }

@@ -31,7 +31,6 @@ class FixLubroughTimestep : public Fix {
   void end_of_step() override;
   void post_run() override;
   double compute_vector(int) override;
-  int resets() const { return reset_flag; }    // 1: sets the step at each run's setup
 
  protected:
   double factor;        // time step = factor x estimated stable step

@@ -28,6 +28,22 @@ enum Effect : int { LUBN = 1, CONTACT = 2, FRICTION = 4, LUBT = 8, ROLL = 16, TW
 static constexpr int NEFFECTS = 6;
 static constexpr int ALL_EFFECTS = (1 << NEFFECTS) - 1;
 
+/* the sets of effects that pair_style lubrough accepts, and the only ones compiled: tangential,
+   rolling and twisting lubrication use the gap of the normal lubrication element, friction acts
+   in asperity contact only, and at least one effect is on */
+constexpr bool effects_need_normal(int e)
+{
+  return (e & (LUBT | ROLL | TWIST)) != 0 && (e & LUBN) == 0;
+}
+constexpr bool friction_without_contact(int e)
+{
+  return (e & FRICTION) != 0 && (e & CONTACT) == 0;
+}
+constexpr bool reachable_effects(int e)
+{
+  return e > 0 && e <= ALL_EFFECTS && !effects_need_normal(e) && !friction_without_contact(e);
+}
+
 static constexpr double KEEP_DEFLECTED = 0.99;    // keep a pair beyond the range while u < 0.99 u_n
 static constexpr double COLLAPSE_RATIO = 0.01;    // u < 0.01 h_c counts as a collapsed gap
 static constexpr double FIRST_GAP_FLOOR = 0.01;    // a new pair starts at u >= 0.01 h_c

@@ -22,7 +22,6 @@
 #include "domain.h"
 #include "error.h"
 #include "fix_dummy.h"
-#include "fix_lubrough_timestep.h"
 #include "fix_neigh_history.h"
 #include "force.h"
 #include "memory.h"
@@ -47,8 +46,6 @@
 using namespace LAMMPS_NS;
 using LubRough::Vec3;
 
-static constexpr double DT_SAFETY = 0.4;      // Gershgorin bound for 12 contacts, Verlet
-static constexpr double DT_ENGAGED = 1.94;    // measured: see engaged_timestep()
 static constexpr double BIG = 1.0e300;
 
 static const char cite_pair_lubrough[] =
@@ -114,6 +111,7 @@ PairLubrough::PairLubrough(LAMMPS *lmp) :
   dt_warned = 0;
   dt_check = 0;
   overlap_warned = 0;
+  timestep_reset = 0;
 
   // a deterministic ID keeps the history fix restartable; instance_me separates hybrid instances
   history_id = "NEIGH_HISTORY_LUBROUGH" + std::to_string(instance_me);
@@ -171,14 +169,23 @@ PairLubrough::~PairLubrough()
 }
 
 /* ----------------------------------------------------------------------
-   the compiled kernels, one per set of active effects
+   the compiled kernels, one per set of effects that settings() accepts
+   (LubRough::reachable_effects; the others are never compiled: nullptr)
 ------------------------------------------------------------------------- */
+
+template <int I> static constexpr PairLubrough::KernelFn kernel_of()
+{
+  if constexpr (LubRough::reachable_effects(I))
+    return &PairLubrough::eval<I>;
+  else
+    return nullptr;
+}
 
 template <int... I>
 static std::array<PairLubrough::KernelFn, sizeof...(I)>
 make_kernels(std::integer_sequence<int, I...>)
 {
-  return {{&PairLubrough::eval<I>...}};
+  return {{kernel_of<I>()...}};
 }
 
 static const auto kernel_table =
@@ -1402,16 +1409,20 @@ void PairLubrough::settings(int narg, char **arg)
     iarg += 2;
   }
 
-  if ((n_effects & (LUBT | ROLL | TWIST)) && !(n_effects & LUBN))
+  if (LubRough::effects_need_normal(n_effects))
     error->all(FLERR,
                "Pair style lubrough: tangential, rolling and twisting lubrication use the gap "
                "of the normal lubrication element; switch them off or keep 'normal yes'");
-  if ((n_effects & FRICTION) && !(n_effects & CONTACT))
+  if (LubRough::friction_without_contact(n_effects))
     error->all(FLERR,
                "Pair style lubrough: friction acts only in asperity contact; use 'friction no' "
                "with 'contact no'");
   if (n_effects == 0)
     error->all(FLERR, "Pair style lubrough: all effects are switched off; nothing to compute");
+  // (what the compiled kernels cover: the checks above are that test's parts)
+  if (!LubRough::reachable_effects(n_effects))
+    error->all(FLERR, "Pair style lubrough: internal error, effect set {} is not compiled",
+               n_effects);
   if (n_kernel == KERNEL_PLAIN && n_effects != (LUBN | CONTACT))
     error->all(FLERR,
                "Pair style lubrough: kernel plain computes normal lubrication and asperity "
@@ -1530,6 +1541,7 @@ void PairLubrough::coeff(int narg, char **arg)
 
 void PairLubrough::init_style()
 {
+  timestep_reset = 0;    // fix lubrough/timestep's init() (after this) sets it
   // the batched law's vector width: AVX-512 where the processor has it, unless the environment
   // says LUBROUGH_SIMD=avx2 (the same results either way: for comparisons)
   use_wide = LubRough::cpu_runs_wide() ? 1 : 0;
@@ -1740,48 +1752,6 @@ void PairLubrough::check_box_width()
   }
 }
 
-/* ----------------------------------------------------------------------
-   stable time step bound: Verlet with up to 12 fully engaged stiffest springs
-   per sphere (what the pair style printed before the engaged estimate)
-------------------------------------------------------------------------- */
-
-double PairLubrough::bound_timestep(double &kmax, double &mmin)
-{
-  double *rmass = atom->rmass;
-  double *radius = atom->radius;
-  double mloc = BIG, rloc = 0.0;
-  for (int i = 0; i < atom->nlocal; i++) {
-    mloc = MIN(mloc, rmass[i]);
-    rloc = MAX(rloc, radius[i]);
-  }
-  MPI_Allreduce(&mloc, &mmin, 1, MPI_DOUBLE, MPI_MIN, world);
-  double rmax;
-  MPI_Allreduce(&rloc, &rmax, 1, MPI_DOUBLE, MPI_MAX, world);
-
-  const bool tangential = law.effects & (FRICTION | LUBT);
-  const bool rot = law.effects & (ROLL | TWIST);
-  kmax = 0.0;
-  for (int i = 1; i <= atom->ntypes; i++) {
-    for (int j = i; j <= atom->ntypes; j++) {
-      double kn;
-      if (kn_e[i][j])
-        kn = MAX(kn_side[i][j], kn_side[j][i]) * rmax;
-      else
-        kn = kn_side[i][j];
-      const double kt = kt_ratio[i][j] ? kt_val[i][j] * kn : kt_val[i][j];
-      // normal mode k_n; tangential mode at the contact point sees 1/m + r^2/I = 3.5/m;
-      // the rotational springs law.kroll k_t a^2 act on I = 0.4 m a^2
-      double k = kn;
-      double ktan = 0.0;
-      if (tangential) ktan += 3.5 * kt;
-      if (rot) ktan += 2.5 * law.kroll * kt;
-      kmax = MAX(kmax, MAX(k, ktan));
-    }
-  }
-  if (kmax <= 0.0 || mmin >= BIG) return 0.0;
-  return DT_SAFETY * std::sqrt(mmin / kmax);
-}
-
 /* ---------------------------------------------------------------------- */
 
 using LawFn = void (*)(const LubRough::LawSettings &, const LubRough::HistoryLayout &,
@@ -1791,15 +1761,29 @@ using LawFn = void (*)(const LubRough::LawSettings &, const LubRough::HistoryLay
 using RangeFn = bool (*)(const LubRough::LawSettings &, const LubRough::HistoryLayout &,
                          const LubRough::PairInput &, int, const double *);
 
+template <int I> static constexpr LawFn law_of()
+{
+  if constexpr (LubRough::reachable_effects(I))
+    return &LubRough::PairLaw<I>::evaluate;
+  else
+    return nullptr;
+}
+template <int I> static constexpr RangeFn range_test_of()
+{
+  if constexpr (LubRough::reachable_effects(I))
+    return &LubRough::PairLaw<I>::interacts;
+  else
+    return nullptr;
+}
 template <int... I>
 static std::array<LawFn, sizeof...(I)> make_laws(std::integer_sequence<int, I...>)
 {
-  return {{&LubRough::PairLaw<I>::evaluate...}};
+  return {{law_of<I>()...}};
 }
 template <int... I>
 static std::array<RangeFn, sizeof...(I)> make_range_tests(std::integer_sequence<int, I...>)
 {
-  return {{&LubRough::PairLaw<I>::interacts...}};
+  return {{range_test_of<I>()...}};
 }
 
 // the law and the range test of each set of effects, outside the force loops (single(), the
@@ -1809,142 +1793,12 @@ static const auto law_table =
 static const auto range_tests =
     make_range_tests(std::make_integer_sequence<int, 1 << PairLubrough::NEFFECTS>{});
 
-/* ----------------------------------------------------------------------
-   the stable step from the springs engaged: per sphere, K_i = sum over its
-   pairs in range of the step stiffnesses (normal + 3.5 tangential + 2.5
-   rotational / r_i^2, LubRough::sphere_stiffness; a slipping contact has no
-   friction spring engaged, LubRough::pair_slipping), and
-   dt = DT_ENGAGED min_i sqrt(m_i / K_i). Verlet is stable for omega dt < 2
-   and Gershgorin bounds omega^2 by 2 K_i / m_i, so sqrt(2) sqrt(m/K) is a
-   strict bound; the modes of a packing do not load a sphere's springs all at
-   once. Measured (bench/run.py dt-limit, doc/performance.md): the largest
-   step L whose sheared stresses agree with the run at half the step is
-   L = 1.96 ... 2.73 sqrt(m/K(L)) (bench/run.py dt-calibrate) over 12 dense
-   packings (phi 0.40 ... 0.577, k~ 1e4 ... 1e7; K at the start of the
-   shear, at the step L). DT_ENGAGED is the lowest, so the fixed point
-   dt = estimate(dt) that fix lubrough/timestep iterates to is at or below L
-   on all of them
-------------------------------------------------------------------------- */
+/* whether a pair interacts (its range test), for the stable-step estimate */
 
-double PairLubrough::engaged_timestep(double dt, double &kmax, double &mass)
+bool PairLubrough::pair_interacts(const LubRough::PairInput &in, int touch,
+                                  const double *hist) const
 {
-  kmax = mass = 0.0;
-  if (!list || !fix_history || !fix_history->firstvalue || dt <= 0.0) return 0.0;
-  double **x = atom->x;
-  double *radius = atom->radius;
-  double *rmass = atom->rmass;
-  int *type = atom->type;
-  const int nlocal = atom->nlocal;
-  const int nall = nlocal + atom->nghost;
-  const int newton_pair = force->newton_pair;
-  if (atom->nmax > nmax_kstiff) {
-    memory->destroy(kstiff);
-    nmax_kstiff = atom->nmax;
-    memory->create(kstiff, nmax_kstiff, "pair:kstiff");
-  }
-  for (int i = 0; i < nall; i++) kstiff[i] = 0.0;
-
-  const int nhist = hlayout.size;
-  for (int ii = 0; ii < list->inum; ii++) {
-    const int i = list->ilist[ii];
-    const int *jlist = list->firstneigh[i];
-    const int *touch = fix_history->firstflag[i];
-    const double *allhistory = fix_history->firstvalue[i];
-    for (int jj = 0; jj < list->numneigh[i]; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const double *hp = &allhistory[nhist * jj];
-      LubRough::PairInput in;
-      in.ri = radius[i];
-      in.rj = radius[j];
-      in.r = std::sqrt((x[i][0] - x[j][0]) * (x[i][0] - x[j][0]) +
-                       (x[i][1] - x[j][1]) * (x[i][1] - x[j][1]) +
-                       (x[i][2] - x[j][2]) * (x[i][2] - x[j][2]));
-      in.un = in.r - (in.ri + in.rj);
-      fill_coeffs(in, type[i], type[j]);
-      if (!range_tests[law.effects](law, hlayout, in, touch[jj], hp)) continue;
-      const double u = LubRough::pair_gap(law, hlayout, in, touch[jj], hp);
-      const bool slips = LubRough::pair_slipping(law, hlayout, in, u, touch[jj], hp);
-      const LubRough::StepStiffness k = LubRough::step_stiffness(law, in, u, dt, slips);
-      kstiff[i] += LubRough::sphere_stiffness(k, in.ri);
-      if (newton_pair || j < nlocal) kstiff[j] += LubRough::sphere_stiffness(k, in.rj);
-    }
-  }
-  if (newton_pair) {
-    comm_mode = 1;
-    comm->reverse_comm(this, 1);
-    comm_mode = 0;
-  }
-
-  // the sphere with the smallest m/K sets the step
-  double best[2] = {BIG, 0.0};    // m/K, K
-  double mbest = 0.0;
-  for (int i = 0; i < nlocal; i++) {
-    if (kstiff[i] <= 0.0) continue;
-    if (rmass[i] <= 0.0)
-      error->one(FLERR,
-                 "Pair lubrough: atom {} has mass {} but engaged springs; a stable time step "
-                 "needs positive masses (set density or mass)",
-                 atom->tag[i], rmass[i]);
-    const double r = rmass[i] / kstiff[i];
-    if (r < best[0]) {
-      best[0] = r;
-      best[1] = kstiff[i];
-      mbest = rmass[i];
-    }
-  }
-  struct {
-    double v;
-    int rank;
-  } mine{best[0], comm->me}, all;
-  MPI_Allreduce(&mine, &all, 1, MPI_DOUBLE_INT, MPI_MINLOC, world);
-  if (all.v >= BIG) return 0.0;
-  double km[2] = {best[1], mbest};
-  MPI_Bcast(km, 2, MPI_DOUBLE, all.rank, world);
-  kmax = km[0];
-  mass = km[1];
-  return DT_ENGAGED * std::sqrt(all.v);
-}
-
-/* ----------------------------------------------------------------------
-   once per init, after the first force computation: both estimates, and a
-   warning if the time step exceeds the engaged one (the bound without pairs)
-------------------------------------------------------------------------- */
-
-void PairLubrough::report_timestep()
-{
-  dt_check = 0;
-  double kbound, mmin, keng, meng;
-  const double dtbound = bound_timestep(kbound, mmin);
-  const double dteng = engaged_timestep(update->dt, keng, meng);
-  if (comm->me != 0) return;
-  if (dteng > 0.0)
-    utils::logmesg(lmp,
-                   "Pair lubrough: estimated stable time step from the springs engaged: {:.6g} "
-                   "(at time step {:.6g}: stiffest sphere K = {:.6g}, mass {:.6g}); bound for 12 "
-                   "fully engaged springs: {:.6g} (stiffest spring {:.6g}, lightest sphere mass "
-                   "{:.6g})\n",
-                   dteng, update->dt, keng, meng, dtbound, kbound, mmin);
-  else
-    utils::logmesg(lmp,
-                   "Pair lubrough: no pairs engaged yet; bound for 12 fully engaged springs: "
-                   "{:.6g} (stiffest spring {:.6g}, lightest sphere mass {:.6g}); time step in "
-                   "use {:.6g}\n",
-                   dtbound, kbound, mmin, update->dt);
-  const double ref = dteng > 0.0 ? dteng : dtbound;
-  // a fix lubrough/timestep with reset yes sets the step right after this setup force
-  // computation (and says so): no warning about the step it replaces
-  bool resetting = false;
-  for (auto *ifix : modify->get_fix_by_style("^lubrough/timestep")) {
-    auto *fdt = dynamic_cast<FixLubroughTimestep *>(ifix);
-    if (fdt && fdt->resets()) resetting = true;
-  }
-  if (ref > 0.0 && update->dt > ref * (1.0 + 1.0e-6) && !dt_warned && !resetting) {
-    error->warning(FLERR,
-                   "Pair lubrough: the time step {} exceeds the estimated stable step {} ({}); "
-                   "fix lubrough/timestep sets it from the springs engaged",
-                   update->dt, ref, dteng > 0.0 ? "springs engaged" : "bound, no pairs yet");
-    dt_warned = 1;
-  }
+  return range_tests[law.effects](law, hlayout, in, touch, hist);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -2084,6 +1938,11 @@ void PairLubrough::read_restart_settings(FILE *fp)
   MPI_Bcast(&law.kroll, 1, MPI_DOUBLE, 0, world);
   MPI_Bcast(&law.effects, 1, MPI_INT, 0, world);
   MPI_Bcast(&law.exact, 1, MPI_INT, 0, world);
+  if (!LubRough::reachable_effects(law.effects))
+    error->all(FLERR,
+               "Pair style lubrough: the restart file holds the effect set {}, which this "
+               "version does not accept; the file is damaged or of another program",
+               law.effects);
   if (legacy) {
     geo_step = -1;
     if (comm->me == 0)

@@ -80,6 +80,10 @@ class PairLubrough : public Pair {
   // 0 if no sphere has an engaged pair. kmax/mass: the stiffness sum and mass of the sphere
   // that sets it. Collective.
   double engaged_timestep(double dt, double &kmax, double &mass);
+  // 1 while a fix lubrough/timestep with reset yes is defined: it sets the step right after the
+  // setup force computation, so report_timestep() does not warn about the step it replaces (set
+  // by the fix's init(), cleared by init_style(), which LAMMPS calls first)
+  int timestep_reset;
   double bound_timestep(double &kmax, double &mmin);
   void report_timestep();
   // after every build of the neighbor list (FixNeighHistoryLubrough::post_neighbor(), the history
@@ -161,6 +165,8 @@ class PairLubrough : public Pair {
   int *sub_type;
   int nsub_atom_max;
   bool sublist_current();
+  // the range test of the active effects (the stable-step estimate's)
+  bool pair_interacts(const LubRough::PairInput &, int touch, const double *hist) const;
 
   // per type pair input (as given by pair_coeff; 0 if mixed)
   double **kn_in, **kt_in, **mu_in, **eps_in;
