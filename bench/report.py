@@ -207,7 +207,12 @@ def section_before_after(suffix):
                   f"{float(a['pair_min_s_per_particle_step']) / float(b['pair_min_s_per_particle_step']):.2f}, "
                   f"median {float(a['pair_median']) / float(b['pair_median']):.2f})."]
     # the same comparison against other builds (bench/run.py kernel-ab --tag TAG, e.g. the
-    # previous round's kernel)
+    # previous round's kernel); why a build's final states differ where that is by design
+    differs_by_design = {
+        "issue32": "by design: bench/in.bench runs a warm-up and then the timed run, and the "
+                   "compared build gave the second run's setup the spring kick that this one "
+                   "removes; single runs are bitwise the same",
+    }
     for path in sorted(RESULTS.glob("kernel_ab_*.csv")):
         tag = path.stem[len("kernel_ab_"):]
         if tag.startswith("bitwise") or tag.endswith("quick"):
@@ -227,7 +232,8 @@ def section_before_after(suffix):
                   + f", after {1e9 * a:.0f} ns" + (f" ({wa})" if wa else "")
                   + " per particle-step "
                   f"(min; after/before {a / b:.2f}, median {am / bm:.2f}); final states identical for "
-                  f"{same} of {len(bit_t)} effect sets."]
+                  f"{same} of {len(bit_t)} effect sets"
+                  + (f" ({differs_by_design[tag]})" if tag in differs_by_design else "") + "."]
     _, bit = read("kernel_ab_bitwise" + suffix)
     if bit:
         same = [r["effects"] for r in bit if r["identical"] == "True"]
