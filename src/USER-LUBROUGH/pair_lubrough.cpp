@@ -89,16 +89,6 @@ PairLubrough::PairLubrough(LAMMPS *lmp) :
   batch = new LubRough::PairBatch;
   cand_j = cand_jj = nullptr;
   ncand_max = 0;
-  sub_off = sub_j = sub_jj = nullptr;
-  sub_lim = nullptr;
-  nsub_off_max = nsub_max = 0;
-  sub_valid = 0;
-  sub_for = nullptr;
-  sub_lastcall = -1;
-  sub_nall = 0;
-  sub_radius = nullptr;
-  sub_type = nullptr;
-  nsub_atom_max = 0;
   split_now = 1;
   split_step = -1;
   set_history_layout();
@@ -129,12 +119,6 @@ PairLubrough::~PairLubrough()
   delete batch;
   memory->destroy(cand_j);
   memory->destroy(cand_jj);
-  memory->destroy(sub_off);
-  memory->destroy(sub_j);
-  memory->destroy(sub_jj);
-  memory->destroy(sub_lim);
-  memory->destroy(sub_radius);
-  memory->destroy(sub_type);
   pvector = nullptr;
   memory->destroy(vsplit);
   memory->destroy(kstiff);
@@ -761,7 +745,7 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
   // (evflag is a member: read once, not after every store of the loops below)
   const bool tally = split || evflag;
   // the neighbors to test: the sub-list's (those that can be in range), or all of the list's
-  const bool sub = sublist_current();
+  const bool sub = sublist.current(list, neighbor->lastcall, atom);
 
   // (inlined, so that it is compiled with the target of the loop that calls it)
   auto flush = [&]() LUBROUGH_LAMBDA_INLINE {
@@ -918,10 +902,10 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
     const double *nlim = nullptr;
     int nn;
     if (sub) {
-      nj = sub_j + sub_off[ii];
-      njj = sub_jj + sub_off[ii];
-      nlim = sub_lim + sub_off[ii];
-      nn = sub_off[ii + 1] - sub_off[ii];
+      nj = sublist.atoms(ii);
+      njj = sublist.slots(ii);
+      nlim = sublist.limits(ii);
+      nn = sublist.count(ii);
     } else {
       const int *jlist = firstneigh[i];
       nn = numneigh[i];
@@ -1082,95 +1066,13 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
 
 void PairLubrough::neighbors_built()
 {
-  sub_valid = 0;
+  sublist.invalidate();
   if (kernel_mode != KERNEL_BATCH || !(law.effects & LUBN) || !list || !fix_history) return;
   // LAMMPS rebuilds the list before any atom has moved by half the skin only with 'neigh_modify
   // check yes' (the default); with 'check no' or 'once yes' all neighbors are tested
   if (!neighbor->dist_check || neighbor->build_once) return;
-  const int inum = list->inum;
-  const int *ilist = list->ilist;
-  const int *numneigh = list->numneigh;
-  int **firstneigh = list->firstneigh;
-  int **firsttouch = fix_history->firstflag;
-  double **x = atom->x;
-  double *radius = atom->radius;
-  int *type = atom->type;
-  const int ntp = atom->ntypes + 1;
-  const double skin = neighbor->skin;
-
-  if (inum + 1 > nsub_off_max) {
-    nsub_off_max = inum + 1;
-    memory->grow(sub_off, nsub_off_max, "pair:sub_off");
-  }
-  bigint total = 0;
-  for (int ii = 0; ii < inum; ii++) total += numneigh[ilist[ii]];
-  if (total > MAXSMALLINT) return;    // (the full list stays in use)
-  if (total > nsub_max) {
-    nsub_max = static_cast<int>(total);
-    memory->grow(sub_j, nsub_max, "pair:sub_j");
-    memory->grow(sub_jj, nsub_max, "pair:sub_jj");
-    memory->grow(sub_lim, nsub_max, "pair:sub_lim");
-  }
-  int m = 0;
-  sub_off[0] = 0;
-  for (int ii = 0; ii < inum; ii++) {
-    const int i = ilist[ii];
-    const double ri = radius[i];
-    const TypeCoeff *ci = &tcoeff[type[i] * ntp];
-    const int *jlist = firstneigh[i];
-    const int jnum = numneigh[i];
-    const int *touch = firsttouch[i];
-    for (int jj = 0; jj < jnum; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
-      const double rsq = dx * dx + dy * dy + dz * dz;
-      // the range in distance, r < factor (r_i + r_j), plus the skin (a relative 1e-12 more
-      // against rounding)
-      const double lim = (std::sqrt(ci[type[j]].cutsq) * (ri + radius[j]) + skin) * (1.0 + 1e-12);
-      if (rsq < lim * lim || touch[jj]) {
-        sub_j[m] = j;
-        sub_jj[m] = jj;
-        // the r^2 limit of the range test (eval_batch_body()), the same expression
-        const double radsum = ri + radius[j];
-        sub_lim[m] = ci[type[j]].cutsq * radsum * radsum;
-        m++;
-      }
-    }
-    sub_off[ii + 1] = m;
-  }
-
-  const int nall = atom->nlocal + atom->nghost;
-  if (nall > nsub_atom_max) {
-    nsub_atom_max = atom->nmax;
-    memory->destroy(sub_radius);
-    memory->destroy(sub_type);
-    memory->create(sub_radius, nsub_atom_max, "pair:sub_radius");
-    memory->create(sub_type, nsub_atom_max, "pair:sub_type");
-  }
-  if (nall > 0) {
-    std::memcpy(sub_radius, radius, sizeof(double) * nall);
-    std::memcpy(sub_type, type, sizeof(int) * nall);
-  }
-  sub_nall = nall;
-  sub_for = list;
-  sub_lastcall = neighbor->lastcall;
-  sub_valid = 1;
-}
-
-/* whether the sub-list belongs to the current neighbor list and the radii and types it was
-   built with are unchanged (else it is dropped until the next build) */
-
-bool PairLubrough::sublist_current()
-{
-  if (!sub_valid) return false;
-  const int nall = atom->nlocal + atom->nghost;
-  if (sub_for != list || sub_lastcall != neighbor->lastcall || sub_nall != nall ||
-      sub_off == nullptr || list->inum + 1 > nsub_off_max ||
-      (nall > 0 &&
-       (std::memcmp(sub_radius, atom->radius, sizeof(double) * nall) != 0 ||
-        (atom->ntypes > 1 && std::memcmp(sub_type, atom->type, sizeof(int) * nall) != 0))))
-    sub_valid = 0;
-  return sub_valid != 0;
+  sublist.build(list, fix_history->firstflag, atom, cutsq_flat.data(), neighbor->skin,
+                neighbor->lastcall);
 }
 
 /* ----------------------------------------------------------------------
@@ -1320,6 +1222,7 @@ void PairLubrough::allocate()
   memory->create(kn_e, n, n, "pair:kn_e");
   memory->create(kt_ratio, n, n, "pair:kt_ratio");
   tcoeff = new TypeCoeff[n * n];
+  cutsq_flat.assign(n * n, 0.0);
   onerad = new double[n];
   maxrad = new double[n];
 }
@@ -1677,6 +1580,7 @@ double PairLubrough::init_one(int i, int j)
     c.eps_i = eps_side[a][b];
     c.eps_j = eps_side[b][a];
     c.cutsq = cutsq_pair[a][b];
+    cutsq_flat[a * ntp + b] = cutsq_pair[a][b];
     c.kn_e = kn_e[a][b];
     c.kt_ratio = kt_ratio[a][b];
   }

@@ -19,6 +19,9 @@ PairStyle(lubrough,PairLubrough);
 #include "pair.h"
 
 #include "lubrough_batch_law.h"
+#include "pair_lubrough_sublist.h"
+
+#include <vector>
 
 namespace LAMMPS_NS {
 
@@ -151,20 +154,10 @@ class PairLubrough : public Pair {
   int *cand_j, *cand_jj;
   int ncand_max;
 
-  // the sub-list of the batch kernel (neighbors_built()): per local atom of the list (ilist
-  // order) the neighbors that can come into range before the next build, as atom index and
-  // index in the neighbor list (where the history is), in neighbor order
-  int *sub_off, *sub_j, *sub_jj;
-  double *sub_lim;    // the range test's limit of r^2 of each (cutsq (r_i + r_j)^2)
-  int nsub_off_max, nsub_max;
-  int sub_valid;    // 1: built for the current list, radii and types unchanged since
-  NeighList *sub_for;
-  bigint sub_lastcall;
-  int sub_nall;
-  double *sub_radius;    // the radii (and types) of local and ghost atoms at the build
-  int *sub_type;
-  int nsub_atom_max;
-  bool sublist_current();
+  // the sub-list of the batch kernel (neighbors_built()), and the squared ranges per type pair
+  // in units of the radius sum that it reads (flat [itype * (ntypes+1) + jtype])
+  PairLubroughSubList sublist;
+  std::vector<double> cutsq_flat;
   // the range test of the active effects (the stable-step estimate's)
   bool pair_interacts(const LubRough::PairInput &, int touch, const double *hist) const;
 
