@@ -62,11 +62,9 @@ static const char cite_pair_lubrough[] =
 /* ---------------------------------------------------------------------- */
 
 PairLubrough::PairLubrough(LAMMPS *lmp) :
-    Pair(lmp), kn_in(nullptr), kt_in(nullptr), mu_in(nullptr), eps_in(nullptr), kn_mode(nullptr),
-    kt_mode(nullptr), kn_side(nullptr), kt_val(nullptr), mu_val(nullptr), eps_side(nullptr),
-    cutsq_pair(nullptr), kn_e(nullptr), kt_ratio(nullptr), tcoeff(nullptr), onerad(nullptr),
-    maxrad(nullptr), fix_history(nullptr), fix_dummy(nullptr), peratom_split(0), vsplit(nullptr),
-    vsplit_step(-1), nmax_split(0), kstiff(nullptr), nmax_kstiff(0), comm_mode(0)
+    Pair(lmp), onerad(nullptr), maxrad(nullptr), fix_history(nullptr), fix_dummy(nullptr),
+    peratom_split(0), vsplit(nullptr), vsplit_step(-1), nmax_split(0), kstiff(nullptr),
+    nmax_kstiff(0), comm_mode(0)
 {
   single_enable = 1;
   no_virial_fdotr_compute = 1;
@@ -133,20 +131,6 @@ PairLubrough::~PairLubrough()
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(cutsq);
-    memory->destroy(kn_in);
-    memory->destroy(kt_in);
-    memory->destroy(mu_in);
-    memory->destroy(eps_in);
-    memory->destroy(kn_mode);
-    memory->destroy(kt_mode);
-    memory->destroy(kn_side);
-    memory->destroy(kt_val);
-    memory->destroy(mu_val);
-    memory->destroy(eps_side);
-    memory->destroy(cutsq_pair);
-    memory->destroy(kn_e);
-    memory->destroy(kt_ratio);
-    delete[] tcoeff;
     delete[] onerad;
     delete[] maxrad;
   }
@@ -512,7 +496,7 @@ LUBROUGH_INLINE void drop_pair(int &touch, double *hist, int n)
 
 void PairLubrough::fill_coeffs(LubRough::PairInput &in, int itype, int jtype) const
 {
-  const TypeCoeff &c = tcoeff[itype * (atom->ntypes + 1) + jtype];
+  const TypeCoeff &c = coeffs.flat()[itype * (atom->ntypes + 1) + jtype];
   in.kn = coeff_kn(c, in.ri, in.rj);
   in.kt = coeff_kt(c, in.kn);
   in.mu = c.mu;
@@ -613,7 +597,7 @@ template <int EFF> void PairLubrough::eval(int history_update)
     const int i = ilist[ii];
     const double xi = x[i][0], yi = x[i][1], zi = x[i][2];
     const double ri = radius[i];
-    const TypeCoeff *ci = &tcoeff[type[i] * ntp];
+    const TypeCoeff *ci = &coeffs.flat()[type[i] * ntp];
     const int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
     int *touch = firsttouch[i];
@@ -741,7 +725,7 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
   // one type: every pair has the coefficients of type pair (1,1), derived per batch in vector
   // lanes by flush() (the same expressions as per pair) instead of looked up per pair
   const bool uniform = atom->ntypes == 1;
-  const TypeCoeff &cu = tcoeff[ntp + 1];
+  const TypeCoeff &cu = coeffs.flat()[ntp + 1];
   // (evflag is a member: read once, not after every store of the loops below)
   const bool tally = split || evflag;
   // the neighbors to test: the sub-list's (those that can be in range), or all of the list's
@@ -886,7 +870,7 @@ template <int EFF> LUBROUGH_INLINE void PairLubrough::eval_batch_body()
     const int i = ilist[ii];
     const double xi = x[i][0], yi = x[i][1], zi = x[i][2];
     const double ri = radius[i];
-    const TypeCoeff *ci = &tcoeff[type[i] * ntp];
+    const TypeCoeff *ci = &coeffs.flat()[type[i] * ntp];
     int *touch = firsttouch[i];
     double *allhistory = firsthistory[i];
     // i's velocities once (the batch's stores could alias them for the compiler)
@@ -1071,7 +1055,7 @@ void PairLubrough::neighbors_built()
   // LAMMPS rebuilds the list before any atom has moved by half the skin only with 'neigh_modify
   // check yes' (the default); with 'check no' or 'once yes' all neighbors are tested
   if (!neighbor->dist_check || neighbor->build_once) return;
-  sublist.build(list, fix_history->firstflag, atom, cutsq_flat.data(), neighbor->skin,
+  sublist.build(list, fix_history->firstflag, atom, coeffs.cutsq(), neighbor->skin,
                 neighbor->lastcall);
 }
 
@@ -1130,7 +1114,7 @@ void PairLubrough::eval_plain(int history_update)
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
-    const TypeCoeff *ci = &tcoeff[type[i] * ntp];
+    const TypeCoeff *ci = &coeffs.flat()[type[i] * ntp];
     const int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
     int *touch = firsttouch[i];
@@ -1208,21 +1192,7 @@ void PairLubrough::allocate()
   for (int i = 1; i < n; i++)
     for (int j = i; j < n; j++) setflag[i][j] = 0;
   memory->create(cutsq, n, n, "pair:cutsq");
-  memory->create(kn_in, n, n, "pair:kn_in");
-  memory->create(kt_in, n, n, "pair:kt_in");
-  memory->create(mu_in, n, n, "pair:mu_in");
-  memory->create(eps_in, n, n, "pair:eps_in");
-  memory->create(kn_mode, n, n, "pair:kn_mode");
-  memory->create(kt_mode, n, n, "pair:kt_mode");
-  memory->create(kn_side, n, n, "pair:kn_side");
-  memory->create(kt_val, n, n, "pair:kt_val");
-  memory->create(mu_val, n, n, "pair:mu_val");
-  memory->create(eps_side, n, n, "pair:eps_side");
-  memory->create(cutsq_pair, n, n, "pair:cutsq_pair");
-  memory->create(kn_e, n, n, "pair:kn_e");
-  memory->create(kt_ratio, n, n, "pair:kt_ratio");
-  tcoeff = new TypeCoeff[n * n];
-  cutsq_flat.assign(n * n, 0.0);
+  coeffs.resize(atom->ntypes);
   onerad = new double[n];
   maxrad = new double[n];
 }
@@ -1384,42 +1354,41 @@ void PairLubrough::coeff(int narg, char **arg)
   utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
   utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
 
-  double kn = -1.0, kt = 0.5, mu = 0.5, eps = 1.0e-3;
-  int knm = -1, ktm = 1, ktgiven = 0;
+  LubRough::CoeffInput given;
   int iarg = 2;
   while (iarg < narg) {
     const std::string kw = arg[iarg];
     if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_coeff lubrough " + kw, error);
     const double val = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-    if (kw == "kn" || kw == "E") {
-      if (knm >= 0)
+    switch (given.set(kw, val)) {
+      case LubRough::CoeffInput::SET_OK:
+        break;
+      case LubRough::CoeffInput::SET_KN_TWICE:
         error->all(FLERR, "Pair_coeff lubrough: give the normal stiffness once (kn or E)");
-      if (val <= 0.0) error->all(FLERR, "Pair_coeff lubrough {} must be > 0, got {}", kw, val);
-      kn = val;
-      knm = (kw == "E") ? 1 : 0;
-    } else if (kw == "kt" || kw == "ktratio") {
-      if (ktgiven)
+        break;
+      case LubRough::CoeffInput::SET_KT_TWICE:
         error->all(FLERR,
                    "Pair_coeff lubrough: give the tangential stiffness once (kt or ktratio)");
-      ktgiven = 1;
-      if (val <= 0.0) error->all(FLERR, "Pair_coeff lubrough {} must be > 0, got {}", kw, val);
-      kt = val;
-      ktm = (kw == "ktratio") ? 1 : 0;
-    } else if (kw == "mu") {
-      if (val < 0.0)
+        break;
+      case LubRough::CoeffInput::SET_NOT_POSITIVE:
+        if (kw == "eps")
+          error->all(FLERR, "Pair_coeff lubrough roughness eps must be > 0, got {}", val);
+        else
+          error->all(FLERR, "Pair_coeff lubrough {} must be > 0, got {}", kw, val);
+        break;
+      case LubRough::CoeffInput::SET_MU_NEGATIVE:
         error->all(FLERR, "Pair_coeff lubrough friction coefficient mu must be >= 0, got {}", val);
-      mu = val;
-    } else if (kw == "eps") {
-      if (val <= 0.0)
-        error->all(FLERR, "Pair_coeff lubrough roughness eps must be > 0, got {}", val);
-      eps = val;
-    } else
-      error->all(
-          FLERR,
-          "Unknown pair_coeff lubrough keyword '{}' (expected kn, E, kt, ktratio, mu or eps)", kw);
+        break;
+      case LubRough::CoeffInput::SET_UNKNOWN:
+        error->all(
+            FLERR,
+            "Unknown pair_coeff lubrough keyword '{}' (expected kn, E, kt, ktratio, mu or eps)",
+            kw);
+        break;
+    }
     iarg += 2;
   }
-  if (knm < 0)
+  if (given.kn_mode < 0)
     error->all(
         FLERR,
         "Pair_coeff lubrough needs a normal stiffness: 'kn <force/length>' or 'E <modulus>'");
@@ -1427,12 +1396,7 @@ void PairLubrough::coeff(int narg, char **arg)
   int count = 0;
   for (int i = ilo; i <= ihi; i++) {
     for (int j = MAX(jlo, i); j <= jhi; j++) {
-      kn_in[i][j] = kn;
-      kn_mode[i][j] = knm;
-      kt_in[i][j] = kt;
-      kt_mode[i][j] = ktm;
-      mu_in[i][j] = mu;
-      eps_in[i][j] = eps;
+      coeffs.input(i, j) = given;
       setflag[i][j] = 1;
       count++;
     }
@@ -1508,57 +1472,26 @@ void PairLubrough::init_style()
 
 double PairLubrough::init_one(int i, int j)
 {
-  if (setflag[i][j]) {
-    kn_e[i][j] = kn_mode[i][j];
-    kn_side[i][j] = kn_side[j][i] = kn_in[i][j];
-    kt_ratio[i][j] = kt_mode[i][j];
-    kt_val[i][j] = kt_in[i][j];
-    mu_val[i][j] = mu_in[i][j];
-    eps_side[i][j] = eps_side[j][i] = eps_in[i][j];
-  } else {
-    if (!setflag[i][i] || !setflag[j][j])
-      error->all(FLERR,
-                 "Pair lubrough coefficients for types {} {} are not set and cannot be mixed "
-                 "(set pair_coeff {} {} and {} {}, or {} {} explicitly)",
-                 i, j, i, i, j, j, i, j);
-    if (kn_mode[i][i] != kn_mode[j][j])
-      error->all(FLERR,
-                 "Pair lubrough cannot mix types {} and {}: one gives kn, the other E; "
-                 "set pair_coeff {} {} explicitly",
-                 i, j, i, j);
-    if (kt_mode[i][i] != kt_mode[j][j])
-      error->all(FLERR,
-                 "Pair lubrough cannot mix types {} and {}: one gives kt, the other ktratio; "
-                 "set pair_coeff {} {} explicitly",
-                 i, j, i, j);
-    kn_e[i][j] = kn_mode[i][i];
-    if (kn_e[i][j]) {
-      // Young's moduli enter per atom: k_n = 2 E_i R_i E_j R_j / (E_i R_i + E_j R_j)
-      kn_side[i][j] = kn_in[i][i];
-      kn_side[j][i] = kn_in[j][j];
-    } else {
-      // series springs: harmonic mean
-      const double k = 2.0 * kn_in[i][i] * kn_in[j][j] / (kn_in[i][i] + kn_in[j][j]);
-      kn_side[i][j] = kn_side[j][i] = k;
-    }
-    kt_ratio[i][j] = kt_mode[i][i];
-    if (kt_ratio[i][j])
-      kt_val[i][j] = 0.5 * (kt_in[i][i] + kt_in[j][j]);
-    else
-      kt_val[i][j] = 2.0 * kt_in[i][i] * kt_in[j][j] / (kt_in[i][i] + kt_in[j][j]);
-    mu_val[i][j] = MIN(mu_in[i][i], mu_in[j][j]);    // the weaker surface decides
-    // roughness is a property of each surface: h_c = eps_i r_i + eps_j r_j
-    eps_side[i][j] = eps_in[i][i];
-    eps_side[j][i] = eps_in[j][j];
-  }
-  kn_e[j][i] = kn_e[i][j];
-  kt_ratio[j][i] = kt_ratio[i][j];
-  kt_val[j][i] = kt_val[i][j];
-  mu_val[j][i] = mu_val[i][j];
+  if (!setflag[i][j] && (!setflag[i][i] || !setflag[j][j]))
+    error->all(FLERR,
+               "Pair lubrough coefficients for types {} {} are not set and cannot be mixed "
+               "(set pair_coeff {} {} and {} {}, or {} {} explicitly)",
+               i, j, i, i, j, j, i, j);
+  const LubRough::TypeCoeffs::MixError mixed = coeffs.derive(i, j, setflag[i][j] != 0);
+  if (mixed == LubRough::TypeCoeffs::MIX_KN_MODES)
+    error->all(FLERR,
+               "Pair lubrough cannot mix types {} and {}: one gives kn, the other E; "
+               "set pair_coeff {} {} explicitly",
+               i, j, i, j);
+  if (mixed == LubRough::TypeCoeffs::MIX_KT_MODES)
+    error->all(FLERR,
+               "Pair lubrough cannot mix types {} and {}: one gives kt, the other ktratio; "
+               "set pair_coeff {} {} explicitly",
+               i, j, i, j);
 
   // interaction range in units of the radius sum: (1 + c_lub/2) with lubrication, (1 + eps) without
   const bool anylub = law.effects & (LUBN | LUBT | ROLL | TWIST);
-  const double epsmax = MAX(eps_side[i][j], eps_side[j][i]);
+  const double epsmax = coeffs.eps_max(i, j);
   // the asperities (h_c = eps_i r_i + eps_j r_j) must sit inside the lubrication range c_lub a
   if (anylub && epsmax >= 0.5 * law.cut_lub)
     error->all(FLERR,
@@ -1566,24 +1499,7 @@ double PairLubrough::init_one(int i, int j)
                "range: eps must be < cutoff/2 = {}",
                epsmax, i, j, 0.5 * law.cut_lub);
   const double factor = anylub ? 1.0 + 0.5 * law.cut_lub : 1.0 + epsmax;
-  cutsq_pair[i][j] = cutsq_pair[j][i] = factor * factor;
-
-  // the flat per type pair table the force loops read (both orders, sides swapped)
-  const int ntp = atom->ntypes + 1;
-  for (const auto &ab : {std::make_pair(i, j), std::make_pair(j, i)}) {
-    const int a = ab.first, b = ab.second;
-    TypeCoeff &c = tcoeff[a * ntp + b];
-    c.kn_i = kn_side[a][b];
-    c.kn_j = kn_side[b][a];
-    c.kt = kt_val[a][b];
-    c.mu = mu_val[a][b];
-    c.eps_i = eps_side[a][b];
-    c.eps_j = eps_side[b][a];
-    c.cutsq = cutsq_pair[a][b];
-    cutsq_flat[a * ntp + b] = cutsq_pair[a][b];
-    c.kn_e = kn_e[a][b];
-    c.kt_ratio = kt_ratio[a][b];
-  }
+  coeffs.set_range(i, j, factor);
   return factor * (maxrad[i] + maxrad[j]);
 }
 
@@ -1607,7 +1523,7 @@ void PairLubrough::check_overlaps()
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
     const int *jlist = list->firstneigh[i];
-    const TypeCoeff *ci = &tcoeff[type[i] * ntp];
+    const TypeCoeff *ci = &coeffs.flat()[type[i] * ntp];
     for (int jj = 0; jj < list->numneigh[i]; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
       const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
@@ -1748,12 +1664,13 @@ void PairLubrough::write_restart(FILE *fp)
     for (int j = i; j <= atom->ntypes; j++) {
       fwrite(&setflag[i][j], sizeof(int), 1, fp);
       if (setflag[i][j]) {
-        fwrite(&kn_in[i][j], sizeof(double), 1, fp);
-        fwrite(&kt_in[i][j], sizeof(double), 1, fp);
-        fwrite(&mu_in[i][j], sizeof(double), 1, fp);
-        fwrite(&eps_in[i][j], sizeof(double), 1, fp);
-        fwrite(&kn_mode[i][j], sizeof(int), 1, fp);
-        fwrite(&kt_mode[i][j], sizeof(int), 1, fp);
+        const LubRough::CoeffInput &c = coeffs.input(i, j);
+        fwrite(&c.kn, sizeof(double), 1, fp);
+        fwrite(&c.kt, sizeof(double), 1, fp);
+        fwrite(&c.mu, sizeof(double), 1, fp);
+        fwrite(&c.eps, sizeof(double), 1, fp);
+        fwrite(&c.kn_mode, sizeof(int), 1, fp);
+        fwrite(&c.kt_mode, sizeof(int), 1, fp);
       }
     }
   }
@@ -1769,20 +1686,21 @@ void PairLubrough::read_restart(FILE *fp)
       if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
       MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
       if (setflag[i][j]) {
+        LubRough::CoeffInput &c = coeffs.input(i, j);
         if (me == 0) {
-          utils::sfread(FLERR, &kn_in[i][j], sizeof(double), 1, fp, nullptr, error);
-          utils::sfread(FLERR, &kt_in[i][j], sizeof(double), 1, fp, nullptr, error);
-          utils::sfread(FLERR, &mu_in[i][j], sizeof(double), 1, fp, nullptr, error);
-          utils::sfread(FLERR, &eps_in[i][j], sizeof(double), 1, fp, nullptr, error);
-          utils::sfread(FLERR, &kn_mode[i][j], sizeof(int), 1, fp, nullptr, error);
-          utils::sfread(FLERR, &kt_mode[i][j], sizeof(int), 1, fp, nullptr, error);
+          utils::sfread(FLERR, &c.kn, sizeof(double), 1, fp, nullptr, error);
+          utils::sfread(FLERR, &c.kt, sizeof(double), 1, fp, nullptr, error);
+          utils::sfread(FLERR, &c.mu, sizeof(double), 1, fp, nullptr, error);
+          utils::sfread(FLERR, &c.eps, sizeof(double), 1, fp, nullptr, error);
+          utils::sfread(FLERR, &c.kn_mode, sizeof(int), 1, fp, nullptr, error);
+          utils::sfread(FLERR, &c.kt_mode, sizeof(int), 1, fp, nullptr, error);
         }
-        MPI_Bcast(&kn_in[i][j], 1, MPI_DOUBLE, 0, world);
-        MPI_Bcast(&kt_in[i][j], 1, MPI_DOUBLE, 0, world);
-        MPI_Bcast(&mu_in[i][j], 1, MPI_DOUBLE, 0, world);
-        MPI_Bcast(&eps_in[i][j], 1, MPI_DOUBLE, 0, world);
-        MPI_Bcast(&kn_mode[i][j], 1, MPI_INT, 0, world);
-        MPI_Bcast(&kt_mode[i][j], 1, MPI_INT, 0, world);
+        MPI_Bcast(&c.kn, 1, MPI_DOUBLE, 0, world);
+        MPI_Bcast(&c.kt, 1, MPI_DOUBLE, 0, world);
+        MPI_Bcast(&c.mu, 1, MPI_DOUBLE, 0, world);
+        MPI_Bcast(&c.eps, 1, MPI_DOUBLE, 0, world);
+        MPI_Bcast(&c.kn_mode, 1, MPI_INT, 0, world);
+        MPI_Bcast(&c.kt_mode, 1, MPI_INT, 0, world);
       }
     }
   }
@@ -1867,10 +1785,11 @@ void PairLubrough::read_restart_settings(FILE *fp)
 
 void PairLubrough::write_data(FILE *fp)
 {
-  for (int i = 1; i <= atom->ntypes; i++)
-    utils::print(fp, "{} {} {:.17g} {} {:.17g} mu {:.17g} eps {:.17g}\n", i,
-                 kn_mode[i][i] ? "E" : "kn", kn_in[i][i], kt_mode[i][i] ? "ktratio" : "kt",
-                 kt_in[i][i], mu_in[i][i], eps_in[i][i]);
+  for (int i = 1; i <= atom->ntypes; i++) {
+    const LubRough::CoeffInput &c = coeffs.input(i, i);
+    utils::print(fp, "{} {} {:.17g} {} {:.17g} mu {:.17g} eps {:.17g}\n", i, c.kn_mode ? "E" : "kn",
+                 c.kn, c.kt_mode ? "ktratio" : "kt", c.kt, c.mu, c.eps);
+  }
 }
 
 void PairLubrough::write_data_all(FILE *fp)
@@ -1878,14 +1797,14 @@ void PairLubrough::write_data_all(FILE *fp)
   for (int i = 1; i <= atom->ntypes; i++) {
     for (int j = i; j <= atom->ntypes; j++) {
       // mixed pairs are written with their mixed values where these are type-pair constants
+      const LubRough::CoeffInput &g = coeffs.input(i, j);
+      const LubRough::TypeCoeff &c = coeffs.at(i, j);
       if (setflag[i][j])
         utils::print(fp, "{} {} {} {:.17g} {} {:.17g} mu {:.17g} eps {:.17g}\n", i, j,
-                     kn_mode[i][j] ? "E" : "kn", kn_in[i][j], kt_mode[i][j] ? "ktratio" : "kt",
-                     kt_in[i][j], mu_in[i][j], eps_in[i][j]);
-      else if (!kn_e[i][j] && eps_side[i][j] == eps_side[j][i])
-        utils::print(fp, "{} {} kn {:.17g} {} {:.17g} mu {:.17g} eps {:.17g}\n", i, j,
-                     kn_side[i][j], kt_ratio[i][j] ? "ktratio" : "kt", kt_val[i][j], mu_val[i][j],
-                     eps_side[i][j]);
+                     g.kn_mode ? "E" : "kn", g.kn, g.kt_mode ? "ktratio" : "kt", g.kt, g.mu, g.eps);
+      else if (!c.kn_e && c.eps_i == c.eps_j)
+        utils::print(fp, "{} {} kn {:.17g} {} {:.17g} mu {:.17g} eps {:.17g}\n", i, j, c.kn_i,
+                     c.kt_ratio ? "ktratio" : "kt", c.kt, c.mu, c.eps_i);
       else
         error->all(FLERR,
                    "Pair lubrough: write_data pair ij cannot express the mixed coefficients "

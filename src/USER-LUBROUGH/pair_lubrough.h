@@ -19,6 +19,7 @@ PairStyle(lubrough,PairLubrough);
 #include "pair.h"
 
 #include "lubrough_batch_law.h"
+#include "lubrough_type_coeffs.h"
 #include "pair_lubrough_sublist.h"
 
 #include <vector>
@@ -115,16 +116,8 @@ class PairLubrough : public Pair {
   void accumulate(const double (*)[9], const double *, double, int);
   using KernelFn = void (PairLubrough::*)(int);
 
-  // per type pair coefficients, flat [itype * (ntypes+1) + jtype], derived in init_one();
-  // "i"/"j" fields hold the value of the first/second type's atom
-  struct TypeCoeff {
-    double kn_i, kn_j;      // k_n, or Young's moduli per atom (kn_e)
-    double kt;              // k_t, or k_t/k_n (kt_ratio)
-    double mu;              // friction coefficient
-    double eps_i, eps_j;    // roughness per surface: h_c = eps_i r_i + eps_j r_j
-    double cutsq;           // squared neighbor range in units of the radius sum
-    int kn_e, kt_ratio;
-  };
+  // the coefficients of an ordered type pair as the force loops read them (lubrough_type_coeffs.h)
+  using TypeCoeff = LubRough::TypeCoeff;
 
  protected:
   LubRough::LawSettings law;          // the settings of pair_style the law reads
@@ -154,20 +147,13 @@ class PairLubrough : public Pair {
   int *cand_j, *cand_jj;
   int ncand_max;
 
-  // the sub-list of the batch kernel (neighbors_built()), and the squared ranges per type pair
-  // in units of the radius sum that it reads (flat [itype * (ntypes+1) + jtype])
+  // the sub-list of the batch kernel (neighbors_built())
   PairLubroughSubList sublist;
-  std::vector<double> cutsq_flat;
   // the range test of the active effects (the stable-step estimate's)
   bool pair_interacts(const LubRough::PairInput &, int touch, const double *hist) const;
 
-  // per type pair input (as given by pair_coeff; 0 if mixed)
-  double **kn_in, **kt_in, **mu_in, **eps_in;
-  int **kn_mode, **kt_mode;    // kn_mode: 0 kn, 1 Young's modulus; kt_mode: 0 kt, 1 kt/kn
-  // per type pair, derived in init_one(); "side" arrays hold the value of the first type's atom
-  double **kn_side, **kt_val, **mu_val, **eps_side, **cutsq_pair;
-  int **kn_e, **kt_ratio;
-  TypeCoeff *tcoeff;
+  // per type pair: the pair_coeff inputs and the derived table of both orders (init_one())
+  LubRough::TypeCoeffs coeffs;
 
   double *onerad, *maxrad;    // per-type largest radius
   class FixNeighHistory *fix_history;

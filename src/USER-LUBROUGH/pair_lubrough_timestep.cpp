@@ -57,12 +57,13 @@ double PairLubrough::bound_timestep(double &kmax, double &mmin)
   kmax = 0.0;
   for (int i = 1; i <= atom->ntypes; i++) {
     for (int j = i; j <= atom->ntypes; j++) {
+      const LubRough::TypeCoeff &c = coeffs.at(i, j);
       double kn;
-      if (kn_e[i][j])
-        kn = MAX(kn_side[i][j], kn_side[j][i]) * rmax;
+      if (c.kn_e)
+        kn = MAX(c.kn_i, c.kn_j) * rmax;
       else
-        kn = kn_side[i][j];
-      const double kt = kt_ratio[i][j] ? kt_val[i][j] * kn : kt_val[i][j];
+        kn = c.kn_i;
+      const double kt = c.kt_ratio ? c.kt * kn : c.kt;
       // normal mode k_n; tangential mode at the contact point sees 1/m + r^2/I = 3.5/m;
       // the rotational springs law.kroll k_t a^2 act on I = 0.4 m a^2
       double k = kn;
