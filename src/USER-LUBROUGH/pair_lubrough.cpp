@@ -67,6 +67,7 @@ PairLubrough::PairLubrough(LAMMPS *lmp) :
     nmax_kstiff(0), comm_mode(0)
 {
   single_enable = 1;
+  writedata = 1;    // write_data writes the coefficients (write_data(), write_data_all())
   no_virial_fdotr_compute = 1;
   centroidstressflag = CENTROID_NOTAVAIL;
   hlayout.size = LubRough::GEO_SIZE;

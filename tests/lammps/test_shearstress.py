@@ -95,7 +95,7 @@ def data_file(n, phi, **kw):
     """A packing made once per test session (write_data), read by the tests."""
     key = (n, phi, tuple(sorted(kw.items())))
     if key not in DATA:
-        tmp = run_input(packing(n, phi, **kw) + "write_data pack.data\n", timeout=300)
+        tmp = run_input(packing(n, phi, **kw) + "write_data pack.data nocoeff\n", timeout=300)
         DATA[key] = (tmp / "pack.data").read_text()
     return DATA[key]
 
