@@ -17,6 +17,7 @@
 #include "atom.h"
 #include "domain.h"
 #include "error.h"
+#include "lubrough_bins.h"
 #include "math_const.h"
 #include "memory.h"
 #include "update.h"
@@ -35,18 +36,7 @@ ComputeLubroughPhi::ComputeLubroughPhi(LAMMPS *lmp, int narg, char **arg) :
 {
   if (narg < 5) utils::missing_cmd_args(FLERR, "compute lubrough/phi", error);
 
-  const std::string d = arg[3];
-  if (d == "x")
-    dim = 0;
-  else if (d == "y")
-    dim = 1;
-  else if (d == "z")
-    dim = 2;
-  else
-    error->all(FLERR, "Compute lubrough/phi dimension must be x, y or z, got '{}'", d);
-  nbins = utils::inumeric(FLERR, arg[4], false, lmp);
-  if (nbins <= 0)
-    error->all(FLERR, "Compute lubrough/phi number of bins must be > 0, got {}", nbins);
+  LubroughBins::parse(&arg[3], "Compute lubrough/phi", "dimension", lmp, dim, nbins);
 
   lostyle = histyle = 0;
   loval = hival = 0.0;

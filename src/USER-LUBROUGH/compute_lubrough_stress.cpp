@@ -20,6 +20,7 @@
 #include "error.h"
 #include "force.h"
 #include "lubrough_affine.h"
+#include "lubrough_bins.h"
 #include "lubrough_tensor.h"
 #include "memory.h"
 #include "pair_lubrough.h"
@@ -50,20 +51,8 @@ ComputeLubroughStress::ComputeLubroughStress(LAMMPS *lmp, int narg, char **arg) 
     const std::string kw = arg[iarg];
     if (kw == "bin") {
       if (iarg + 3 > narg) utils::missing_cmd_args(FLERR, "compute lubrough/stress bin", error);
-      const std::string d = arg[iarg + 1];
-      if (d == "x")
-        dim = 0;
-      else if (d == "y")
-        dim = 1;
-      else if (d == "z")
-        dim = 2;
-      else
-        error->all(FLERR, "Compute lubrough/stress bin dimension must be x, y or z, got '{}'", d);
-      if (dim == 2 && domain->dimension == 2)
-        error->all(FLERR, "Compute lubrough/stress cannot bin along z in a 2d simulation");
-      nbins = utils::inumeric(FLERR, arg[iarg + 2], false, lmp);
-      if (nbins <= 0)
-        error->all(FLERR, "Compute lubrough/stress number of bins must be > 0, got {}", nbins);
+      LubroughBins::parse(&arg[iarg + 1], "Compute lubrough/stress", "bin dimension", lmp, dim,
+                          nbins);
       binflag = 1;
       iarg += 3;
     } else if (kw == "principal") {

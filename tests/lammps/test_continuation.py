@@ -191,15 +191,14 @@ def test_moved_atoms_are_evaluated_where_they_are(bases, tmp_path):
 
 
 LEGACY = Path(__file__).resolve().parent / "data" / "legacy-format1.restart"
-# thermo (step, c_W[1], c_W[5], c_W[20], c_W[37], c_W[38], pxy) of the read below, as LubRough at
-# commit adc4994 (the version that wrote the file, data/in.legacy-format1) printed it: its setup
-# at step 300 shows the kick (W[20] -142.1, where the writing run ended at -11.60)
+# thermo (step, c_W[1], c_W[5], c_W[20], c_W[23], c_W[38], pxy: HEAD's) of HEAD + `run 200` on
+# the file, as LubRough at commit adc4994 (the version that wrote it, data/in.legacy-format1)
+# printed it: its setup at step 300 shows the kick (W[20] -142.1, where the writing run ended at
+# -11.60)
 LEGACY_THERMO = [
-    [300, 0, 0, -142.11197608951767, 70, 0, -0.67752153401180193],
-    [350, 0, 0, -9.0066628454580915, 70, 0, -0.061848850590750994],
-    [400, 0, 0, -12.69912564565395, 71, 0, -0.074665445377167433],
-    [450, 0, 0, -16.540548674266454, 73, 0, -0.088318681173654601],
-    [500, 0, 0, -17.613638032717123, 74, 0, -0.09014156821768167],
+    [300, 0, 0, -142.11197608951767, 59.295343816797498, 0, -0.67752153401180193],
+    [400, 0, 0, -12.69912564565395, 5.3227423241885159, 0, -0.074665445377167433],
+    [500, 0, 0, -17.613638032717123, 0.10404027878155098, 0, -0.09014156821768167],
 ]
 
 
@@ -208,22 +207,7 @@ def test_restart_file_of_the_former_format_is_read_as_before(tmp_path):
     the version that wrote it did, its per-pair states included."""
     d = tmp_path / "legacy"
     d.mkdir()
-    (d / "in.read").write_text(f"""
-units           lj
-atom_style      sphere
-atom_modify     map array
-comm_modify     vel yes
-read_restart    {LEGACY}
-neighbor        0.3 bin
-neigh_modify    every 1 delay 0 check yes
-fix             integrate all nve/sphere
-fix             shear all deform 1 xy erate 1 remap v flip yes units box
-compute         W all pair lubrough
-thermo_style    custom step c_W[1] c_W[5] c_W[20] c_W[37] c_W[38] pxy
-thermo_modify   norm no format float %.17g
-thermo          50
-run             200
-""")
+    (d / "in.read").write_text(HEAD.format(restart=LEGACY, pair="") + "run 200\n")
     log = run_lmp(d / "in.read", 1, cwd=d)
     assert "restart file of an older LubRough (format 1" in log
     got = thermo_rows(log)
