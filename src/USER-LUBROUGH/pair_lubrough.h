@@ -95,9 +95,9 @@ class PairLubrough : public Pair {
   void neighbors_built();
 
   template <int EFF> void eval(int history_update);
-  // the batched force loop: its body, the default build's instance and the wide one (AVX-512,
-  // chosen at run time where the processor has it: use_wide)
-  template <int EFF> void eval_batch_body();
+  // the batched force loop (PairLubroughBatch, pair_lubrough_batch.h): the default build's
+  // instance and the wide one (AVX-512, chosen at run time where the processor has it: use_wide)
+  template <int EFF> friend class PairLubroughBatch;
   template <int EFF> void eval_batch();
   template <int EFF> void eval_batch_wide();
   int use_wide;
