@@ -9,6 +9,7 @@ import csv
 import math
 import sys
 import os
+import re
 from pathlib import Path
 
 import numpy as np
@@ -303,7 +304,7 @@ def section_dt_limit(suffix):
                                                                      float(r["smallest"]))
                  for r in track}
     refreshed = {}
-    ratios, ex_step = {}, {}
+    ratios, ex_step, over_bound = {}, {}, {}
     for (phi, kappa, seed), v in table.items():
         rows = v["rows"]
         e = estm.get((phi, kappa, seed), float("nan"))
@@ -319,6 +320,8 @@ def section_dt_limit(suffix):
         if v["limit_stat"] is not None:
             lim = dt_of[v["limit_stat"]]
             ratio_b, ratio_e = f"{lim / bound:.2f}", f"{lim / e:.2f}"
+            if np.isfinite(bound) and bound > 0.0:
+                over_bound[(phi, kappa, seed)] = lim / bound
             if np.isfinite(e):
                 ratios[(phi, kappa, seed)] = lim / e
                 # examples/in.shear's step on this packing: the estimate's fraction, capped
@@ -353,6 +356,25 @@ def section_dt_limit(suffix):
                   f"and at most {benchrun.DT_FACTOR:g} x {benchrun.DT_BOUND:g} x the bound (bound "
                   f"{benchrun.DT_BOUND:g}, in.shear's dtbound): {min(ex_step.values()):.2f} to "
                   f"{max(ex_step.values()):.2f} of the limit B on these packings."]
+        if over_bound:
+            # where the default of fix lubrough/timestep bound comes from (the stiffest contacts
+            # measured: there the engaged estimate of a shear from rest outgrows the cap)
+            kstiff = max(k for _, k, _ in over_bound)
+            stiff = {key: r for key, r in over_bound.items() if key[1] == kstiff}
+            (sphi, _, _), smin = min(stiff.items(), key=lambda kv: kv[1])
+            src = (REPO / "src/USER-LUBROUGH/fix_lubrough_timestep.cpp").read_text()
+            bdef = float(re.search(r"BOUND_DEFAULT = ([0-9.eE+-]+);", src).group(1))
+            lines += ["", f"The cap of fix lubrough/timestep (its default bound {bdef:g}; "
+                      f"examples/in.shear's dtbound {benchrun.DT_BOUND:g}) "
+                      + (("is the smallest limit (B) / bound of the stiffest contacts measured, "
+                          f"{smin:.2f} (k~ = {kstiff:g}, phi {sphi}), rounded down"
+                          if smin < bdef + 0.5 else
+                          "lies below the smallest limit (B) / bound of the stiffest contacts "
+                          f"measured, {smin:.2f} (k~ = {kstiff:g}, phi {sphi})")
+                         + f", so that it lies below the limit of each of those {len(stiff)} packings."
+                         if bdef <= smin else
+                         f"lies above the smallest limit (B) / bound of the stiffest contacts measured, "
+                         f"{smin:.2f} (k~ = {kstiff:g}, phi {sphi}).")]
         _, cal = read("dt_calibration" + suffix)
         if cal:
             vals = [float(r["limit_over_sqrt_m_K"]) for r in cal]

@@ -33,12 +33,12 @@ using namespace FixConst;
 
 static constexpr int MAX_ITER = 20;
 static constexpr double TOL = 1.0e-3;
-// default of keyword bound: the estimate counts the springs engaged at the setup, and a shear that
-// starts from rest engages its contacts later; at large St the dashpots of the pairs in close
-// approach, soft over a long step, count little, and the estimate grows past what the contacts
-// will allow (doc/fix_lubrough_timestep.rst: examples/in.shear at St 0.1 and 0.3). The cap is the
-// smallest limit that bench/run.py dt-limit measured on dense sheared packings, 2.59 times the
-// bound for 12 fully engaged springs (phi 0.577, k~ 1e7), rounded down
+// default of keyword bound: the step is at most factor x BOUND_DEFAULT x the bound for 12 fully
+// engaged springs. The estimate counts the springs engaged at the setup, and a shear that starts
+// from rest engages its contacts later, so at large St the estimate can exceed the stable step of
+// the contacts to come. The value lies below the stability limits measured on dense sheared
+// packings with stiff contacts (doc/performance.md, "The time step the physics allows"); with
+// soft contacts the estimate is the smaller and the cap does not act
 static constexpr double BOUND_DEFAULT = 2.5;
 
 /* ---------------------------------------------------------------------- */

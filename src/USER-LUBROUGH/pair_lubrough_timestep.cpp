@@ -36,7 +36,8 @@ static constexpr double BIG = 1.0e300;
 
 /* ----------------------------------------------------------------------
    stable time step bound: Verlet with up to 12 fully engaged stiffest springs
-   per sphere (what the pair style printed before the engaged estimate)
+   per sphere; it does not depend on the state (fix lubrough/timestep caps
+   its step at a multiple of it)
 ------------------------------------------------------------------------- */
 
 double PairLubrough::bound_timestep(double &kmax, double &mmin)
@@ -86,7 +87,8 @@ double PairLubrough::bound_timestep(double &kmax, double &mmin)
    and Gershgorin bounds omega^2 by 2 K_i / m_i, so sqrt(2) sqrt(m/K) is a
    strict bound; the modes of a packing do not load a sphere's springs all
    at once, and DT_ENGAGED is the constant the measured stability limits of
-   dense sheared packings allow (doc/performance.md, "time step")
+   dense sheared packings allow (doc/performance.md, "The time step the
+   physics allows")
 ------------------------------------------------------------------------- */
 
 double PairLubrough::engaged_timestep(double dt, double &kmax, double &mass)
