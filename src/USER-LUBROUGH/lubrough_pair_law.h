@@ -125,29 +125,52 @@ LUBROUGH_INLINE double first_contact_gap(const NormalParams &np, double un)
 
 static constexpr int GEO_SIZE = 3;
 
+/* the elements of the law that carry per-pair history: the effects that switch each on and the
+   doubles it stores. HistoryLayout::of() places them in this order and the batch kernel's
+   columns (pair_lubrough_batch.h, ElementColumns) follow them: a new element is one struct
+   here, its place in of(), and its columns */
+
+struct NormalElement {    // gap state u, q = nu du/dt
+  static constexpr int effects = LUBN;
+  static constexpr int history = 2;
+};
+struct TangentialElement {    // tangential force F_t (friction spring and sliding dashpot)
+  static constexpr int effects = FRICTION | LUBT;
+  static constexpr int history = 3;
+};
+struct RollingElement {    // rolling torque M_roll
+  static constexpr int effects = ROLL;
+  static constexpr int history = 3;
+};
+struct TwistingElement {    // twisting torque T_twist
+  static constexpr int effects = TWIST;
+  static constexpr int history = 1;
+};
+
 struct HistoryLayout {
   int u = -1, q = -1, ft = -1, mr = -1, tw = -1;
   int nlaw = 0;           // doubles the law reads and writes (the batch kernel moves these)
   int geo = 0;            // first of the GEO_SIZE doubles of the stored separation
   int size = GEO_SIZE;    // doubles per pair
 
+  // the first double of element E where the effects switch it on (-1 if not); next advances
+  template <class E> static constexpr int place(int effects, int &next)
+  {
+    if (!(effects & E::effects)) return -1;
+    const int at = next;
+    next += E::history;
+    return at;
+  }
+
   static constexpr HistoryLayout of(int effects)
   {
     HistoryLayout h;
     int next = 0;
-    if (effects & LUBN) {
-      h.u = next++;
-      h.q = next++;
-    }
-    if (effects & (FRICTION | LUBT)) {
-      h.ft = next;
-      next += 3;
-    }
-    if (effects & ROLL) {
-      h.mr = next;
-      next += 3;
-    }
-    if (effects & TWIST) h.tw = next++;
+    h.u = place<NormalElement>(effects, next);
+    h.q = (h.u >= 0) ? h.u + 1 : -1;
+    h.ft = place<TangentialElement>(effects, next);
+    h.mr = place<RollingElement>(effects, next);
+    h.tw = place<TwistingElement>(effects, next);
     h.nlaw = next;
     h.geo = next;
     h.size = next + GEO_SIZE;
@@ -187,6 +210,23 @@ struct LawStep {
   int update;
 };
 
+/* the parameters of a pair's normal element, contact: the asperity spring is on (the one
+   builder: the force loops' PairLaw::normal_params with the effects fixed at compile time, the
+   stable-step estimate's pair_normal_params with them read at run time; the batched law
+   computes the same fields in its lanes) */
+
+LUBROUGH_INLINE NormalParams normal_params(const LawSettings &s, const PairInput &in, bool contact)
+{
+  NormalParams np;
+  np.kn = in.kn;
+  np.keps = contact ? s.keps_ratio * in.kn : 0.0;
+  np.hc = in.hc;
+  np.theta = s.theta;
+  np.umin = GAP_FLOOR * in.hc;
+  np.nu = squeeze_resistance(s, in.ri, in.rj);
+  return np;
+}
+
 template <int EFF> struct PairLaw {
   static constexpr bool lubn = EFF & LUBN;
   static constexpr bool contact = EFF & CONTACT;
@@ -221,17 +261,10 @@ template <int EFF> struct PairLaw {
     return in_range(in.r, in.un, range(s, in.ri, in.rj, in.hc), touch, hist, h);
   }
 
-  /* the parameters of a pair's normal element */
+  /* the parameters of a pair's normal element (contact known at compile time) */
   static LUBROUGH_INLINE NormalParams normal_params(const LawSettings &s, const PairInput &in)
   {
-    NormalParams np;
-    np.kn = in.kn;
-    np.keps = contact ? s.keps_ratio * in.kn : 0.0;
-    np.hc = in.hc;
-    np.theta = s.theta;
-    np.umin = GAP_FLOOR * in.hc;
-    np.nu = squeeze_resistance(s, in.ri, in.rj);
-    return np;
+    return LubRough::normal_params(s, in, contact);
   }
 
   /* the normal lubrication element: state (u, q) from the history (written back when the step
@@ -401,12 +434,7 @@ struct StepStiffness {
 
 inline NormalParams pair_normal_params(const LawSettings &s, const PairInput &in)
 {
-  return {squeeze_resistance(s, in.ri, in.rj),
-          in.kn,
-          (s.effects & CONTACT) ? s.keps_ratio * in.kn : 0.0,
-          in.hc,
-          s.theta,
-          GAP_FLOOR * in.hc};
+  return normal_params(s, in, (s.effects & CONTACT) != 0);
 }
 
 /* the true gap the law would use for a pair in range: its stored state, the first-step gap of a

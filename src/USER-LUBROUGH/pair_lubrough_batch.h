@@ -38,28 +38,46 @@
 namespace LAMMPS_NS {
 namespace LubroughKernel {
 
-  /* the batch's history columns in the order of the layout of the effects EFF: column f holds
-   the f-th double of each lane's history */
+  /* the batch's columns of each element's history, in the element's order (LubRough::*Element) */
 
   using HistColumn = double (LubRough::PairBatch::*)[LubRough::BATCH];
+
+  template <class E> struct ElementColumns;
+  template <> struct ElementColumns<LubRough::NormalElement> {
+    static constexpr HistColumn c[] = {&LubRough::PairBatch::hu, &LubRough::PairBatch::hq};
+  };
+  template <> struct ElementColumns<LubRough::TangentialElement> {
+    static constexpr HistColumn c[] = {&LubRough::PairBatch::hfx, &LubRough::PairBatch::hfy,
+                                       &LubRough::PairBatch::hfz};
+  };
+  template <> struct ElementColumns<LubRough::RollingElement> {
+    static constexpr HistColumn c[] = {&LubRough::PairBatch::hmx, &LubRough::PairBatch::hmy,
+                                       &LubRough::PairBatch::hmz};
+  };
+  template <> struct ElementColumns<LubRough::TwistingElement> {
+    static constexpr HistColumn c[] = {&LubRough::PairBatch::htw};
+  };
+
+  // an element's columns at its place in the history (at < 0: not in this layout)
+  template <class E> constexpr void place_columns(std::array<HistColumn, 9> &c, int at)
+  {
+    static_assert(sizeof(ElementColumns<E>::c) / sizeof(HistColumn) == E::history,
+                  "one batch column per double of the element's history");
+    if (at >= 0)
+      for (int m = 0; m < E::history; m++) c[at + m] = ElementColumns<E>::c[m];
+  }
+
+  /* the batch's history columns in the order of the layout of the effects EFF: column f holds
+   the f-th double of each lane's history */
 
   template <int EFF> constexpr std::array<HistColumn, 9> history_columns()
   {
     constexpr LubRough::HistoryLayout h = LubRough::HistoryLayout::of(EFF);
     std::array<HistColumn, 9> c{};
-    if (h.u >= 0) c[h.u] = &LubRough::PairBatch::hu;
-    if (h.q >= 0) c[h.q] = &LubRough::PairBatch::hq;
-    if (h.ft >= 0) {
-      c[h.ft] = &LubRough::PairBatch::hfx;
-      c[h.ft + 1] = &LubRough::PairBatch::hfy;
-      c[h.ft + 2] = &LubRough::PairBatch::hfz;
-    }
-    if (h.mr >= 0) {
-      c[h.mr] = &LubRough::PairBatch::hmx;
-      c[h.mr + 1] = &LubRough::PairBatch::hmy;
-      c[h.mr + 2] = &LubRough::PairBatch::hmz;
-    }
-    if (h.tw >= 0) c[h.tw] = &LubRough::PairBatch::htw;
+    place_columns<LubRough::NormalElement>(c, h.u);
+    place_columns<LubRough::TangentialElement>(c, h.ft);
+    place_columns<LubRough::RollingElement>(c, h.mr);
+    place_columns<LubRough::TwistingElement>(c, h.tw);
     return c;
   }
 
