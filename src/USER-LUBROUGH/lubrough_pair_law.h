@@ -116,6 +116,34 @@ LUBROUGH_INLINE double first_contact_gap(const NormalParams &np, double un)
 }
 
 /* ----------------------------------------------------------------------
+   one pair in, its forces out
+------------------------------------------------------------------------- */
+
+struct PairInput {
+  Vec3 del, v, wi, wj;      // x_i - x_j, v_i - v_j, omega_i, omega_j
+  double r, un;             // centre distance |del| (> 0) and undeformed gap r - r_i - r_j
+  double ri, rj;            // radii
+  double kn, kt, mu, hc;    // stiffnesses, friction coefficient, contact threshold h_c
+};
+
+struct PairForces {
+  Vec3 n;                      // unit normal (x_i - x_j)/r
+  double u;                    // true gap
+  double fn_lub, fn_con;       // normal lubrication and contact parts on i, positive = repulsive
+  Vec3 ft, ftc;                // tangential force on i and its contact (friction) part
+  Vec3 fi, ti, tj;             // total force on i (on j: -fi), torques on i and on j
+  NormalStats stats;           // gap solver: elementary solves, fallbacks, floored
+  int incontact, collapsed;    // u < h_c, u < COLLAPSE_RATIO h_c
+};
+
+// the time step and whether the history advances (0 in setup and single(): the stored states
+// are used as they are and nothing is written)
+struct LawStep {
+  double dt;
+  int update;
+};
+
+/* ----------------------------------------------------------------------
    the per-pair history: u, q (normal lubrication), F_t (friction or
    tangential lubrication), M_roll (rolling), T_twist (twisting); -1 if absent.
    The law's fields come first (nlaw doubles); then, for every set of
@@ -133,18 +161,131 @@ static constexpr int GEO_SIZE = 3;
 struct NormalElement {    // gap state u, q = nu du/dt
   static constexpr int effects = LUBN;
   static constexpr int history = 2;
+
+  /* the state (u, q) from the history hn (written back when the step updates), the
+     lubrication and contact parts of the normal force; returns the true gap */
+  static LUBROUGH_INLINE double step(const NormalParams &np, double un, double undot,
+                                     const LawStep &step, double *hn, int touch, PairForces &o)
+  {
+    NormalState st;
+    if (!touch) {
+      if (un > np.hc)
+        st = normal_first(np, un, undot);
+      else {
+        // a new pair already closer than h_c: start from the static balance of the springs
+        st.u = first_contact_gap(np, un);
+        st.q = np.nu * undot;
+      }
+      o.stats.nsub = 1;
+    } else {
+      st.u = hn[0];
+      st.q = hn[1];
+      if (step.update) o.stats = normal_step(np, un, step.dt, st);
+    }
+    if (!touch && un > np.hc) {
+      o.fn_lub = 0.0;    // the first step of a new pair carries no force
+      o.fn_con = 0.0;
+    } else {
+      o.fn_con = normal_contact_force(np, st);
+      o.fn_lub = np.kn * (st.u - un) - o.fn_con;    // = -q/u, exact sum k_n (u - u_n)
+    }
+    if (step.update) {
+      hn[0] = st.u;
+      hn[1] = st.q;
+    }
+    return st.u;
+  }
 };
+
 struct TangentialElement {    // tangential force F_t (friction spring and sliding dashpot)
   static constexpr int effects = FRICTION | LUBT;
   static constexpr int history = 3;
+
+  /* the tangential force from the history ht (written back when the step updates) and its
+     torques on i and j, given the normal element's results in o; FRIC: the Coulomb slider,
+     LUBT: the sliding dashpot */
+  template <bool FRIC, bool LUBT_ON>
+  static LUBROUGH_INLINE void step(const LawSettings &s, const LawStep &step, const PairInput &in,
+                                   const Vec3 &n, double rinv, double undot, double u, double *ht,
+                                   int touch, PairForces &o)
+  {
+    const double dt = step.dt;
+    const double radsum = in.ri + in.rj;
+    const double un = in.un;
+    o.ft = o.ftc = {0.0, 0.0, 0.0};
+    const bool sliding_friction = FRIC && o.incontact;
+    const double li = in.ri + 0.5 * un, lj = in.rj + 0.5 * un;
+    if (step.update) {
+      const Vec3 fprev = touch ? vec(ht) : Vec3{0.0, 0.0, 0.0};
+      const Vec3 wsum = li * in.wi + lj * in.wj;
+      // relative surface velocity of i with respect to j, translational part scaled to contact
+      const Vec3 vt = (radsum * rinv) * (in.v - undot * n - cross(wsum, n));
+      const double nut = LUBT_ON ? tangential_resistance(s, in.ri, in.rj, u) : 0.0;
+      const Vec3 fp = rotate_into_plane(fprev, n);
+      const auto res =
+          tangential_step(fp, dt * vt, in.kt, nut, dt, sliding_friction, in.mu * o.fn_con);
+      o.ft = res.f;
+      if (sliding_friction) o.ftc = res.fc;
+      store(ht, o.ft);
+    } else if (touch) {
+      // setup or single(): the stored force as it is, split by the Coulomb criterion
+      o.ft = vec(ht);
+      if (sliding_friction) {
+        const double cap = in.mu * o.fn_con, fmag = norm(o.ft);
+        o.ftc = (fmag <= cap) ? o.ft : (cap / fmag) * o.ft;
+      }
+    }
+    o.fi = o.fi + o.ft;
+    const Vec3 nxf = cross(n, o.ft);
+    o.ti = -li * nxf;
+    o.tj = -lj * nxf;
+  }
 };
+
+/* what the rolling and twisting elements share over a step: the rotational spring, the
+   relative rotation rate, its twisting part and ln(a/u) of their resistances */
+struct RotationalRates {
+  double krot;    // kroll k_t a^2
+  Vec3 om;        // omega_j - omega_i
+  double omw;     // om . n
+  double lg;      // ln(a/u) (0 where the step does not update)
+};
+
 struct RollingElement {    // rolling torque M_roll
   static constexpr int effects = ROLL;
   static constexpr int history = 3;
+
+  /* the rolling torque from the history hr (written back when the step updates) */
+  static LUBROUGH_INLINE Vec3 step(const LawSettings &s, const LawStep &step, const Vec3 &n,
+                                   double abar, double u, const RotationalRates &rr, double *hr,
+                                   int touch)
+  {
+    const Vec3 mprev = touch ? vec(hr) : Vec3{0.0, 0.0, 0.0};
+    if (!step.update) return mprev;
+    const double c = rolling_coeff_log(s.rot_fac, abar, u, rr.lg);
+    const Vec3 omr = rr.om - rr.omw * n;
+    const Vec3 mp = rotate_into_plane(mprev, n);
+    const Vec3 mr = maxwell_factor(c, rr.krot, step.dt) * (mp + (rr.krot * step.dt) * omr);
+    store(hr, mr);
+    return mr;
+  }
 };
+
 struct TwistingElement {    // twisting torque T_twist
   static constexpr int effects = TWIST;
   static constexpr int history = 1;
+
+  /* the twisting torque from the history htw (written back when the step updates) */
+  static LUBROUGH_INLINE double step(const LawSettings &s, const LawStep &step, double abar,
+                                     double u, const RotationalRates &rr, double *htw, int touch)
+  {
+    const double tprev = touch ? htw[0] : 0.0;
+    if (!step.update) return tprev;
+    const double c = twisting_coeff_log(s.rot_fac, abar, u, rr.lg);
+    const double tw = maxwell_factor(c, rr.krot, step.dt) * (tprev + rr.krot * step.dt * rr.omw);
+    htw[0] = tw;
+    return tw;
+  }
 };
 
 struct HistoryLayout {
@@ -180,34 +321,6 @@ struct HistoryLayout {
   static int key(int effects) { return effects & (LUBN | FRICTION | LUBT | ROLL | TWIST); }
   // doubles per pair of the restart files of LubRough before the stored separation
   int legacy_size() const { return nlaw > 0 ? nlaw : 1; }
-};
-
-/* ----------------------------------------------------------------------
-   one pair in, its forces out
-------------------------------------------------------------------------- */
-
-struct PairInput {
-  Vec3 del, v, wi, wj;      // x_i - x_j, v_i - v_j, omega_i, omega_j
-  double r, un;             // centre distance |del| (> 0) and undeformed gap r - r_i - r_j
-  double ri, rj;            // radii
-  double kn, kt, mu, hc;    // stiffnesses, friction coefficient, contact threshold h_c
-};
-
-struct PairForces {
-  Vec3 n;                      // unit normal (x_i - x_j)/r
-  double u;                    // true gap
-  double fn_lub, fn_con;       // normal lubrication and contact parts on i, positive = repulsive
-  Vec3 ft, ftc;                // tangential force on i and its contact (friction) part
-  Vec3 fi, ti, tj;             // total force on i (on j: -fi), torques on i and on j
-  NormalStats stats;           // gap solver: elementary solves, fallbacks, floored
-  int incontact, collapsed;    // u < h_c, u < COLLAPSE_RATIO h_c
-};
-
-// the time step and whether the history advances (0 in setup and single(): the stored states
-// are used as they are and nothing is written)
-struct LawStep {
-  double dt;
-  int update;
 };
 
 /* the parameters of a pair's normal element, contact: the asperity spring is on (the one
@@ -267,39 +380,12 @@ template <int EFF> struct PairLaw {
     return LubRough::normal_params(s, in, contact);
   }
 
-  /* the normal lubrication element: state (u, q) from the history (written back when the step
-     updates), lubrication and contact parts of the normal force; returns the true gap */
+  /* the normal lubrication element (NormalElement::step) at its place in the history */
   static LUBROUGH_INLINE double normal_lub_element(const NormalParams &np, double un, double undot,
                                                    const LawStep &step, double *hist,
                                                    const HistoryLayout &h, int touch, PairForces &o)
   {
-    NormalState st;
-    if (!touch) {
-      if (un > np.hc)
-        st = normal_first(np, un, undot);
-      else {
-        // a new pair already closer than h_c: start from the static balance of the springs
-        st.u = first_contact_gap(np, un);
-        st.q = np.nu * undot;
-      }
-      o.stats.nsub = 1;
-    } else {
-      st.u = hist[h.u];
-      st.q = hist[h.q];
-      if (step.update) o.stats = normal_step(np, un, step.dt, st);
-    }
-    if (!touch && un > np.hc) {
-      o.fn_lub = 0.0;    // the first step of a new pair carries no force
-      o.fn_con = 0.0;
-    } else {
-      o.fn_con = normal_contact_force(np, st);
-      o.fn_lub = np.kn * (st.u - un) - o.fn_con;    // = -q/u, exact sum k_n (u - u_n)
-    }
-    if (step.update) {
-      hist[h.u] = st.u;
-      hist[h.q] = st.q;
-    }
-    return st.u;
+    return NormalElement::step(np, un, undot, step, &hist[h.u], touch, o);
   }
 
   /* the law of a pair in range (in_range() true). touch: the pair's history is set; it is set
@@ -308,7 +394,6 @@ template <int EFF> struct PairLaw {
                                        const LawStep &step, const PairInput &in, double *hist,
                                        int &touch, PairForces &o)
   {
-    const double dt = step.dt;
     const double r = in.r;
     const double radsum = in.ri + in.rj;
     const double un = in.un;
@@ -337,66 +422,22 @@ template <int EFF> struct PairLaw {
     o.fi = (o.fn_lub + o.fn_con) * n;
 
     // ---- tangential element
-    if (tangential) {
-      o.ft = o.ftc = {0.0, 0.0, 0.0};
-      const bool sliding_friction = fric && o.incontact;
-      const double li = in.ri + 0.5 * un, lj = in.rj + 0.5 * un;
-      if (step.update) {
-        const Vec3 fprev = touch ? vec(&hist[h.ft]) : Vec3{0.0, 0.0, 0.0};
-        const Vec3 wsum = li * in.wi + lj * in.wj;
-        // relative surface velocity of i with respect to j, translational part scaled to contact
-        const Vec3 vt = (radsum * rinv) * (in.v - undot * n - cross(wsum, n));
-        const double nut = lubt ? tangential_resistance(s, in.ri, in.rj, u) : 0.0;
-        const Vec3 fp = rotate_into_plane(fprev, n);
-        const auto res =
-            tangential_step(fp, dt * vt, in.kt, nut, dt, sliding_friction, in.mu * o.fn_con);
-        o.ft = res.f;
-        if (sliding_friction) o.ftc = res.fc;
-        store(&hist[h.ft], o.ft);
-      } else if (touch) {
-        // setup or single(): the stored force as it is, split by the Coulomb criterion
-        o.ft = vec(&hist[h.ft]);
-        if (sliding_friction) {
-          const double cap = in.mu * o.fn_con, fmag = norm(o.ft);
-          o.ftc = (fmag <= cap) ? o.ft : (cap / fmag) * o.ft;
-        }
-      }
-      o.fi = o.fi + o.ft;
-      const Vec3 nxf = cross(n, o.ft);
-      o.ti = -li * nxf;
-      o.tj = -lj * nxf;
-    } else {
+    if (tangential)
+      TangentialElement::step<fric, lubt>(s, step, in, n, rinv, undot, u, &hist[h.ft], touch, o);
+    else
       o.ti = o.tj = {0.0, 0.0, 0.0};
-    }
 
     // ---- rotational elements: the rolling and twisting resistances share ln(a/u)
     if (rot) {
+      RotationalRates rr;
+      rr.krot = s.kroll * in.kt * abar * abar;
+      rr.om = in.wj - in.wi;
+      rr.omw = dot(rr.om, n);
+      rr.lg = step.update ? gap_log(abar, u) : 0.0;
       Vec3 mr{0.0, 0.0, 0.0};
       double tw = 0.0;
-      const double krot = s.kroll * in.kt * abar * abar;
-      const Vec3 om = in.wj - in.wi;
-      const double omw = dot(om, n);
-      const double lg = step.update ? gap_log(abar, u) : 0.0;
-      if (roll) {
-        const Vec3 mprev = touch ? vec(&hist[h.mr]) : Vec3{0.0, 0.0, 0.0};
-        if (step.update) {
-          const double c = rolling_coeff_log(s.rot_fac, abar, u, lg);
-          const Vec3 omr = om - omw * n;
-          const Vec3 mp = rotate_into_plane(mprev, n);
-          mr = maxwell_factor(c, krot, dt) * (mp + (krot * dt) * omr);
-          store(&hist[h.mr], mr);
-        } else
-          mr = mprev;
-      }
-      if (twist) {
-        const double tprev = touch ? hist[h.tw] : 0.0;
-        if (step.update) {
-          const double c = twisting_coeff_log(s.rot_fac, abar, u, lg);
-          tw = maxwell_factor(c, krot, dt) * (tprev + krot * dt * omw);
-          hist[h.tw] = tw;
-        } else
-          tw = tprev;
-      }
+      if (roll) mr = RollingElement::step(s, step, n, abar, u, rr, &hist[h.mr], touch);
+      if (twist) tw = TwistingElement::step(s, step, abar, u, rr, &hist[h.tw], touch);
       const Vec3 mrot = mr + tw * n;
       o.ti = o.ti + mrot;
       o.tj = o.tj - mrot;
