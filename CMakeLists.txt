@@ -152,8 +152,12 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   if(LUBROUGH_SIMD_WIDTH MATCHES "^AVX2")
     list(APPEND LUBROUGH_SIMD_FLAGS -mavx2)
   endif()
-  set_source_files_properties(${LUBROUGH_PKG_DIR}/pair_lubrough.cpp TARGET_DIRECTORY lammps
-    PROPERTIES COMPILE_OPTIONS "${LUBROUGH_SIMD_FLAGS}")
+  # the files of pair lubrough whose laws must give the same bits: the force loops (the batched law,
+  # its wide instance, the generic and plain kernels), single() and the stable-step estimate
+  foreach(_src pair_lubrough.cpp pair_lubrough_compute.cpp pair_lubrough_timestep.cpp)
+    set_source_files_properties(${LUBROUGH_PKG_DIR}/${_src} TARGET_DIRECTORY lammps
+      PROPERTIES COMPILE_OPTIONS "${LUBROUGH_SIMD_FLAGS}")
+  endforeach()
 endif()
 # (read back by bench/run.py, which says which width a measured build used)
 set(LUBROUGH_SIMD_WIDTH ${LUBROUGH_SIMD_WIDTH} CACHE INTERNAL "vector width of the batched law")

@@ -20,7 +20,7 @@ endif()
 add_executable(test_law unit/test_law.cpp)
 target_include_directories(test_law PRIVATE ${LUBROUGH_PKG_DIR})
 target_link_libraries(test_law PRIVATE GTest::gtest_main)
-target_compile_options(test_law PRIVATE ${LUBROUGH_SIMD_FLAGS})    # as pair_lubrough.cpp (batched law)
+target_compile_options(test_law PRIVATE ${LUBROUGH_SIMD_FLAGS})    # as the pair style's force loops (batched law)
 add_test(NAME unit.law COMMAND test_law)
 
 add_executable(lubrough_law_driver unit/law_driver.cpp)

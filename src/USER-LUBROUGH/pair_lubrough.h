@@ -101,6 +101,8 @@ class PairLubrough : public Pair {
   template <int EFF> void eval_batch();
   template <int EFF> void eval_batch_wide();
   int use_wide;
+  // whether the wide instances are compiled (in the kernels' file) and this processor runs them
+  static bool wide_kernels();
   // the rank-local tallies of a force loop: split virial, counters, smallest u/h_c
   struct Tallies {
     double w[NPART][9];
