@@ -336,10 +336,9 @@ def test_the_bound_keeps_a_heavy_suspension_right(tmp_path):
     long step) is far above what the contacts the shear forms allow. Without the cap this packing
     loses atoms; with the default cap it runs, and its eta_r is that of a run at about half its
     step (in.shear's fixed step dtfrac 1): the mean over 6 packings of ln(eta_capped/eta_finer)
-    within 0.15 plus twice its standard error. One packing is no test of that: the two
-    trajectories part after a few tenths of a strain, and eta_r of 200 spheres over half a strain
-    unit scatters by ~20 % between packings (13 packings: capped/finer 1.11, paired ln ratio
-    0.10 +- 0.06)."""
+    within 0.15 plus twice its standard error (the test prints both). One packing is no test of
+    that: the two trajectories part after a few tenths of a strain, and eta_r of 200 spheres over
+    half a strain unit scatters between packings by more than 15 %."""
     case = dict(N=200, phi=0.5, Rep=0.3, strain=1.0)
     ratios = []
     for seed in (4928, 11, 12, 21, 22, 23):
