@@ -192,3 +192,10 @@ def test_chevremont_eta33_is_lambda3_eta22():
     phi = 0.45
     assert c.chevremont_eta33(phi, phim=0.6) == pytest.approx(
         (2.1 * (phi - 0.64) + 1) * c.chevremont_eta22(phi, phim=0.6), rel=1e-14)
+
+
+def test_chevremont2019_phim_has_only_the_papers_value():
+    # the 2021 paper, section 2: "mu_m = 0.5, so that phi_m = 0.58"; the 2019 expression is [O]
+    assert c.chevremont2019_phim(0.5) == 0.58
+    with pytest.raises(ValueError, match="not available"):
+        c.chevremont2019_phim(0.3)

@@ -45,6 +45,9 @@ CHEVREMONT_PHI_RCP = 0.64        #: [V] (2021 paper) random close packing fracti
 CHEVREMONT_LAMBDA3_SLOPE = 2.1   #: [V] (2021 paper)
 CHEVREMONT_LAMBDA3_CUTOFF = 0.1638  #: [V] (2021 paper) lambda3 = 0 at and below this fraction
 CHEVREMONT_PHIM = 0.58           #: [V] (2021 paper) phi_m of its resuspension runs (mu_m = 0.5)
+#: [V] phi_m(mu_m) as the 2021 paper states it ("mu_m = 0.5, so that phi_m = 0.58"); the fitted
+#: expression of Chevremont, Chareyre & Bodiguel 2019 that its inset draws is [O] (references.md §2.1)
+CHEVREMONT2019_PHIM = {0.5: 0.58}
 
 
 def _finalize(out, phi, phim):
@@ -292,6 +295,21 @@ def chevremont_lambda3(phi, phi_rcp=CHEVREMONT_PHI_RCP, slope=CHEVREMONT_LAMBDA3
     """
     phi = np.asarray(phi, dtype=float)
     return np.where(phi > cutoff, slope * (phi - phi_rcp) + 1.0, 0.0)[()]
+
+
+def chevremont2019_phim(mu):
+    """phi_m at the contact friction coefficient mu as the 2021 paper gives it from Chevremont et
+    al. 2019 (Phys. Rev. Fluids 4, "Quantitative study of the rheology of frictional suspensions").
+
+    The 2019 expression itself is not available here (references.md §2.1, tag [O]): only the value
+    the 2021 paper states, phi_m = 0.58 at mu = 0.5, is known. Any other mu raises ValueError rather
+    than return an invented value. Tag [V] (2021 paper) for that value.
+    """
+    for m, pm in CHEVREMONT2019_PHIM.items():
+        if abs(float(mu) - m) < 1e-12:
+            return pm
+    raise ValueError(f"phi_m(mu = {mu:g}): the 2019 expression is not available; the 2021 paper "
+                     f"states phi_m only at mu = {', '.join(f'{m:g}' for m in CHEVREMONT2019_PHIM)}")
 
 
 def chevremont_eta22(phi, phim=CHEVREMONT_PHIM):

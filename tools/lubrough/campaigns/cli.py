@@ -30,6 +30,10 @@
    integrates, the stiffness axis and the rigid-rough search (lubrough.campaigns.convention); the
    authors' own protocol in Yade (part yade-authors, opt-in: installs yade); phi = 0.995 phi_m at
    N = 10^4 (part hardest-case, opt-in: hours on 2 ranks, resumable).
+8. The friction sweep (part friction-sweep): homogeneous shear at N = 1000 for mu 0.1, 0.2, 0.3,
+   0.5 and 0, phi 0.35 ... 0.995 phi_m(mu), 3 packings, each phi at its rigid-rough k~
+   (lubrough.campaigns.friction): phi_m(mu), the collapse on phi/phi_m, lambda_1 and lambda_3 per
+   mu, the contact/lubrication split and where eta_22 and eta_33 vanish.
 Writes <out>/validation.md, the plots under <out>/validation/ and the raw tables (CSV) there;
 the sweeps resume (a re-run skips finished points). Prints the time it took.
 """
@@ -39,14 +43,14 @@ import sys
 import time
 from pathlib import Path
 
-from . import (convention, forcing, hardest, paper_inertia, paper_shear, report, resusp, resusp_setting,
+from . import (convention, forcing, friction, hardest, paper_inertia, paper_shear, report, resusp, resusp_setting,
                shear, stress, yade, yade_authors)
 from .common import PHIS, REPO, SEEDS, SIZES, VORTICITY_STRAIN, Campaign
 
 PARTS = ("shear-rolling-yes", "shear-rolling-no", "shear-stress", "resusp-gradient", "resusp-vorticity",
          "inertia", "paper-shear-rolling-yes", "paper-shear-rolling-no", "shear-resusp-setting",
          "yade-crosscheck", "gradient-forcing", "resusp-paper-setting", "paper-shear-inertia",
-         "convention-grid", "yade-authors", "hardest-case")
+         "convention-grid", "yade-authors", "hardest-case", "friction-sweep")
 #: parts that run only when named (they install Debian's yade)
 OPT_IN = ("yade-crosscheck", "yade-authors", "hardest-case")
 
@@ -78,6 +82,8 @@ def run_part(outdir, c, part):
         hardest.run_hardest(outdir, c.quick)
     elif part == "yade-authors":
         yade_authors.run_authors(outdir, c.quick)
+    elif part == "friction-sweep":
+        friction.run_sweep(outdir, c.quick, c.jobs)
     elif part == "convention-grid":
         convention.run_grid(outdir, c.quick, c.jobs)
     elif part == "gradient-forcing":

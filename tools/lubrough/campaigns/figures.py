@@ -8,30 +8,34 @@ use the package's default (c2_on) and say so, with the examples' paper conventio
 it has run.
 """
 
+import math
+
+import numpy as np
+
 from .. import correlations as corr
-from . import convention
+from . import convention, friction
 from .common import PHIM, phim_fit
 
 TOL_VISC, TOL_PHIM, TOL_L3 = 0.25, 0.01, 0.05
 WINDOW = (0.6, 0.95)
 
 
-def _in_window(phi):
-    return WINDOW[0] < phi / PHIM < WINDOW[1]
+def _in_window(phi, phim=PHIM):
+    return WINDOW[0] < phi / phim < WINDOW[1]
 
 
-def viscosity_row(rows, label):
-    """Largest |ours/paper - 1| of eta_22 and eta_33 over the window."""
+def viscosity_row(rows, label, phim=PHIM):
+    """Largest |ours/paper - 1| of eta_22 and eta_33 over the window (the paper's fits at phi_m)."""
     dev = []
     for phi, r in rows.items():
-        if _in_window(phi):
-            dev += [abs(float(r["eta22"]) / float(corr.chevremont_eta22(phi, phim=PHIM)) - 1.0),
-                    abs(float(r["eta33"]) / float(corr.chevremont_eta33(phi, phim=PHIM)) - 1.0)]
+        if _in_window(phi, phim):
+            dev += [abs(float(r["eta22"]) / float(corr.chevremont_eta22(phi, phim=phim)) - 1.0),
+                    abs(float(r["eta33"]) / float(corr.chevremont_eta33(phi, phim=phim)) - 1.0)]
     if not dev:
         return None
     worst = max(dev)
     return (f"{label}: largest deviation {worst:.0%} over phi "
-            f"{', '.join(f'{p:.2f}' for p in sorted(rows) if _in_window(p))}",
+            f"{', '.join(f'{p:.2f}' for p in sorted(rows) if _in_window(p, phim))}",
             "agree" if worst <= TOL_VISC else "disagree")
 
 
@@ -67,7 +71,7 @@ def phim_row(rows, label):
             "agree" if abs(fit - PHIM) <= TOL_PHIM else "disagree")
 
 
-def split_row(rows, label):
+def split_row(rows, label, phim=PHIM):
     """Signs of lambda_i^L (1: +, 2 and 3: -) and contacts above lubrication in every component."""
     if not rows:
         return None
@@ -83,10 +87,62 @@ def split_row(rows, label):
             for p in ph if float(rows[p]["ncollapsed"]) > 0.01 * float(rows[p]["ncontact"])]
     return (f"{label}: contacts above lubrication in every normal component at "
             f"{sum(dominate)} of {len(ph)} phi ({ph[0]:.2f} ... {ph[-1]:.2f}, the lowest phi/phi_m "
-            f"{ph[0] / PHIM:.2f}); signs +, -, - of lambda^L " +
+            f"{ph[0] / phim:.2f}); signs +, -, - of lambda^L " +
             ("at every phi" if not wrong else f"except at phi {', '.join(wrong)}") +
             (f" (not rigid-rough, contacts collapsed, at phi {', '.join(soft)})" if soft else ""),
             "agree" if all(dominate) and not wrong else "disagree")
+
+
+def friction_rows(fr, fn):
+    """fn(rows, label, phim) per friction coefficient of the friction sweep."""
+    return [fn(rows, f"mu {mu:g} (N 1000)", pm) for mu, (pm, rows) in sorted(fr.items())]
+
+
+def collapse_row(summary):
+    if summary is None:
+        return None
+    red, raw, ref, n = summary
+    ok = red <= math.log(1.0 + TOL_VISC) and red < raw
+    return (f"{n} mu, RMS of ln(eta_ii / eta_ii(mu {ref:g})) over 0.6 < phi/phi_m < 0.95: {red:.3f} at the "
+            f"same phi/phi_m, {raw:.3f} at the same phi", "agree" if ok else "disagree")
+
+
+def phim_mu_row(fr):
+    if len(fr) < 2:
+        return None
+    known = sorted((mu, pm) for mu, (pm, _) in fr.items())
+    dec = all(b[1] < a[1] for a, b in zip(known, known[1:]))
+    return ("phi_m(mu): " + ", ".join(f"{pm:.3f} at {mu:g}" for mu, pm in known)
+            + (" (decreasing with mu)" if dec else " (not monotonic)"),
+            "agree (decreasing; the 2019 curve is not available)" if dec else "disagree")
+
+
+def lambda1_row(fr):
+    """lambda_1 per mu at the phi the mu share with 0.6 < phi/phi_m < 0.95: does it depend on mu?"""
+    if len(fr) < 2:
+        return None
+    shared = set.intersection(*[{p for p in rows if _in_window(p, pm)} for pm, rows in fr.values()])
+    if not shared:
+        return None
+    lam = {mu: np.mean([rows[p]["eta11"] / rows[p]["eta22"] for p in shared]) for mu, (_, rows) in fr.items()}
+    spread = max(lam.values()) - min(lam.values())
+    return (f"mean lambda_1 over phi {', '.join(f'{p:.2f}' for p in sorted(shared))}: "
+            + ", ".join(f"{v:.3f} at mu {mu:g}" for mu, v in sorted(lam.items()))
+            + f" (spread {spread:.3f})", "agree" if spread > TOL_L3 else "disagree")
+
+
+def vanish_row(fr):
+    if not fr:
+        return None
+    parts = []
+    for mu, (pm, rows) in sorted(fr.items()):
+        st = {p: ({q: (r[q], r.get(q + "_err", float("nan")), 0) for q in ("eta22", "eta33")},)
+              for p, r in rows.items()}
+        v = [friction.vanishing_phi(st, q) for q in ("eta22", "eta33")]
+        parts.append(f"mu {mu:g}: " + ", ".join(
+            f"{q} {'nonzero at every phi run' if x is None else f'zero within 2 sigma up to phi {x:.3g} (phi/phi_m {x / pm:.2f})'}"
+            for q, x in zip(("eta_22", "eta_33"), v)))
+    return "; ".join(parts), "see the numbers (the paper gives no phi)"
 
 
 def figure_table(outdir):
@@ -96,6 +152,7 @@ def figure_table(outdir):
                           if q in ("etar", "eta11", "eta22", "eta33")}
                    for k, rows in grid.items() if k[0] == convention.PAPER and k[1] == convention.REP
                    and k[2] == convention.KAPPA_GRID}
+    fr = friction.means(outdir)
     dlabel = "default c2_on, N 10^4"
     plabel = f"paper convention {convention.PAPER}, N 1000"
     missing = "not run"
@@ -112,23 +169,30 @@ def figure_table(outdir):
 
     add("normal viscosities vs phi/phi_m", "eta_22, eta_33 follow the new expressions (fits) at mu 0.5",
         "validation/paper_viscosities_rolling_yes.png, validation/convention_ratios.png",
-        [viscosity_row(large, dlabel), viscosity_row(paper_means, plabel)],
-        "25 % in 0.6 < phi/phi_m < 0.95", "other mu: the friction sweep has not run")
+        [viscosity_row(large, dlabel), viscosity_row(paper_means, plabel)] + friction_rows(fr, viscosity_row),
+        "25 % in 0.6 < phi/phi_m < 0.95 (each mu at its own phi_m)",
+        "" if fr else "other mu: the friction sweep has not run")
+    add("normal viscosities vs phi/phi_m", "the normal viscosities of every mu collapse on phi/phi_m, not on phi",
+        "validation/friction_viscosities.png", [collapse_row(friction.collapse_summary(outdir))],
+        "RMS of ln ratios <= ln 1.25 at the same phi/phi_m, and below the one at the same phi",
+        "" if fr else "the friction sweep has not run")
     add("normal viscosities vs phi/phi_m", "eta_11 > eta_22 > eta_33 for phi/phi_m > 0.5",
         "validation/paper_viscosities_rolling_yes.png", [ordering_row(large, dlabel)],
         "ordering at every phi with 0.5 < phi/phi_m < 0.95")
     add("inset: phi_m(mu)", "phi_m = 0.58 at mu 0.5; phi_m(mu) follows Chevremont et al. 2019", "—",
-        [phim_row(large, dlabel), phim_row(paper_means, plabel)], "0.01 on phi_m",
-        "other mu: not run; the 2019 expression is not available here")
-    add("lambda_1 vs phi", "lambda_1 depends on mu", "—", [], "—",
-        "one mu so far (lambda_1 of mu 0.5 in the convention table)")
-    add("lambda_3 vs phi", "lambda_3 = 2.1 (phi - 0.64) + 1, whatever mu", "validation/ratios_rolling_yes.png",
-        [lambda3_row(large, dlabel), lambda3_row(paper_means, plabel)], "0.05 on lambda_3")
+        [phim_row(large, dlabel), phim_row(paper_means, plabel), phim_mu_row(fr)], "0.01 on phi_m at mu 0.5",
+        "the 2019 expression is not available here" + ("" if fr else "; other mu not run"))
+    add("lambda_1 vs phi", "lambda_1 depends on mu", "validation/friction_lambdas.png", [lambda1_row(fr)],
+        "spread of lambda_1 over mu > 0.05", "" if fr else "one mu so far (lambda_1 of mu 0.5 in the convention table)")
+    add("lambda_3 vs phi", "lambda_3 = 2.1 (phi - 0.64) + 1, whatever mu",
+        "validation/ratios_rolling_yes.png, validation/friction_lambdas.png",
+        [lambda3_row(large, dlabel), lambda3_row(paper_means, plabel)]
+        + [lambda3_row(rows, f"mu {mu:g} (N 1000)") for mu, (_, rows) in sorted(fr.items())], "0.05 on lambda_3")
     add("contact / lubrication parts", "contacts dominate every normal stress down to phi/phi_m ~ 0.5; "
-        "lambda_1^L > 0, lambda_2^L and lambda_3^L < 0", "validation/split_rolling_yes.png",
-        [split_row(large, dlabel)], "signs and dominance at every phi")
+        "lambda_1^L > 0, lambda_2^L and lambda_3^L < 0", "validation/split_rolling_yes.png, validation/friction_split.png",
+        [split_row(large, dlabel)] + friction_rows(fr, split_row), "signs and dominance at every phi")
     add("where eta_22, eta_33 vanish", "below phi/phi_m ~ 0.6 they drop to zero (shown by their std)", "—",
-        [], "—", "phi < 0.40 not run")
+        [vanish_row(fr)], "—", "" if fr else "phi < 0.40 not run")
     for fig, claim in (("phi profiles (both directions)", "steady profiles at N = 10^4 over Shields numbers"),
                        ("eta_ii from profiles vs shear", "resuspension and shear agree very well"),
                        ("profiles predicted from the fits", "integrating the balance with the fits gives the profiles"),

@@ -7,7 +7,9 @@ W[42]); the report says whether every sample is finite.
 
 phi_m is the Maron-Pierce fit of the default convention (c2_on) at N = 1000 in the convention grid
 (0.580, doc/validation.md); the stiffness is the one the grid's rigid-rough search (item 2) finds
-at its densest phi, 0.57, for c2_on, raised by the search's next factor because 0.577 is denser.
+at its densest phi, 0.57, for c2_on (3e8), as the issue asks. At 0.577 that k~ leaves contacts
+collapsed (a first try at 1e9 still held 8 % of them collapsed after 0.2 strain and needed 2602 steps
+per 0.01 strain, more than a session); the report gives the fraction.
 """
 
 import math
@@ -20,9 +22,9 @@ from .convention import CONVENTIONS, REP, UNKEYED
 
 PHIM_DEFAULT = 0.580
 PHI = round(0.995 * PHIM_DEFAULT, 4)
-KAPPA = 1e9
+KAPPA = 3e8
 N = 10000
-STRAIN = 3.5
+STRAIN = 3.0
 CHECKPOINT = 0.1
 #: the counters recorded besides the stresses
 HARD_SERIES = dict(SERIES, atoms="atoms", substeps="c_W[39]", fallbacks="c_W[40]", floor="c_W[42]")

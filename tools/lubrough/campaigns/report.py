@@ -5,7 +5,7 @@ campaigns."""
 from pathlib import Path
 
 from .. import plots, sbm, sweep
-from . import (convention, figures, forcing, hardest, paper_inertia, paper_shear, resusp, resusp_setting,
+from . import (convention, figures, forcing, friction, hardest, paper_inertia, paper_shear, resusp, resusp_setting,
                shear, stress, yade, yade_authors)
 from .common import HEADLINE_TOL, PHIM, REPO, agreement
 
@@ -105,6 +105,7 @@ def write_report(outdir, c, elapsed, skip_resuspension=False):
     lines += paper_shear.shear_section(figs)
     lines += convention.convention_section(figs)
     lines += hardest.hardest_section(figs)
+    lines += friction.friction_section(figs)
     lines += yade_authors.authors_section(figs)
     lines += yade.yade_section(figs)
     lines += resusp_setting.resusp_setting_section(figs)

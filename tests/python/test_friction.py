@@ -1,0 +1,110 @@
+"""The friction sweep's stages (lubrough.campaigns.friction) decided from finished points: stage 1's
+phi, the phi near a phi_m that a Maron-Pierce law with a known phi_m gives back, the rigid-rough
+search up the stiffness ladder, the other packings at the rigid-rough k~; and the analysis helpers
+(collapse on phi/phi_m, where a mean vanishes) on synthetic data with a known answer."""
+
+import csv
+
+import numpy as np
+import pytest
+
+from lubrough import sweep
+from lubrough.campaigns import convention
+from lubrough.campaigns import friction as f
+from lubrough.campaigns.common import SEEDS
+
+COLS = ("key", "phi", "mu", "N", "strain", "kappa", "seed", "Rep", "cutlub", "rolling", "twisting",
+        "etar", "eta11", "eta22", "eta33", "etar_err", "eta11_err", "eta22_err", "eta33_err", "ncontact",
+        "ncollapsed", "n_samples", "n_discarded", "wall_s")
+
+
+def write(outdir, pts, phim=0.60, collapsed=lambda p: 0.0):
+    """Rows for the points ``pts`` with eta_r of Maron-Pierce at ``phim`` and the given collapsed
+    fraction of 1000 contacts."""
+    path = f.sweep_file(outdir)
+    new = not path.exists()
+    with open(path, "a", newline="") as fh:
+        w = csv.DictWriter(fh, COLS)
+        if new:
+            w.writeheader()
+        for p in pts:
+            eta = (1.0 - p["phi"] / phim) ** -2
+            w.writerow(dict(p, key=sweep.point_key(p), etar=eta, eta11=eta, eta22=eta, eta33=eta, etar_err=0.1,
+                            eta11_err=0.1, eta22_err=0.1, eta33_err=0.1, ncontact=1000.0,
+                            ncollapsed=1000.0 * collapsed(p), n_samples=450, n_discarded=50, wall_s=1.0))
+
+
+def test_stages_follow_the_finished_points(tmp_path):
+    mu = 0.2
+    first = f.next_batch(tmp_path, (mu,))
+    assert sorted(p["phi"] for p in first) == list(f.PHIS_FIRST)
+    assert all(p["seed"] == SEEDS[0] and p["mu"] == mu for p in first)
+    # the stiffer start where phi/0.58 > 0.93 (0.55: 3e7), 1e7 below
+    assert {p["phi"]: p["kappa"] for p in first}[0.55] == 3e7
+    assert {p["phi"]: p["kappa"] for p in first}[0.50] == 1e7
+    write(tmp_path, first)
+    near = f.next_batch(tmp_path, (mu,))
+    # Maron-Pierce at phi_m 0.60 exactly: the fit gives 0.60 back, the new phi are fractions of it
+    assert sorted(p["phi"] for p in near) == pytest.approx([0.95 * 0.60, 0.98 * 0.60, 0.995 * 0.60], abs=1e-4)
+    assert {round(p["phi"] / 0.60, 3): p["kappa"] for p in near} == {0.95: 3e7, 0.98: 3e8, 0.995: 3e8}
+    # the densest point is not rigid-rough at its start (5 % collapsed): it goes one step up
+    dense = max(p["phi"] for p in near)
+    write(tmp_path, near, collapsed=lambda p: 0.05 if p["phi"] == dense else 0.0)
+    up = f.next_batch(tmp_path, (mu,))
+    assert [(p["phi"], p["kappa"], p["seed"]) for p in up] == [(dense, 1e9, SEEDS[0])]
+    write(tmp_path, up)
+    # every phi rigid-rough: the other packings, each at its phi's rigid-rough k~
+    rest = f.next_batch(tmp_path, (mu,))
+    assert {p["seed"] for p in rest} == set(SEEDS[1:])
+    assert len(rest) == 2 * (len(f.PHIS_FIRST) + len(f.NEAR))
+    assert {p["kappa"] for p in rest if p["phi"] == dense} == {1e9}
+    write(tmp_path, rest)
+    assert f.next_batch(tmp_path, (mu,)) == []
+    stats = f.sweep_stats(tmp_path)[mu]
+    assert all(rigid for _, _, rigid, _ in stats.values())
+    assert stats[dense][1] == 1e9 and stats[dense][0]["n"] == 3
+
+
+def test_the_top_of_the_ladder_ends_the_search(tmp_path):
+    p = f.point(0.3, 0.55, f.LADDER[-1], SEEDS[0])
+    write(tmp_path, [p], collapsed=lambda p: 0.2)
+    found = f.collect(tmp_path)
+    assert f.rigid_kappa(found[(0.3, 0.55)]) is None
+    assert not f.sweep_stats(tmp_path)[0.3][0.55][2]
+
+
+def test_other_conventions_and_sizes_are_not_the_sweeps(tmp_path):
+    p = dict(f.point(0.3, 0.45, 1e7, SEEDS[0]), rolling="no")
+    q = dict(f.point(0.3, 0.45, 1e7, SEEDS[0]), N=150)
+    write(tmp_path, [p, q])
+    assert f.collect(tmp_path) == {}
+    assert convention.convention_of(f.point(0.3, 0.45, 1e7, SEEDS[0])) == f.CONVENTION
+
+
+def _curves(phims, shift=0.0):
+    """eta(x) = x^2/(1-x)^2 on x = phi/phi_m, the same law for every mu (times exp(shift*mu))."""
+    out = {}
+    for mu, pm in phims.items():
+        ph = np.linspace(0.35, 0.99 * pm, 60)
+        x = ph / pm
+        y = (x / (1 - x)) ** 2 * np.exp(shift * mu)
+        out[mu] = (x, ph, {"eta22": y}, pm)
+    return out
+
+
+def test_collapse_measures_zero_for_one_law_in_phi_over_phim():
+    curves = _curves({0.1: 0.62, 0.3: 0.60, 0.5: 0.58})
+    assert f.collapse_rms(curves, 0.5, "eta22", reduced=True) == pytest.approx(0.0, abs=5e-3)
+    # the same data against phi itself do not collapse (the reference is another law of phi)
+    assert f.collapse_rms(curves, 0.5, "eta22", reduced=False) > 0.2
+    # a factor e^{0.1 - 0.5} between mu 0.1 and 0.5 shows as its RMS of logs, 0.4
+    shifted = _curves({0.1: 0.62, 0.5: 0.58}, shift=1.0)
+    assert f.collapse_rms(shifted, 0.5, "eta22", reduced=True) == pytest.approx(0.4, abs=5e-3)
+
+
+def test_vanishing_phi_is_the_largest_indistinguishable_from_zero():
+    def s(m, e):
+        return ({"eta22": (m, e, 3)},)
+    stats = {0.35: s(0.1, 0.2), 0.40: s(-0.3, 0.2), 0.45: s(1.0, 0.1), 0.50: s(5.0, 0.2)}
+    assert f.vanishing_phi(stats, "eta22") == 0.40
+    assert f.vanishing_phi({0.5: s(5.0, 0.2)}, "eta22") is None

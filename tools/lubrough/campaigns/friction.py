@@ -1,0 +1,395 @@
+"""The friction sweep (part friction-sweep; issue 30, items 1 to 4): homogeneous shear at N = 1000
+for the contact friction coefficients mu = 0.1, 0.2, 0.3, 0.5 (and 0, last), from phi 0.35 to
+0.995 phi_m(mu), three packings, at a rigid-rough stiffness (fewer than 1 % of the contacts with a
+collapsed gap).
+
+The points run examples/in.shear as the convention grid does (St 3e-2, in.shear's capped step,
+4.5 strain units, pymbar's transient cut) at the package's default convention (c2_on): the
+convention study found none that reproduces the paper, and issue 30 asks for the default then.
+The mu = 0.5 points the grid has already run (same settings) are read from its table, not run
+again.
+
+Each mu runs in stages, each decided from the finished points (so the sweep resumes):
+1. phi 0.35, 0.40, 0.45, 0.50, 0.53, 0.55 on the first packing;
+2. phi = 0.95, 0.98, 0.995 x phi_m, phi_m the Maron-Pierce fit of stage 1's eta_r;
+3. the rigid-rough search: a first-packing point with 1 % or more of its contacts collapsed runs
+   again one step up the stiffness ladder (3e7, 1e8, 3e8, 1e9), until it is rigid-rough;
+4. the other two packings at each phi's rigid-rough k~.
+The starting k~ of a point comes from phi/phi_m by the ladder the convention grid's rigid-rough
+search measured at mu 0.5 (k~ 1e7 rigid at phi/phi_m 0.91, 3e7 at 0.95, 3e8 at 0.98), with the
+paper's phi_m 0.58 in stage 1 (a lower bound of phi_m for mu <= 0.5: the stiffer choice).
+"""
+
+import math
+
+import numpy as np
+
+from .. import correlations as corr
+from .. import plots, sweep
+from . import convention
+from .common import CHECKPOINT, SEEDS, SERIES, STEADY, STRAIN, TRUNCATION, _fmt, phim_fit
+
+MUS = (0.1, 0.2, 0.3, 0.5)
+#: frictionless last: it jams densest, so its points near phi_m are the slowest
+MU_ZERO = 0.0
+PHIS_FIRST = (0.35, 0.40, 0.45, 0.50, 0.53, 0.55)
+NEAR = (0.95, 0.98, 0.995)
+LADDER = (1e7, 3e7, 1e8, 3e8, 1e9)
+CONVENTION = "c2_on"
+MAX_COLLAPSED = convention.RIGID_MAX_COLLAPSED
+#: phi/phi_m at which eta_22 counts as distinguishable from zero: |mean| > 2 standard errors
+NONZERO_SIGMAS = 2.0
+#: where the collapse on phi/phi_m is measured (the issue's window)
+WINDOW = (0.6, 0.95)
+
+
+def sweep_file(outdir):
+    return outdir / "friction_sweep.csv"
+
+
+def start_kappa(x):
+    """The first k~ of a point at phi/phi_m = x (the grid's rigid-rough search at mu 0.5)."""
+    return 1e7 if x < 0.93 else 3e7 if x < 0.96 else 1e8 if x < 0.975 else 3e8
+
+
+def point(mu, phi, kappa, seed, quick=False):
+    if quick:
+        return {"phi": 0.45, "mu": mu, "N": 150, "strain": 0.06, "kappa": 1e7, "seed": seed,
+                "Rep": convention.REP, **convention.CONVENTIONS[CONVENTION][0]}
+    return {"phi": phi, "mu": mu, "N": 1000, "strain": STRAIN, "kappa": kappa, "seed": seed,
+            "Rep": convention.REP, **convention.CONVENTIONS[CONVENTION][0]}
+
+
+def _collapsed(r):
+    return float(r["ncollapsed"]) / max(float(r["ncontact"]), 1e-300)
+
+
+def collect(outdir):
+    """{(mu, phi): {kappa: {seed: row}}} of the default convention at N = 1000 and St 3e-2: this
+    sweep's table and the convention grid's mu 0.5 points."""
+    rows = sweep.read_results(sweep_file(outdir)) + sweep.read_results(convention.grid_file(outdir))
+    out = {}
+    for r in rows:
+        if (int(float(r["N"])) != 1000 or convention.convention_of(r) != CONVENTION
+                or float(r["Rep"]) != convention.REP):
+            continue
+        key = (round(float(r["mu"]), 4), round(float(r["phi"]), 4))
+        out.setdefault(key, {}).setdefault(float(r["kappa"]), {})[int(float(r["seed"]))] = r
+    return out
+
+
+def rigid_kappa(bykappa):
+    """The smallest k~ whose first-packing run is rigid-rough; None if none is (yet)."""
+    ok = [k for k, seeds in sorted(bykappa.items()) if SEEDS[0] in seeds
+          and _collapsed(seeds[SEEDS[0]]) < MAX_COLLAPSED]
+    return ok[0] if ok else None
+
+
+def first_phim(found, mu):
+    """phi_m of stage 1 (the first packing's eta_r over PHIS_FIRST at each phi's smallest k~ run),
+    None until every stage-1 point has run."""
+    eta = []
+    for phi in PHIS_FIRST:
+        bykappa = found.get((mu, phi), {})
+        k = start_kappa(phi / convention.PHIM)
+        row = bykappa.get(k, {}).get(SEEDS[0])
+        if row is None:
+            return None
+        eta.append(float(row["etar"]))
+    return phim_fit(PHIS_FIRST, eta)
+
+
+def phis_of(found, mu):
+    """The phi of one mu: stage 1's and, once its phi_m is known, the ones near phi_m."""
+    pm = first_phim(found, mu)
+    near = [] if pm is None else [round(f * pm, 4) for f in NEAR]
+    return list(PHIS_FIRST) + near, pm
+
+
+def next_batch(outdir, mus, quick=False):
+    """The points to run next for the friction coefficients ``mus`` (in priority order), from
+    the finished ones; [] when the sweep of those mu is complete."""
+    if quick:
+        return [point(mus[0], 0.45, 1e7, SEEDS[0], quick=True)]
+    found = collect(outdir)
+    stage = {1: [], 2: [], 3: [], 4: []}
+    for mu in mus:
+        phis, pm = phis_of(found, mu)
+        for phi in phis:
+            bykappa = found.get((mu, phi), {})
+            first = phi in PHIS_FIRST
+            k0 = start_kappa(phi / (convention.PHIM if first else pm))
+            seed1 = {k: s[SEEDS[0]] for k, s in bykappa.items() if SEEDS[0] in s}
+            if k0 not in seed1:
+                stage[1 if first else 2].append(point(mu, phi, k0, SEEDS[0]))
+                continue
+            rigid = rigid_kappa(bykappa)
+            if rigid is None:
+                top = max(seed1)
+                up = [k for k in LADDER if k > top]
+                if up:
+                    stage[3].append(point(mu, phi, up[0], SEEDS[0]))
+                    continue
+                rigid = top      # the ladder's top: the report says it is not rigid-rough
+            stage[4] += [point(mu, phi, rigid, s) for s in SEEDS[1:] if s not in bykappa.get(rigid, {})]
+    return stage[1] or stage[2] or stage[3] or stage[4]
+
+
+def run_sweep(outdir, quick=False, jobs=1):
+    done = {r.get("key") for r in sweep.read_results(convention.grid_file(outdir), numeric=False)}
+    for mus in (MUS, (MU_ZERO,)):
+        for _ in range(12):        # the stages of a mu follow from the last batch's results
+            batch = [p for p in next_batch(outdir, mus, quick) if sweep.point_key(p) not in done]
+            if not batch:
+                break
+            res = sweep.run_points(sweep.SHEAR_INPUT, batch, sweep_file(outdir), outputs=sweep.SHEAR_OUTPUTS,
+                                   series=SERIES, series_every=sweep.SHEAR_SERIES_EVERY,
+                                   derive=sweep.shear_derive, steady=STEADY,
+                                   checkpoint=0.02 if quick else CHECKPOINT, truncation=TRUNCATION,
+                                   nprocs=1, jobs=jobs, runner="subprocess", progress=False,
+                                   unkeyed=convention.UNKEYED)
+            if quick or not res.ok:
+                break
+        if quick:
+            break
+
+
+# ------------------------------------------------------------------------------------------------
+# analysis
+
+
+def sweep_stats(outdir):
+    """{mu: {phi: (point statistics over the packings at the rigid-rough k~, k~, rigid)}}."""
+    out = {}
+    for (mu, phi), bykappa in collect(outdir).items():
+        k = rigid_kappa(bykappa)
+        rigid = k is not None
+        if k is None:
+            k = max(kk for kk, s in bykappa.items() if SEEDS[0] in s) if any(
+                SEEDS[0] in s for s in bykappa.values()) else max(bykappa)
+        rows = list(bykappa[k].values())
+        out.setdefault(mu, {})[phi] = (convention.point_stats(rows), k, rigid, rows)
+    return out
+
+
+def mean_parts(rows):
+    return {q: float(np.mean([float(r[q]) for r in rows]))
+            for q in ("sxxC", "sxxL", "syyC", "syyL", "szzC", "szzL")}
+
+
+def phim_of(stats):
+    ph = sorted(stats)
+    return phim_fit(ph, [stats[p][0]["etar"][0] for p in ph]) if len(ph) >= 2 else None
+
+
+def collapse_rms(curves, ref_mu, name, reduced):
+    """RMS over the other mu of ln(eta_mu / eta_ref), eta_ref interpolated (log-linear) at the same
+    x = phi/phi_m (reduced) or phi, over the issue's window of phi/phi_m; None without overlap."""
+    if ref_mu not in curves:
+        return None
+    xr, yr = curves[ref_mu][0 if reduced else 1], curves[ref_mu][2][name]
+    logs = []
+    for mu, (xs, ps, ys, pm) in curves.items():
+        if mu == ref_mu:
+            continue
+        x = xs if reduced else ps
+        for xi, yi, ri in zip(x, ys[name], xs):
+            ok = WINDOW[0] < ri < WINDOW[1] and xr.min() <= xi <= xr.max() and yi > 0
+            if ok:
+                pos = yr > 0
+                logs.append(math.log(yi) - float(np.interp(xi, xr[pos], np.log(yr[pos]))))
+    return float(np.sqrt(np.mean(np.square(logs)))) if logs else None
+
+
+def vanishing_phi(stats, name):
+    """The largest phi at which the mean of ``name`` is within NONZERO_SIGMAS standard errors of
+    zero (None if every phi has it distinguishable from zero)."""
+    zero = [p for p, (s, *_r) in stats.items()
+            if not abs(s[name][0]) > NONZERO_SIGMAS * (s[name][1] if math.isfinite(s[name][1]) else 0.0)]
+    return max(zero) if zero else None
+
+
+def contact_dominance_limit(stats, pm):
+    """The largest phi/phi_m at which lubrication is at least as large as contacts in some normal
+    component (below it contacts no longer dominate every one); None if contacts dominate at
+    every phi run."""
+    lost = []
+    for phi, (_, _, _, rows) in stats.items():
+        m = mean_parts(rows)
+        if any(abs(m[c + "C"]) <= abs(m[c + "L"]) for c in ("sxx", "syy", "szz")):
+            lost.append(phi / pm)
+    return max(lost) if lost else None
+
+
+def write_table(path, allstats, phims):
+    cols = ["mu", "phi", "phim", "kappa", "etar", "etar_err", "eta11", "eta11_err", "eta22", "eta22_err",
+            "eta33", "eta33_err", "sxxC", "sxxL", "syyC", "syyL", "szzC", "szzL"]
+    lines = [",".join(cols)]
+    for mu in sorted(allstats):
+        if phims.get(mu) is None:
+            continue
+        for phi, (s, k, _, rows) in sorted(allstats[mu].items()):
+            m = mean_parts(rows)
+            vals = [mu, phi, phims[mu], k] + [v for q in ("etar", "eta11", "eta22", "eta33")
+                                              for v in s[q][:2]] + [m[q] for q in cols[-6:]]
+            lines.append(",".join(repr(float(v)) for v in vals))
+    path.write_text("\n".join(lines) + "\n")
+    return len(lines) - 1
+
+
+def friction_section(outdir):
+    allstats = sweep_stats(outdir)
+    lines = ["## The friction sweep: normal viscosities for mu 0.1 ... 0.5", "",
+             "Homogeneous shear (examples/in.shear, N = 1000, eps 1e-3, 4.5 strain units, St 3e-2, "
+             "pymbar's transient cut) at the package's default convention (c2_on; no convention "
+             "reproduces the paper, section below), per friction coefficient mu from phi 0.35 to "
+             "0.995 phi_m(mu), each point at its rigid-rough k~ (the smallest of the ladder 1e7, "
+             "3e7, 1e8, 3e8, 1e9 with fewer than 1 % of the first packing's contacts collapsed; "
+             "'rigid' says whether the ladder reached one), errors the spread of the packings "
+             "(part friction-sweep, lubrough.campaigns.friction). phi_m(mu): Maron-Pierce fit of "
+             "eta_r over all phi of that mu. The mu 0.5 points at phi <= 0.55 are the convention "
+             "grid's c2_on points.", ""]
+    if not allstats:
+        return lines + ["(no point has finished yet: tools/lubrough-validate --parts friction-sweep)", ""]
+    phims = {mu: phim_of(st) for mu, st in allstats.items()}
+    lines += ["| mu | phi | phi/phi_m | k~ | rigid | packings | eta_r | eta_11 | eta_22 | eta_33 | lambda_1 | "
+              "lambda_3 | lambda_3 - fit | collapsed | steady (strain) |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    walls = 0.0
+    for mu in sorted(allstats):
+        pm = phims[mu]
+        for phi, (s, k, rigid, _) in sorted(allstats[mu].items()):
+            walls += s["wall_s"]
+            x = "—" if pm is None else f"{phi / pm:.3f}"
+            lines.append(f"| {mu:g} | {phi:.4g} | {x} | {k:g} | {'yes' if rigid else 'no'} | {s['n']} | "
+                         f"{_fmt(*s['etar'][:2], 4)} | {_fmt(*s['eta11'][:2])} | {_fmt(*s['eta22'][:2])} | "
+                         f"{_fmt(*s['eta33'][:2])} | {s['lambda1']:.3g} | {s['lambda3']:.3g} | "
+                         f"{s['lambda3'] - float(corr.chevremont_lambda3(phi)):+.3f} | {s['collapsed']:.2g} | "
+                         f"{s['steady']:.2f} |")
+    lines += ["", f"Cost: {walls / 3600:.2f} h of wall time summed over the points shown (one core each).", ""]
+    lines += phim_lines(allstats, phims)
+    lines += collapse_lines(allstats, phims)
+    lines += vanish_lines(allstats, phims)
+    lines += plot_lines(outdir, allstats, phims)
+    return lines
+
+
+def phim_lines(allstats, phims):
+    rows = [f"| {mu:g} | {len(allstats[mu])} | {'—' if phims[mu] is None else f'{phims[mu]:.3f}'} |"
+            for mu in sorted(allstats)]
+    known = sorted((mu, pm) for mu, pm in phims.items() if pm is not None)
+    order = ""
+    if len(known) >= 2:
+        dec = all(b[1] < a[1] for a, b in zip(known, known[1:]))
+        order = (" phi_m " + ("decreases" if dec else "does not decrease monotonically") + " with mu over "
+                 + ", ".join(f"{mu:g}" for mu, _ in known) + ".")
+    anchor = corr.chevremont2019_phim(0.5)
+    at05 = phims.get(0.5)
+    cmp = ("" if at05 is None else f" At mu 0.5 ours is {at05:.3f} against the paper's {anchor:g} "
+           f"({'within' if abs(at05 - anchor) <= 0.01 else 'beyond'} 0.01).")
+    return (["### phi_m(mu) (the paper's inset)", "", "| mu | phi | phi_m |", "|---|---|---|"] + rows
+            + ["", "The expression of Chevremont et al. 2019 that the paper's inset draws is not available "
+               "here (lubrough.correlations.chevremont2019_phim holds the one value the 2021 paper states, "
+               f"phi_m {anchor:g} at mu 0.5)." + cmp + order, ""])
+
+
+def _curves(allstats, phims):
+    out = {}
+    for mu, st in allstats.items():
+        pm = phims.get(mu)
+        if pm is None or len(st) < 2:
+            continue
+        ph = np.array(sorted(st))
+        ys = {q: np.array([st[p][0][q][0] for p in ph]) for q in ("eta11", "eta22", "eta33")}
+        out[mu] = (ph / pm, ph, ys, pm)
+    return out
+
+
+def collapse_lines(allstats, phims):
+    curves = _curves(allstats, phims)
+    ref = 0.5 if 0.5 in curves else (max(curves) if curves else None)
+    if ref is None or len(curves) < 2:
+        return []
+    cells = []
+    for q in ("eta11", "eta22", "eta33"):
+        a, b = collapse_rms(curves, ref, q, True), collapse_rms(curves, ref, q, False)
+        cells.append(f"| {q} | {'—' if a is None else f'{a:.3f}'} | {'—' if b is None else f'{b:.3f}'} |")
+    return (["### Does it collapse on phi/phi_m?", "",
+             f"RMS over the other mu of ln(eta_ii(mu) / eta_ii(mu {ref:g})), the reference interpolated "
+             "(linear in ln eta) at the same phi/phi_m, or at the same phi, over 0.6 < phi/phi_m < 0.95 "
+             "(the paper: a collapse on phi/phi_m, none on phi).", "",
+             "| component | at the same phi/phi_m | at the same phi |", "|---|---|---|"] + cells + [""])
+
+
+def vanish_lines(allstats, phims):
+    rows = []
+    for mu in sorted(allstats):
+        st, pm = allstats[mu], phims[mu]
+        cells = []
+        for q in ("eta22", "eta33"):
+            v = vanishing_phi(st, q)
+            cells.append("distinguishable at every phi run" if v is None else
+                         f"phi {v:.3g}" + ("" if pm is None else f" (phi/phi_m {v / pm:.2f})"))
+        lim = None if pm is None else contact_dominance_limit(st, pm)
+        cells.append("every phi run" if lim is None else f"above phi/phi_m {lim:.2f}")
+        rows.append(f"| {mu:g} | " + " | ".join(cells) + " |")
+    return (["### Where eta_22 and eta_33 vanish, and where contacts dominate", "",
+             f"The largest phi whose mean is within {NONZERO_SIGMAS:g} standard errors of zero (the "
+             "paper draws those points by their standard deviation), and the phi/phi_m above which "
+             "the contact part exceeds the lubrication part in every normal component.", "",
+             "| mu | eta_22 indistinguishable from 0 up to | eta_33 indistinguishable from 0 up to | "
+             "contacts dominate |", "|---|---|---|---|"] + rows + [""])
+
+
+def plot_lines(outdir, allstats, phims):
+    table = outdir / "friction_means.csv"
+    if write_table(table, allstats, phims) == 0:
+        return []
+    lines = []
+    for fn, out, kw, what in ((plots.plot_viscosities, "friction_viscosities.png", {},
+                               "eta_11, eta_22, eta_33 against phi/phi_m for every mu"),
+                              (plots.plot_ratios, "friction_lambdas.png", {}, "lambda_1 and lambda_3 against phi"),
+                              (plots.plot_split, "friction_split.png", {"reduced": True},
+                               "contact and lubrication parts against phi/phi_m")):
+        try:
+            fn(table, outdir / out, **kw)
+            lines.append(f"![{what}](validation/{out})")
+        except Exception as exc:  # noqa: BLE001 - a plot must not lose the tables
+            lines.append(f"({what}: plot not made: {exc})")
+    return lines + [""]
+
+
+def means(outdir):
+    """{mu: (phi_m, {phi: {quantity: mean over the packings}})} for the figure table (the rows of
+    lubrough.campaigns.figures read the same names as a result row)."""
+    out = {}
+    for mu, st in sweep_stats(outdir).items():
+        pm = phim_of(st)
+        if pm is None:
+            continue
+        rows = {}
+        for phi, (s, _k, _rigid, raw) in st.items():
+            r = {q: s[q][0] for q in ("etar", "eta11", "eta22", "eta33")}
+            r.update({q + "_err": s[q][1] for q in ("eta22", "eta33")})
+            r.update(mean_parts(raw))
+            r["ncollapsed"] = float(np.mean([float(x["ncollapsed"]) for x in raw]))
+            r["ncontact"] = float(np.mean([float(x["ncontact"]) for x in raw]))
+            rows[phi] = r
+        out[mu] = (pm, rows)
+    return out
+
+
+def collapse_summary(outdir):
+    """(RMS at the same phi/phi_m, RMS at the same phi, reference mu, number of mu) of eta_22 and
+    eta_33 together; None with fewer than two mu."""
+    allstats = sweep_stats(outdir)
+    phims = {mu: phim_of(st) for mu, st in allstats.items()}
+    curves = _curves(allstats, phims)
+    if len(curves) < 2:
+        return None
+    ref = 0.5 if 0.5 in curves else max(curves)
+    red = [collapse_rms(curves, ref, q, True) for q in ("eta22", "eta33")]
+    raw = [collapse_rms(curves, ref, q, False) for q in ("eta22", "eta33")]
+    if None in red or None in raw:
+        return None
+    return float(np.sqrt(np.mean(np.square(red)))), float(np.sqrt(np.mean(np.square(raw)))), ref, len(curves)
