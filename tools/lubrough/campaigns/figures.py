@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from .. import correlations as corr
-from . import convention, friction
+from . import convention, friction, predicted
 from .common import PHIM, phim_fit
 
 TOL_VISC, TOL_PHIM, TOL_L3 = 0.25, 0.01, 0.05
@@ -145,7 +145,7 @@ def vanish_row(fr):
     return "; ".join(parts), "see the numbers (the paper gives no phi)"
 
 
-def figure_table(outdir):
+def figure_table(outdir, predicted_results=()):
     large = convention.default_at(outdir, convention.LARGE_N)
     grid = convention.collect(outdir)
     paper_means = {k[3]: {q: v[0] for q, v in convention.point_stats(rows).items()
@@ -193,9 +193,12 @@ def figure_table(outdir):
         [split_row(large, dlabel)] + friction_rows(fr, split_row), "signs and dominance at every phi")
     add("where eta_22, eta_33 vanish", "below phi/phi_m ~ 0.6 they drop to zero (shown by their std)", "—",
         [vanish_row(fr)], "—", "" if fr else "phi < 0.40 not run")
+    add("profiles predicted from the fits", "integrating the balance with the fits gives the profiles",
+        "validation/profiles_predicted_22.png, validation/profiles_predicted_33.png",
+        [predicted.figure_row(list(predicted_results))],
+        f"mean height of the spheres within {predicted.H_TOL:.0%}", "N <= 1000, not the paper's 10^4")
     for fig, claim in (("phi profiles (both directions)", "steady profiles at N = 10^4 over Shields numbers"),
                        ("eta_ii from profiles vs shear", "resuspension and shear agree very well"),
-                       ("profiles predicted from the fits", "integrating the balance with the fits gives the profiles"),
                        ("h/h0 vs A, Re_p inset", "viscous runs agree with experiments; inertia from Re_p ~ 5e-3")):
         add(fig, claim, "see the resuspension sections (N 1000)", [], "—",
             "not at the paper's N = 10^4 (N = 1000 runs below)")

@@ -5,8 +5,8 @@ campaigns."""
 from pathlib import Path
 
 from .. import plots, sbm, sweep
-from . import (convention, figures, forcing, friction, hardest, paper_inertia, paper_shear, resusp, resusp_setting,
-               shear, stress, yade, yade_authors)
+from . import (convention, figures, forcing, friction, hardest, paper_inertia, paper_shear, predicted, resusp,
+               resusp_setting, shear, stress, yade, yade_authors)
 from .common import HEADLINE_TOL, PHIM, REPO, agreement
 
 
@@ -98,7 +98,8 @@ def write_report(outdir, c, elapsed, skip_resuspension=False):
              f"{' (quick mode: a smoke test, not physics)' if c.quick else ''}.",
              "", "Reference: the 2021 paper's new expressions (lubrough.correlations: `chevremont_eta22`, "
              f"`chevremont_eta33`, `chevremont_lambda3`) with phi_m = {PHIM} for mu = 0.5.", ""]
-    lines += figures.figure_table(figs)
+    at_table = len(lines)     # the figure table goes here once the sections have made their results
+    predicted_results = []
     shear_lines, campaign = shear.shear_section(outdir, c)
     lines += shear_lines
     lines += stress.stress_section(outdir, c)
@@ -126,5 +127,8 @@ def write_report(outdir, c, elapsed, skip_resuspension=False):
             profs[3].append(str(fp))
         lines += forcing_lines
         lines += headline_section(figs, profs)
+        pred_lines, predicted_results = predicted.predicted_section(figs, profs)
+        lines += pred_lines
+    lines[at_table:at_table] = figures.figure_table(figs, predicted_results)
     (outdir / "validation.md").write_text("\n".join(lines) + "\n")
     return outdir / "validation.md"
