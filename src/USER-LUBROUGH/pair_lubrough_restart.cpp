@@ -60,6 +60,9 @@ void PairLubrough::write_restart(FILE *fp)
 void PairLubrough::read_restart(FILE *fp)
 {
   read_restart_settings(fp);
+  // the pairs of a restart file come with their history: an overlap there is a loaded spring the
+  // run had built up, not the fresh one that the setup's overlap warning is about
+  overlap_warned = 1;
   allocate();
   const int me = comm->me;
   for (int i = 1; i <= atom->ntypes; i++) {

@@ -106,3 +106,38 @@ def test_contact_only_settings_do_not_check(tmp_path):
     log = run(tmp_path, "contact", L, x, np.array([1.0, 1.0]),
               effects="normal no tangential no rolling no twisting no friction no")
     assert not warnings(log)
+
+
+RESTARTED = """
+units           lj
+atom_style      sphere
+atom_modify     map array
+comm_modify     vel yes
+read_restart    ${restart}
+neighbor        0.3 bin
+fix             1 all nve/sphere
+run             5
+${again}
+run             5
+"""
+
+
+def test_a_restart_file_brings_its_springs_and_a_new_pair_style_warns_again(tmp_path):
+    L, x, r = 20.0, np.array([[5.0, 5.0, 5.0], [6.5, 5.0, 5.0]]), np.array([1.0, 1.0])
+    d = tmp_path / "first"
+    d.mkdir()
+    write_data(d / "data", L, x, r)
+    (d / "in.run").write_text(INPUT.replace("run             5\nrun             5\n",
+                                            "run             5\nwrite_restart   state.restart\n"))
+    log = run_lmp(d / "in.run", 1, {"data": d / "data", "newton": "on", "effects": ""}, cwd=d)
+    assert len(warnings(log)) == 1
+    for again, expect in (("", 0), ("pair_style lubrough 1.0", 1)):
+        e = tmp_path / f"again{expect}"
+        e.mkdir()
+        (e / "in.run").write_text(RESTARTED.replace("${again}", again))
+        if again:   # the new setting needs its coefficients again
+            (e / "in.run").write_text(RESTARTED.replace(
+                "${again}", again + "\npair_coeff 1 1 kn 1e4 ktratio 0.5 mu 0.5 eps 1e-2"))
+        log = run_lmp(e / "in.run", 1, {"restart": d / "state.restart"}, cwd=e)
+        # the pair still overlaps (0.25 of a diameter after 5 steps at dt 1e-5)
+        assert len(warnings(log)) == expect, log[-2000:]
