@@ -94,6 +94,8 @@ FixLubroughFloor::FixLubroughFloor(LAMMPS *lmp, int narg, char **arg) :
 
   have_ref = 0;
   tref = 0.0;
+  since_restart = 0.0;
+  pending_restart = 0;
   for (double &s : sig) s = 0.0;
   for (int m = 0; m < 6; m++) ftsum[m] = ftsum_all[m] = 0.0;
   ft_step = -1;
@@ -240,6 +242,11 @@ void FixLubroughFloor::impose(double t, int lag)
 void FixLubroughFloor::setup_pre_exchange()
 {
   const double t = elapsed();
+  if (pending_restart) {
+    // the reference as far back from now as it was from the restart file's step
+    tref = t - since_restart;
+    pending_restart = 0;
+  }
   double s[LubroughAffine::NSIG];
   field->signature(domain, s);
   if (have_ref) impose(t, 0);    // after a restart or between runs: back on the trajectory
@@ -288,10 +295,14 @@ double FixLubroughFloor::compute_vector(int n)
 
 void FixLubroughFloor::write_restart(FILE *fp)
 {
-  double list[2 + LubroughAffine::NSIG];
+  // format 2 (first value -2): the time from the reference to now as well, since a file written
+  // during a run carries a simulation time (update->atime) that the next run does not continue
+  double list[4 + LubroughAffine::NSIG];
   int n = 0;
+  list[n++] = -2.0;
   list[n++] = have_ref;
   list[n++] = tref;
+  list[n++] = elapsed() - tref;
   for (int m = 0; m < LubroughAffine::NSIG; m++) list[n++] = sig[m];
   if (comm->me == 0) {
     int size = n * sizeof(double);
@@ -304,8 +315,25 @@ void FixLubroughFloor::restart(char *buf)
 {
   auto list = (double *) buf;
   int n = 0;
-  have_ref = static_cast<int>(list[n++]);
-  tref = list[n++];
+  if (list[0] == -2.0) {
+    n++;
+    have_ref = static_cast<int>(list[n++]);
+    tref = list[n++];
+    since_restart = list[n++];
+    pending_restart = 1;
+  } else {
+    // format 1 (have_ref first): the reference time only, right only where the file was
+    // written between runs
+    have_ref = static_cast<int>(list[n++]);
+    tref = list[n++];
+    if (have_ref && comm->me == 0)
+      error->warning(FLERR,
+                     "Fix lubrough/floor {}: restart file of an earlier version; if it was "
+                     "written during a run (the restart command), the floor is put back where it "
+                     "was at the start of that run; files of this version continue where they "
+                     "were written",
+                     id);
+  }
   for (int m = 0; m < LubroughAffine::NSIG; m++) sig[m] = list[n++];
 }
 

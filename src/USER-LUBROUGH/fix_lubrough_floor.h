@@ -55,6 +55,11 @@ class FixLubroughFloor : public Fix {
   double tref;       // time of the reference
   double sig[10];    // the field the reference was made with (LubroughAffine::NSIG)
   int have_ref;
+  // read from a restart file: the time from the reference to the file's step, which sets tref
+  // at the next setup (LAMMPS' own clock, update->atime, restarts from 0 at the first run after
+  // reading a file written during a run)
+  double since_restart;
+  int pending_restart;
 
   double ftsum[6], ftsum_all[6];
   bigint ft_step;

@@ -124,6 +124,27 @@ run 150 post no""")
     assert rel(atoms_by_id(c, "v"), atoms_by_id(a, "v")) < 1e-13
 
 
+
+def test_affine_restart_written_during_a_run(tmp_path):
+    # a file of the restart command, written at step 100 of a run from step 50 to 250, read with
+    # the file's time step (no timestep command, which would fold the time in): LAMMPS' clock of
+    # the next run restarts from the writing run's start (thermo time 0.25 at step 100); the
+    # floor continues from step 100 on the continuous trajectory
+    a = run_lmp(affine_scene() + "\nrun 50 post no\nrun 200 post no")
+    ref = unwrapped(a)
+    run_lmp(affine_scene() + f"\nrun 50 post no\nrestart 100 {tmp_path}/r.*.bin\nrun 200 post no")
+    c = new_lmp()
+    c.commands_string(f"""read_restart {tmp_path}/r.100.bin
+fix dfm all deform 1 xy erate {GDOT} remap v units box
+fix fl all lubrough/floor mode affine omega affine
+run 150 post no""")
+    assert c.get_thermo("step") == 250
+    assert abs(c.get_thermo("time") - 1.0) < 1e-12    # LAMMPS' clock: 0.25 + 150 dt
+    assert rel(unwrapped(c), ref) < 1e-13
+    assert rel(atoms_by_id(c, "v"), atoms_by_id(a, "v")) < 1e-13
+    assert rel(expected_affine(unwrapped(run_lmp(affine_scene())), 250 * 0.005), ref) < 1e-13
+
+
 def test_affine_explicit_erate():
     s = ["units lj", "atom_style sphere", "atom_modify map array", "boundary p f p",
          "region box block 0 10 0 10 0 10", "create_box 1 box"]
