@@ -455,6 +455,18 @@ def read_ave_time_vector(path):
     return blocks
 
 
+def profile_from_windows(path, after, centre_column=1, phi_column=2):
+    """(y, phi) averaged over the blocks of a windows file (the examples' phi.<scene>.windows.txt)
+    after time step ``after``; of a step written twice (a run resumed from a restart file writes
+    the windows after its step again) the later copy counts."""
+    blocks = dict(read_ave_time_vector(path))
+    use = [b for s, b in sorted(blocks.items()) if s > after]
+    if not use:
+        raise ValueError("%s: no window after step %d" % (path, after))
+    data = np.mean(use, axis=0)
+    return data[:, centre_column - 1].copy(), data[:, phi_column - 1].copy()
+
+
 def profile_from_ave_time(path, block=-1, centre_column=1, phi_column=2):
     """(y, phi) of compute lubrough/phi averaged by ``fix ave/time ... mode vector file``.
 

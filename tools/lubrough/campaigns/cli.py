@@ -34,6 +34,8 @@
    0.5 and 0, phi 0.35 ... 0.995 phi_m(mu), 3 packings, each phi at its rigid-rough k~
    (lubrough.campaigns.friction): phi_m(mu), the collapse on phi/phi_m, lambda_1 and lambda_3 per
    mu, the contact/lubrication split and where eta_22 and eta_33 vanish.
+9. Resuspension at the paper's N = 10^4 (part resusp-large, opt-in: hours per point on 2 ranks,
+   resumable): both scenes at Sh 0.5 and 1 (lubrough.campaigns.resusp_large).
 Writes <out>/validation.md, the plots under <out>/validation/ and the raw tables (CSV) there;
 the sweeps resume (a re-run skips finished points). Prints the time it took.
 """
@@ -43,16 +45,16 @@ import sys
 import time
 from pathlib import Path
 
-from . import (convention, forcing, friction, hardest, paper_inertia, paper_shear, report, resusp, resusp_setting,
-               shear, stress, yade, yade_authors)
+from . import (convention, forcing, friction, hardest, paper_inertia, paper_shear, report, resusp, resusp_large,
+               resusp_setting, shear, stress, yade, yade_authors)
 from .common import PHIS, REPO, SEEDS, SIZES, VORTICITY_STRAIN, Campaign
 
 PARTS = ("shear-rolling-yes", "shear-rolling-no", "shear-stress", "resusp-gradient", "resusp-vorticity",
          "inertia", "paper-shear-rolling-yes", "paper-shear-rolling-no", "shear-resusp-setting",
          "yade-crosscheck", "gradient-forcing", "resusp-paper-setting", "paper-shear-inertia",
-         "convention-grid", "yade-authors", "hardest-case", "friction-sweep")
+         "convention-grid", "yade-authors", "hardest-case", "friction-sweep", "resusp-large")
 #: parts that run only when named (they install Debian's yade)
-OPT_IN = ("yade-crosscheck", "yade-authors", "hardest-case")
+OPT_IN = ("yade-crosscheck", "yade-authors", "hardest-case", "resusp-large")
 
 
 def run_part(outdir, c, part):
@@ -82,6 +84,8 @@ def run_part(outdir, c, part):
         hardest.run_hardest(outdir, c.quick)
     elif part == "yade-authors":
         yade_authors.run_authors(outdir, c.quick)
+    elif part == "resusp-large":
+        resusp_large.run_large(outdir, c.quick)
     elif part == "friction-sweep":
         friction.run_sweep(outdir, c.quick, c.jobs)
     elif part == "convention-grid":

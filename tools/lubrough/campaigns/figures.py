@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from .. import correlations as corr
-from . import convention, friction, predicted
+from . import convention, friction, predicted, resusp_large
 from .common import PHIM, phim_fit
 
 TOL_VISC, TOL_PHIM, TOL_L3 = 0.25, 0.01, 0.05
@@ -153,6 +153,8 @@ def figure_table(outdir, predicted_results=()):
                    for k, rows in grid.items() if k[0] == convention.PAPER and k[1] == convention.REP
                    and k[2] == convention.KAPPA_GRID}
     fr = friction.means(outdir)
+    large = sum(resusp_large.finished(outdir).values())
+    total = sum(len(resusp_large.points(s)) for s in resusp_large.COMPONENT)
     dlabel = "default c2_on, N 10^4"
     plabel = f"paper convention {convention.PAPER}, N 1000"
     missing = "not run"
@@ -201,7 +203,8 @@ def figure_table(outdir, predicted_results=()):
                        ("eta_ii from profiles vs shear", "resuspension and shear agree very well"),
                        ("h/h0 vs A, Re_p inset", "viscous runs agree with experiments; inertia from Re_p ~ 5e-3")):
         add(fig, claim, "see the resuspension sections (N 1000)", [], "—",
-            "not at the paper's N = 10^4 (N = 1000 runs below)")
+            f"not at the paper's N = 10^4 yet ({large} of its {total} points finished, part resusp-large; "
+            "N = 1000 runs below)")
     return (["## The paper's figures beside ours", "",
              "One row per figure of the 2021 paper: its claim, our plot, our number and the verdict by the "
              "criterion given. No convention reproduces the paper (section 'Which convention reproduces "

@@ -6,7 +6,7 @@ from pathlib import Path
 
 from .. import plots, sbm, sweep
 from . import (convention, figures, forcing, friction, hardest, paper_inertia, paper_shear, predicted, resusp,
-               resusp_setting, shear, stress, yade, yade_authors)
+               resusp_large, resusp_setting, shear, stress, yade, yade_authors)
 from .common import HEADLINE_TOL, PHIM, REPO, agreement
 
 
@@ -127,6 +127,7 @@ def write_report(outdir, c, elapsed, skip_resuspension=False):
             profs[3].append(str(fp))
         lines += forcing_lines
         lines += headline_section(figs, profs)
+        lines += resusp_large.large_section(figs)
         pred_lines, predicted_results = predicted.predicted_section(figs, profs)
         lines += pred_lines
     lines[at_table:at_table] = figures.figure_table(figs, predicted_results)

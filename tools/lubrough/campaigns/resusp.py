@@ -111,8 +111,15 @@ def resusp_results(outdir, name, N, strain, shields, comp, out=None, match=None,
             wd = REPO / wd
         tag = (f"Sh{sh:g}" if match is None else f"Rep{float(row['Rep']):g}") + tag_suffix
         csv = profile_file(outdir, name, N, tag)
+        windows = wd / f"phi.{name}.windows.txt"
         if (wd / f"phi.{name}.txt").exists():
-            y, phi = dumps.profile_from_ave_time(wd / f"phi.{name}.txt")
+            if float(row.get("resumes") or 0) > 0 and windows.exists():
+                # a resumed run's phi.<scene>.txt averages only what it ran: the second half's
+                # windows instead (the last window ends the run, the second half starts at half of it)
+                last = max(s for s, _ in dumps.read_ave_time_vector(windows))
+                y, phi = dumps.profile_from_windows(windows, after=last // 2)
+            else:
+                y, phi = dumps.profile_from_ave_time(wd / f"phi.{name}.txt")
             dumps.write_profile_csv(csv, y, phi, Sh=sh, a=1.0, y_floor=2.0, component=comp,
                                     label=f"{name}, Sh = {sh:.3g}" + (f", Re_p = {float(row['Rep']):g}"
                                                                      if match is not None else "")

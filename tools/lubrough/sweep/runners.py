@@ -11,7 +11,7 @@ from pathlib import Path
 
 from .common import REPO, PointError, SweepError
 from .inputs import _lammps_value, parse_results_file, write_inputs
-from .store import truncate_series
+from .store import truncate_series, truncate_vector_file
 
 DEFAULT_LMP = REPO / "build" / "lmp"
 LMP_ENV = "LUBROUGH_LMP"
@@ -111,7 +111,8 @@ def _varargs(point, results_file):
 def _prepare_point(job, workdir, resume_step=None):
     """Remove a previous attempt's results and series, write the inputs; (results file, wrapper).
     A point resumed from the restart file of step ``resume_step`` keeps the samples of its series
-    up to that step (the resumed run appends the later ones)."""
+    up to that step (the resumed run appends the later ones), and so do its window files
+    (``*.windows.txt``: fix ave/time mode vector files that the examples append when resumed)."""
     results_file = workdir / "results.txt"
     series_file = workdir / "series.txt"
     if results_file.exists():
@@ -121,6 +122,8 @@ def _prepare_point(job, workdir, resume_step=None):
             series_file.unlink()
     else:
         truncate_series(series_file, resume_step + 1)
+        for f in sorted(workdir.glob("*.windows.txt")):
+            truncate_vector_file(f, resume_step)
     return results_file, write_inputs(job, workdir, results_file, series_file, resume_step)
 
 

@@ -210,6 +210,32 @@ def truncate_series(path, step):
     path.write_text("".join(kept))
 
 
+def truncate_vector_file(path, step):
+    """Keep the comment lines and the complete blocks up to time step ``step`` of a ``fix ave/time
+    ... mode vector`` file ('step nrows' and nrows rows; a block cut by a kill goes too)."""
+    path = Path(path)
+    if not path.exists():
+        return
+    lines = path.read_text().splitlines(keepends=True)
+    kept, i = [], 0
+    while i < len(lines):
+        w = lines[i].split()
+        if not w or lines[i].startswith("#"):
+            kept.append(lines[i])
+            i += 1
+            continue
+        try:
+            s, n = int(w[0]), int(w[1])
+        except (ValueError, IndexError):
+            break
+        block = lines[i:i + 1 + n]
+        if len(w) != 2 or s > step or len(block) != n + 1 or not block[-1].endswith("\n"):
+            break
+        kept += block
+        i += 1 + n
+    path.write_text("".join(kept))
+
+
 def drop_repeated_samples(path):
     """Keep the first sample of every time step of a series file. A resumed run records the step
     of its restart file again at its setup; the cut run's sample of that step stays (the two agree

@@ -1,0 +1,101 @@
+"""A resuspension point longer than a job may run: examples/in.resusp.vorticity and
+in.resusp.gradient cut by a kill and resumed from their newest restart file (lubrough.sweep's
+checkpoints) must give the run an uncut point gives: the same mean-height series and the same
+window profiles (phi.<scene>.windows.txt: bit for bit up to the restart's step, which the cut run
+wrote, and to round-off after it: a continued run is the same run), so the same time-averaged
+profile, which the campaign takes from the second-half windows of a resumed point. And the input's
+own error: a restart at or beyond the end of the run."""
+
+import subprocess
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from lubrough_testing import run_lmp
+
+from lubrough import dumps, sweep
+from lubrough.campaigns import resusp
+
+REPO = Path(__file__).resolve().parents[2]
+CKPT = 0.1
+POINTS = {"vorticity": {"N": 150, "Lxz": 14.0, "strain": 0.6, "window": 0.05, "Sh": 0.5},
+          "gradient": {"N": 150, "Lxz": 14.0, "strain": 0.6, "window": 0.05, "Sh": 0.5,
+                       "start": "suspension", "dragfrac": 1.0, "dragdims": "x"}}
+
+
+def _job(scene):
+    return sweep.make_job(REPO / "examples" / f"in.resusp.{scene}", resusp.RESUSP_OUTPUTS,
+                          resusp.RESUSP_SERIES, "${every}", None, checkpoint=CKPT)
+
+
+def _run(scene, out, workdir):
+    res = sweep.run_points(REPO / "examples" / f"in.resusp.{scene}", [POINTS[scene]], out,
+                           outputs=resusp.RESUSP_OUTPUTS, series=resusp.RESUSP_SERIES,
+                           series_every="${every}", checkpoint=CKPT, runner="subprocess",
+                           workdir=workdir, progress=False)
+    assert res.ok, res.failed
+    return res.rows[-1]
+
+
+def _kill_after_checkpoints(scene, workdir, n):
+    job = _job(scene)
+    workdir.mkdir(parents=True)
+    sweep._prepare_point(job, workdir)
+    cmd = sweep.subprocess_command(job, dict(POINTS[scene], checkpoint=CKPT), workdir)
+    proc = subprocess.Popen(cmd, cwd=workdir, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    t0 = time.time()
+    while len(sweep.checkpoints(workdir)) < n:
+        assert proc.poll() is None, "the run ended before its checkpoints"
+        assert time.time() - t0 < 600
+        time.sleep(0.05)
+    time.sleep(0.3)
+    proc.kill()
+    proc.wait()
+    for _, f in sweep.checkpoints(workdir)[n:]:
+        f.unlink()
+
+
+@pytest.mark.parametrize("scene", ["vorticity", "gradient"])
+def test_resumed_resuspension_equals_uncut_run(scene, tmp_path):
+    uncut = _run(scene, tmp_path / "uncut.csv", tmp_path / "uncut")
+    wd = tmp_path / "cut" / sweep._slug(POINTS[scene])
+    _kill_after_checkpoints(scene, wd, 2)
+    resumed_at = sweep.checkpoints(wd)[-1][0]
+    row = _run(scene, tmp_path / "cut.csv", tmp_path / "cut")
+    assert row["resumes"] == 1
+    a = dict(dumps.read_ave_time_vector(Path(uncut["workdir"]) / f"phi.{scene}.windows.txt"))
+    b = dict(dumps.read_ave_time_vector(Path(row["workdir"]) / f"phi.{scene}.windows.txt"))
+    assert sorted(a) == sorted(b)          # every window once, none lost
+    scale = max(float(np.abs(v).max()) for v in a.values())
+    for step in sorted(a):
+        if step < resumed_at:
+            np.testing.assert_array_equal(a[step], b[step])
+        else:
+            # (the files hold 6 digits: a last digit may differ where the sums did by round-off)
+            np.testing.assert_allclose(a[step], b[step], rtol=0, atol=1e-5 * scale)
+    # the time-averaged profile a campaign takes: the second-half windows of the resumed point
+    y0, p0 = dumps.profile_from_ave_time(Path(uncut["workdir"]) / f"phi.{scene}.txt")
+    y1, p1 = dumps.profile_from_windows(Path(row["workdir"]) / f"phi.{scene}.windows.txt",
+                                        after=max(a) // 2)
+    np.testing.assert_allclose(y0, y1, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(p0, p1, rtol=0, atol=1e-5)
+    # the mean-height series across the cut
+    s0 = np.loadtxt(Path(uncut["workdir"]) / "series.txt", comments="#", ndmin=2)
+    s1 = np.loadtxt(Path(row["workdir"]) / "series.txt", comments="#", ndmin=2)
+    np.testing.assert_array_equal(s0[:, 0], s1[:, 0])
+    np.testing.assert_allclose(s0[:, 1:], s1[:, 1:], rtol=0, atol=1e-8 * float(np.abs(s0[:, 1:]).max()))
+
+
+def test_restart_at_the_end_is_an_error(tmp_path):
+    # strain 0.4 runs to 0.3 (whole samples of 0.05 in each half); its last restart file is there
+    point = dict(POINTS["vorticity"], strain=0.4)
+    d = tmp_path / "first"
+    d.mkdir()
+    run_lmp(REPO / "examples" / "in.resusp.vorticity", 1, dict(point, checkpoint=CKPT), cwd=d)
+    final = sweep.checkpoints(d)[-1][1]
+    d = tmp_path / "again"
+    d.mkdir()
+    rc, log, out = run_lmp(REPO / "examples" / "in.resusp.vorticity", 1, dict(point, resume=final),
+                           cwd=d, check=False)
+    assert rc != 0 and "at or beyond the end" in log + out
