@@ -3,6 +3,7 @@
 import os
 import re
 import subprocess
+import time
 from pathlib import Path
 
 import numpy as np
@@ -118,3 +119,27 @@ def write_data(path, L, x, r, v=None, density=1.0, tilt=0.0):
         for i in range(n):
             lines.append(f"{i + 1} {v[i, 0]!r} {v[i, 1]!r} {v[i, 2]!r} 0 0 0")
     Path(path).write_text("\n".join(lines) + "\n")
+
+
+def kill_after_checkpoints(job, point, workdir, n):
+    """Start a point's LAMMPS run as lubrough.sweep would (``job``: sweep.make_job, with
+    checkpoints), kill it once n restart files exist. The run may have written more during the
+    last wait (a small test writes one every ~0.1 s): they go, as if the kill had come before
+    them, so that the cut, and the state resumed from, is the same in every run of the test."""
+    from lubrough import sweep
+
+    workdir.mkdir(parents=True)
+    sweep._prepare_point(job, workdir)
+    cmd = sweep.subprocess_command(job, dict(point, checkpoint=job["checkpoint"]), workdir)
+    proc = subprocess.Popen(cmd, cwd=workdir, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    t0 = time.time()
+    while len(sweep.checkpoints(workdir)) < n:
+        assert proc.poll() is None, "the run ended before its checkpoints"
+        assert time.time() - t0 < 600
+        time.sleep(0.05)
+    time.sleep(0.3)                       # a little past the checkpoint: samples to cut back
+    proc.kill()
+    proc.wait()
+    assert not (workdir / "results.txt").exists()
+    for _, f in sweep.checkpoints(workdir)[n:]:
+        f.unlink()

@@ -10,13 +10,13 @@ one before it used. And the input's own errors: a restart beyond the end of the 
 
 import os
 import subprocess
-import time
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from lubrough import sweep
+from lubrough_testing import kill_after_checkpoints
 
 REPO = Path(__file__).resolve().parents[2]
 # at Re_p 3e-3 (the paper's; in.shear's default is 3e-2)
@@ -34,27 +34,9 @@ def _run(out, workdir):
 
 
 def _kill_after_checkpoints(workdir, n):
-    """Start the point's LAMMPS run as the sweep would, kill it once n restart files exist."""
     job = sweep.make_job(sweep.SHEAR_INPUT, sweep.SHEAR_OUTPUTS, sweep.SHEAR_SERIES,
                          sweep.SHEAR_SERIES_EVERY, sweep.shear_derive, checkpoint=CKPT)
-    workdir.mkdir(parents=True)
-    sweep._prepare_point(job, workdir)
-    cmd = sweep.subprocess_command(job, dict(POINT, checkpoint=CKPT), workdir)
-    proc = subprocess.Popen(cmd, cwd=workdir, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    t0 = time.time()
-    while len(sweep.checkpoints(workdir)) < n:
-        assert proc.poll() is None, "the run ended before its checkpoints"
-        assert time.time() - t0 < 600
-        time.sleep(0.05)
-    time.sleep(0.3)                       # a little past the checkpoint: samples to cut back
-    proc.kill()
-    proc.wait()
-    assert not (workdir / "results.txt").exists()
-    # the run may have written more restart files during the sleep (one every ~0.1 s here): as if
-    # the kill had come before them, so that the cut, and the state resumed from, is the same in
-    # every run of the test
-    for _, f in sweep.checkpoints(workdir)[n:]:
-        f.unlink()
+    kill_after_checkpoints(job, POINT, workdir, n)
 
 
 def _series(row):

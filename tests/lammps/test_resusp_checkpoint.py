@@ -6,13 +6,11 @@ wrote, and to round-off after it: a continued run is the same run), so the same 
 profile, which the campaign takes from the second-half windows of a resumed point. And the input's
 own error: a restart at or beyond the end of the run."""
 
-import subprocess
-import time
 from pathlib import Path
 
 import numpy as np
 import pytest
-from lubrough_testing import run_lmp
+from lubrough_testing import kill_after_checkpoints, run_lmp
 
 from lubrough import dumps, sweep
 from lubrough.campaigns import resusp
@@ -38,29 +36,11 @@ def _run(scene, out, workdir):
     return res.rows[-1]
 
 
-def _kill_after_checkpoints(scene, workdir, n):
-    job = _job(scene)
-    workdir.mkdir(parents=True)
-    sweep._prepare_point(job, workdir)
-    cmd = sweep.subprocess_command(job, dict(POINTS[scene], checkpoint=CKPT), workdir)
-    proc = subprocess.Popen(cmd, cwd=workdir, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    t0 = time.time()
-    while len(sweep.checkpoints(workdir)) < n:
-        assert proc.poll() is None, "the run ended before its checkpoints"
-        assert time.time() - t0 < 600
-        time.sleep(0.05)
-    time.sleep(0.3)
-    proc.kill()
-    proc.wait()
-    for _, f in sweep.checkpoints(workdir)[n:]:
-        f.unlink()
-
-
 @pytest.mark.parametrize("scene", ["vorticity", "gradient"])
 def test_resumed_resuspension_equals_uncut_run(scene, tmp_path):
     uncut = _run(scene, tmp_path / "uncut.csv", tmp_path / "uncut")
     wd = tmp_path / "cut" / sweep._slug(POINTS[scene])
-    _kill_after_checkpoints(scene, wd, 2)
+    kill_after_checkpoints(_job(scene), POINTS[scene], wd, 2)
     resumed_at = sweep.checkpoints(wd)[-1][0]
     row = _run(scene, tmp_path / "cut.csv", tmp_path / "cut")
     assert row["resumes"] == 1
@@ -85,6 +65,25 @@ def test_resumed_resuspension_equals_uncut_run(scene, tmp_path):
     s1 = np.loadtxt(Path(row["workdir"]) / "series.txt", comments="#", ndmin=2)
     np.testing.assert_array_equal(s0[:, 0], s1[:, 0])
     np.testing.assert_allclose(s0[:, 1:], s1[:, 1:], rtol=0, atol=1e-8 * float(np.abs(s0[:, 1:]).max()))
+
+
+def test_every_checkpoint_across_flips_reads(tmp_path):
+    # the vorticity box flips at strain 0.5 (tilt Lx/2); the floor, moving with it, must keep its
+    # spheres off the periodic x boundary there, or read_restart drops them (it did at strains
+    # 0.7, 1.0 and 1.1 of 22 files before the floor was shifted)
+    point = dict(POINTS["vorticity"], strain=1.3)
+    d = tmp_path / "run"
+    d.mkdir()
+    run_lmp(REPO / "examples" / "in.resusp.vorticity", 1, dict(point, checkpoint=CKPT), cwd=d)
+    files = sweep.checkpoints(d)
+    assert len(files) >= 10
+    for step, f in files:
+        e = tmp_path / f"read{step}"
+        e.mkdir()
+        (e / "in.read").write_text(f"read_restart {f}\nprint 'NATOMS $(count(all))'\n")
+        rc, log, out = run_lmp(e / "in.read", 1, {}, cwd=e, check=False)
+        natoms = point["N"] + int(point["Lxz"] // 2) ** 2     # and the floor's square layer
+        assert rc == 0 and f"NATOMS {natoms}" in log, (step, (log + out)[-600:])
 
 
 def test_restart_at_the_end_is_an_error(tmp_path):
