@@ -108,3 +108,17 @@ def test_vanishing_phi_is_the_largest_indistinguishable_from_zero():
     stats = {0.35: s(0.1, 0.2), 0.40: s(-0.3, 0.2), 0.45: s(1.0, 0.1), 0.50: s(5.0, 0.2)}
     assert f.vanishing_phi(stats, "eta22") == 0.40
     assert f.vanishing_phi({0.5: s(5.0, 0.2)}, "eta22") is None
+
+
+def test_lambda1_row_spread_over_mu_and_zarragas_value():
+    from lubrough.campaigns import figures
+    # lambda_1 = 1.0 + 0.2 (0.5 - mu) at every phi of the window (phi_m 0.6: 0.40 ... 0.55)
+    fr = {mu: (0.6, {p: {"eta11": 1.0 + 0.2 * (0.5 - mu), "eta22": 1.0} for p in (0.30, 0.40, 0.50, 0.55)})
+          for mu in (0.1, 0.5)}
+    text, verdict = figures.lambda1_row(fr)
+    assert verdict == "agree"                                  # spread 0.08 > 0.05
+    assert "spread 0.080" in text and "phi 0.40, 0.50" in text  # 0.30 is below 0.6 phi_m
+    assert "1.103 outside ours, 1.000 to 1.080" in text
+    fr[0.1] = (0.6, {p: {"eta11": 1.2, "eta22": 1.0} for p in (0.40, 0.50)})
+    text, _ = figures.lambda1_row(fr)
+    assert "1.103 within ours, 1.000 to 1.200" in text

@@ -126,9 +126,15 @@ def lambda1_row(fr):
         return None
     lam = {mu: np.mean([rows[p]["eta11"] / rows[p]["eta22"] for p in shared]) for mu, (_, rows) in fr.items()}
     spread = max(lam.values()) - min(lam.values())
+    # the paper: Zarraga's lambda_1 (lambda_1 / lambda_2 of their fit, as it quotes them) lies in
+    # the range of its data; ours over every mu and phi of the window
+    every = [r["eta11"] / r["eta22"] for pm, rows in fr.values() for p, r in rows.items() if _in_window(p, pm)]
+    zarraga = corr.ZARRAGA_LAMBDA[1] / corr.ZARRAGA_LAMBDA[2]
+    inside = min(every) <= zarraga <= max(every)
     return (f"mean lambda_1 over phi {', '.join(f'{p:.2f}' for p in sorted(shared))}: "
             + ", ".join(f"{v:.3f} at mu {mu:g}" for mu, v in sorted(lam.items()))
-            + f" (spread {spread:.3f})", "agree" if spread > TOL_L3 else "disagree")
+            + f" (spread {spread:.3f}); Zarraga's {zarraga:.3f} {'within' if inside else 'outside'} ours, "
+            f"{min(every):.3f} to {max(every):.3f}", "agree" if spread > TOL_L3 else "disagree")
 
 
 def vanish_row(fr):
@@ -185,7 +191,7 @@ def figure_table(outdir, predicted_results=()):
         [phim_row(large, dlabel), phim_row(paper_means, plabel), phim_mu_row(fr)], "0.01 on phi_m at mu 0.5",
         "the 2019 expression is not available here" + ("" if fr else "; other mu not run"))
     add("lambda_1 vs phi", "lambda_1 depends on mu", "validation/friction_lambdas.png", [lambda1_row(fr)],
-        "spread of lambda_1 over mu > 0.05", "" if fr else "one mu so far (lambda_1 of mu 0.5 in the convention table)")
+        "spread of lambda_1 over mu > 0.05 (Zarraga's value: stated only)", "" if fr else "one mu so far (lambda_1 of mu 0.5 in the convention table)")
     add("lambda_3 vs phi", "lambda_3 = 2.1 (phi - 0.64) + 1, whatever mu",
         "validation/ratios_rolling_yes.png, validation/friction_lambdas.png",
         [lambda3_row(large, dlabel), lambda3_row(paper_means, plabel)]
