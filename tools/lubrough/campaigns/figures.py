@@ -8,6 +8,7 @@ use the package's default (c2_on) and say so, with the examples' paper conventio
 it has run.
 """
 
+import csv
 import math
 
 import numpy as np
@@ -137,6 +138,31 @@ def lambda1_row(fr):
             f"{min(every):.3f} to {max(every):.3f}", "agree" if spread > TOL_L3 else "disagree")
 
 
+def height_row(outdir):
+    """h/h0 of the resuspension runs (the report's height.csv, N <= 1000): against A in each
+    direction at Re_p 3e-3, and against Re_p at one A (the inset). No verdict: the experiments'
+    points are not available here, and the runs are not at the paper's N."""
+    path = outdir / "height.csv"
+    if not path.exists():
+        return None
+    with open(path, newline="") as fh:
+        rows = [dict(r, A=float(r["A"]), h_h0=float(r["h_h0"]), Rep=float(r["Rep"])) for r in csv.DictReader(fh)]
+    if not rows:
+        return None
+    viscous = [f"{r['h_h0']:.3f} at A {r['A']:.3g} ({r['source']})" for r in rows
+               if r["Rep"] <= 3e-3 and "inertia" not in r["source"]]
+    inertia = sorted((r for r in rows if "inertia" in r["source"]), key=lambda r: r["Rep"])
+    text = "h/h0 " + "; ".join(viscous)
+    if len(inertia) > 1:
+        base = inertia[0]
+        change = ", ".join(f"{r['h_h0'] / base['h_h0'] - 1:+.1%}" for r in inertia[1:])
+        size = base["source"].split("; ")[-1].rstrip(")")
+        text += (f"; at A {base['A']:.3g}, Re_p " + ", ".join(f"{r['Rep']:g}" for r in inertia) + ": "
+                 + ", ".join(f"{r['h_h0']:.3f}" for r in inertia)
+                 + f" ({change} against Re_p {base['Rep']:g}; {size})")
+    return text, "—"
+
+
 def vanish_row(fr):
     if not fr:
         return None
@@ -205,12 +231,13 @@ def figure_table(outdir, predicted_results=()):
         "validation/profiles_predicted_22.png, validation/profiles_predicted_33.png",
         [predicted.figure_row(list(predicted_results))],
         f"mean height of the spheres within {predicted.H_TOL:.0%}", "N <= 1000, not the paper's 10^4")
+    not_yet = (f"not at the paper's N = 10^4 yet ({large} of its {total} points finished, part resusp-large; "
+               "N <= 1000 runs below)")
     for fig, claim in (("phi profiles (both directions)", "steady profiles at N = 10^4 over Shields numbers"),
-                       ("eta_ii from profiles vs shear", "resuspension and shear agree very well"),
-                       ("h/h0 vs A, Re_p inset", "viscous runs agree with experiments; inertia from Re_p ~ 5e-3")):
-        add(fig, claim, "see the resuspension sections (N 1000)", [], "—",
-            f"not at the paper's N = 10^4 yet ({large} of its {total} points finished, part resusp-large; "
-            "N = 1000 runs below)")
+                       ("eta_ii from profiles vs shear", "resuspension and shear agree very well")):
+        add(fig, claim, "see the resuspension sections (N 1000)", [], "—", not_yet)
+    add("h/h0 vs A, Re_p inset", "viscous runs agree with experiments; inertia from Re_p ~ 5e-3",
+        "validation/height.png", [height_row(outdir)], "—", not_yet)
     return (["## The paper's figures beside ours", "",
              "One row per figure of the 2021 paper: its claim, our plot, our number and the verdict by the "
              "criterion given. No convention reproduces the paper (section 'Which convention reproduces "
