@@ -65,7 +65,9 @@ def run_part(outdir, c, part):
     elif part == "resusp-paper-setting":
         resusp.run_resusp(outdir, "vorticity", resusp.resusp_paper_points(c), resusp.resusp_paper_file(outdir),
                           c.jobs)
-    elif part.startswith("resusp-"):
+    elif part == "resusp-large":
+        resusp_large.run_large(outdir, c.quick)
+    elif part in ("resusp-gradient", "resusp-vorticity"):
         name = part.split("-", 1)[1]
         resusp.run_resusp(outdir, name, resusp.resusp_points(c, name),
                           resusp.resusp_file(outdir, name, c.resusp_N, c.strain_of[name]), c.jobs)
@@ -84,8 +86,6 @@ def run_part(outdir, c, part):
         hardest.run_hardest(outdir, c.quick)
     elif part == "yade-authors":
         yade_authors.run_authors(outdir, c.quick)
-    elif part == "resusp-large":
-        resusp_large.run_large(outdir, c.quick)
     elif part == "friction-sweep":
         friction.run_sweep(outdir, c.quick, c.jobs)
     elif part == "convention-grid":
