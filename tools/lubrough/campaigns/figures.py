@@ -138,6 +138,37 @@ def lambda1_row(fr):
             f"{min(every):.3f} to {max(every):.3f}", "agree" if spread > TOL_L3 else "disagree")
 
 
+def profiles_row(done):
+    """The steady-profile test of each finished N = 10^4 resuspension point."""
+    if not done:
+        return None
+    steady = [r["profile"].startswith("steady") for r in done]
+    return ("N 10^4: " + "; ".join(f"{r['scene']} Sh {r['Sh']:g} after {r['strain']:g} strain units: {r['profile']}"
+                                   for r in done), "agree" if all(steady) else "disagree")
+
+
+def profile_vs_shear_row(done):
+    """eta_ii of the finished N = 10^4 profiles over the shear at the same setting (median ratio)."""
+    ratios = []
+    for r in done:
+        try:
+            ratios.append((r, float(str(r["vs_shear"]).split()[0])))
+        except ValueError:      # 'n/a ...': no shear points, or no overlap in phi
+            continue
+    if not ratios:
+        return None
+    ok = all(abs(v - 1.0) <= TOL_VISC for _, v in ratios)
+    return ("N 10^4, eta_ii from the profile / shear at the resuspension setting (N 1000): "
+            + "; ".join(f"{r['scene']} (eta_{r['comp']}{r['comp']}) Sh {r['Sh']:g}: {r['vs_shear']}"
+                        for r, _ in ratios), "agree" if ok else "disagree")
+
+
+def large_height_row(done):
+    if not done:
+        return None
+    return ("N 10^4: " + "; ".join(f"h/h0 {r['hh0']:.3f} ({r['scene']}, Sh {r['Sh']:g})" for r in done), "—")
+
+
 def height_row(outdir):
     """h/h0 of the resuspension runs (the report's height.csv, N <= 1000): against A in each
     direction at Re_p 3e-3, and against Re_p at one A (the inset). No verdict: the experiments'
@@ -177,7 +208,8 @@ def vanish_row(fr):
     return "; ".join(parts), "see the numbers (the paper gives no phi)"
 
 
-def figure_table(outdir, predicted_results=()):
+def figure_table(outdir, predicted_results=(), resusp10k=None):
+    """The table's lines; ``resusp10k``: resusp_large.large_results(outdir), if the caller has them."""
     large = convention.default_at(outdir, convention.LARGE_N)
     grid = convention.collect(outdir)
     paper_means = {k[3]: {q: v[0] for q, v in convention.point_stats(rows).items()
@@ -185,8 +217,7 @@ def figure_table(outdir, predicted_results=()):
                    for k, rows in grid.items() if k[0] == convention.PAPER and k[1] == convention.REP
                    and k[2] == convention.KAPPA_GRID}
     fr = friction.means(outdir)
-    large = sum(resusp_large.finished(outdir).values())
-    total = sum(len(resusp_large.points(s)) for s in resusp_large.COMPONENT)
+    resusp10k = resusp_large.large_results(outdir) if resusp10k is None else resusp10k
     dlabel = "default c2_on, N 10^4"
     plabel = f"paper convention {convention.PAPER}, N 1000"
     missing = "not run"
@@ -231,13 +262,17 @@ def figure_table(outdir, predicted_results=()):
         "validation/profiles_predicted_22.png, validation/profiles_predicted_33.png",
         [predicted.figure_row(list(predicted_results))],
         f"mean height of the spheres within {predicted.H_TOL:.0%}", "N <= 1000, not the paper's 10^4")
-    not_yet = (f"not at the paper's N = 10^4 yet ({large} of its {total} points finished, part resusp-large; "
-               "N <= 1000 runs below)")
-    for fig, claim in (("phi profiles (both directions)", "steady profiles at N = 10^4 over Shields numbers"),
-                       ("eta_ii from profiles vs shear", "resuspension and shear agree very well")):
-        add(fig, claim, "see the resuspension sections (N 1000)", [], "—", not_yet)
+    done = [r for r in resusp10k if "hh0" in r]
+    not_yet = (f"at the paper's N = 10^4: {len(done)} of {len(resusp10k)} points finished (part resusp-large"
+               + "".join(f"; {r['scene']} Sh {r['Sh']:g} {r['state']}" for r in resusp10k if "hh0" not in r)
+               + ")")
+    add("phi profiles (both directions)", "steady profiles at N = 10^4 over Shields numbers",
+        "validation/profiles.png", [profiles_row(done)], "the report's steady-profile test (p >= 0.01)", not_yet)
+    add("eta_ii from profiles vs shear", "resuspension and shear agree very well",
+        "validation/headline_22_resusp_setting.png, validation/headline_33_resusp_setting.png",
+        [profile_vs_shear_row(done)], "25 %: median ratio to the shear at the same setting", not_yet)
     add("h/h0 vs A, Re_p inset", "viscous runs agree with experiments; inertia from Re_p ~ 5e-3",
-        "validation/height.png", [height_row(outdir)], "—", not_yet)
+        "validation/height.png", [height_row(outdir)] + [large_height_row(done)], "—", not_yet)
     return (["## The paper's figures beside ours", "",
              "One row per figure of the 2021 paper: its claim, our plot, our number and the verdict by the "
              "criterion given. No convention reproduces the paper (section 'Which convention reproduces "

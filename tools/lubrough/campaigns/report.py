@@ -99,7 +99,7 @@ def write_report(outdir, c, elapsed, skip_resuspension=False):
              "", "Reference: the 2021 paper's new expressions (lubrough.correlations: `chevremont_eta22`, "
              f"`chevremont_eta33`, `chevremont_lambda3`) with phi_m = {PHIM} for mu = 0.5.", ""]
     at_table = len(lines)     # the figure table goes here once the sections have made their results
-    predicted_results = []
+    predicted_results, resusp10k = [], None
     shear_lines, campaign = shear.shear_section(outdir, c)
     lines += shear_lines
     lines += stress.stress_section(outdir, c)
@@ -125,11 +125,17 @@ def write_report(outdir, c, elapsed, skip_resuspension=False):
         fp = resusp.profile_file(figs, "vorticity", rp["N"], f"Sh{rp['Sh']:g}{resusp.RESUSP_PAPER_TAG}")
         if fp.exists():
             profs[3].append(str(fp))
+        # the paper-scale resuspension points that have finished join the headline and the
+        # predicted profiles
+        resusp10k = resusp_large.large_results(figs)
+        for r in resusp10k:
+            if r.get("profile_file") is not None and Path(r["profile_file"]).exists():
+                profs[r["comp"]].append(str(r["profile_file"]))
         lines += forcing_lines
         lines += headline_section(figs, profs)
-        lines += resusp_large.large_section(figs)
+        lines += resusp_large.large_section(figs, resusp10k)
         pred_lines, predicted_results = predicted.predicted_section(figs, profs)
         lines += pred_lines
-    lines[at_table:at_table] = figures.figure_table(figs, predicted_results)
+    lines[at_table:at_table] = figures.figure_table(figs, predicted_results, resusp10k)
     (outdir / "validation.md").write_text("\n".join(lines) + "\n")
     return outdir / "validation.md"

@@ -8,11 +8,13 @@ again, and its profile is then the mean of its second-half windows (the examples
 The section gives each point's state: finished (h/h0, the steady-profile test, eta_ii from the
 profile over the paper's fit) or how far it has run."""
 
+import csv
 from pathlib import Path
 
 from .. import dumps, sweep
-from .common import RESUSP_SERIES, Campaign
-from .resusp import RESUSP_OUTPUTS, _against_paper, _height, resusp_results
+from . import resusp_setting
+from .common import RESUSP_SERIES, Campaign, _profile_steady
+from .resusp import RESUSP_OUTPUTS, _against_paper, _against_shear, _height, _steady, resusp_results
 
 N = 10000
 SHIELDS = (0.5, 1.0)
@@ -58,30 +60,62 @@ def _progress(outdir, scene, p):
     return float(len(steps) - 1) if steps else None
 
 
-def large_section(outdir):
+def shear_at_setting(outdir):
+    """Rows (phi, eta22, eta33) of the homogeneous shear at the resuspension setting (part
+    shear-resusp-setting, N = 1000), the same suspension as these profiles; [] if it has not run."""
+    path = resusp_setting.resusp_setting_mean(outdir)
+    if not path.exists():
+        return []
+    with open(path, newline="") as fh:
+        return [r for r in csv.DictReader(fh)]
+
+
+def large_results(outdir):
+    """One dict per point of the part: scene, Sh, strain, state ('finished', 'running: ...', 'not
+    started'), and for a finished one h/h0, the two steady-state tests, eta_ii from the profile
+    against the paper's fit and against the shear at the same setting."""
+    shear_rows = shear_at_setting(outdir)
+    out = []
+    for scene, comp in COMPONENT.items():
+        res = resusp_results(outdir, scene, N, STRAIN[scene], SHIELDS, comp, out=large_file(outdir, scene))
+        for p in points(scene):
+            item = {"scene": scene, "Sh": p["Sh"], "strain": p["strain"], "comp": comp}
+            entry = res.get(p["Sh"])
+            if entry is None:
+                s = _progress(outdir, scene, p)
+                item["state"] = "not started" if s is None else f"running: {s:.1f} of {p['strain']:g} strain units"
+                out.append(item)
+                continue
+            _, hh0, h0 = _height(entry)
+            rng, ratio, ph, eta = _against_paper(entry)
+            item.update(state=f"finished ({float(entry['row']['wall_s']) / 3600:.1f} h)", hh0=hh0,
+                        drift=_steady(entry, h0), profile=_profile_steady(entry), range=rng, vs_paper=ratio,
+                        vs_shear=_against_shear(ph, eta, shear_rows, comp), profile_file=entry.get("csv"))
+            out.append(item)
+    return out
+
+
+def large_section(outdir, results=None):
+    """Report lines; ``results``: large_results(outdir), if the caller has them."""
     lines = ["## Resuspension at the paper's N = 10^4", "",
              f"Both scenes at N = {N}, Sh {', '.join(f'{s:g}' for s in SHIELDS)}, Re_p {REP:g}, the examples' "
              "setting (cutoff 1, k~ 1e6), the gradient scene with the forcing that shears its bed, "
              f"{STRAIN['vorticity']:g} (vorticity) and {STRAIN['gradient']:g} (gradient) strain units, 2 "
-             "ranks, a restart file every strain unit (part resusp-large, opt-in).", "",
-             "| scene | Sh | state | h/h0 | eta_ii range (phi range) | / paper's eta_ii(phi) |",
-             "|---|---|---|---|---|---|"]
-    done = 0
-    for scene, comp in COMPONENT.items():
-        res = resusp_results(outdir, scene, N, STRAIN[scene], SHIELDS, comp, out=large_file(outdir, scene))
-        for p in points(scene):
-            entry = res.get(p["Sh"])
-            if entry is None:
-                s = _progress(outdir, scene, p)
-                state = "not started" if s is None else f"running: {s:.1f} of {p['strain']:g} strain units"
-                lines.append(f"| {scene} | {p['Sh']:g} | {state} | — | — | — |")
-                continue
-            done += 1
-            _, hh0, _ = _height(entry)
-            rng, ratio, _, _ = _against_paper(entry)
-            lines.append(f"| {scene} | {p['Sh']:g} | finished ({float(entry['row']['wall_s']) / 3600:.1f} h) | "
-                         f"{hh0:.3f} | {rng} | {ratio} |")
-    return lines + ["", f"{done} of {sum(len(points(s)) for s in COMPONENT)} points finished.", ""]
+             "ranks, a restart file every strain unit (part resusp-large, opt-in). The columns as in "
+             "'Viscous resuspension' below; the last one divides eta_ii from the profile by the "
+             "homogeneous shear at the same setting (part shear-resusp-setting, N = 1000).", "",
+             "| scene | Sh | state | h/h0 | drift of the mean height | steady profile | eta_ii range (phi range) "
+             "| / paper's eta_ii(phi) | / shear, same setting |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    results = large_results(outdir) if results is None else results
+    for r in results:
+        if "hh0" not in r:
+            lines.append(f"| {r['scene']} | {r['Sh']:g} | {r['state']} | — | — | — | — | — | — |")
+            continue
+        lines.append(f"| {r['scene']} | {r['Sh']:g} | {r['state']} | {r['hh0']:.3f} | {r['drift']} | "
+                     f"{r['profile']} | {r['range']} | {r['vs_paper']} | {r['vs_shear']} |")
+    done = sum(1 for r in results if "hh0" in r)
+    return lines + ["", f"{done} of {len(results)} points finished.", ""]
 
 
 def finished(outdir):
