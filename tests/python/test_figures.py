@@ -23,8 +23,10 @@ def test_height_row(tmp_path):
 
 
 def _done(scene, sh, profile, vs_shear, comp=3):
+    """A finished point as resusp_large.large_results gives it (the ratio and its text)."""
+    ratio = None if vs_shear.startswith("n/a") else float(vs_shear.split()[0])
     return {"scene": scene, "Sh": sh, "strain": 32.0, "comp": comp, "hh0": 1.4, "profile": profile,
-            "vs_shear": vs_shear}
+            "vs_shear": vs_shear, "shear_ratio": ratio}
 
 
 def test_profiles_row_needs_every_point_steady():

@@ -157,12 +157,20 @@ def _sci(x):
     return f"{x:g}".replace("e+0", "e").replace("e+", "e")
 
 
+def collapsed_fraction(row):
+    """The fraction of a result row's contacts whose gap has collapsed."""
+    return float(row["ncollapsed"]) / max(float(row["ncontact"]), 1e-300)
+
+
 def setting_tag(cutlub, kappa):
     """What names the files of a run at another interaction setting than the resuspension one."""
     return f"_cutoff{float(cutlub):g}_k{float(kappa):g}"
 
 
-HEADLINE_RANGE = (0.6, 0.95)     # phi / phi_m where the two methods are compared
+#: phi / phi_m where the issues compare viscosities (the headline's two methods, the figure of
+#: merit, the figure table, the collapse of the friction sweep)
+WINDOW = (0.6, 0.95)
+HEADLINE_RANGE = WINDOW
 HEADLINE_TOL = 0.25
 
 

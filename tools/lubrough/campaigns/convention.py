@@ -24,8 +24,8 @@ import numpy as np
 from .. import correlations as corr
 from .. import plots, sweep
 from . import yade_authors
-from .common import (CHECKPOINT, PHIM, PHIS, SEEDS, SERIES, STEADY, STRAIN, TRUNCATION, _fmt,
-                     combine, paper_file, phim_fit, steady_window)
+from .common import (CHECKPOINT, PHIM, PHIS, SEEDS, SERIES, STEADY, STRAIN, TRUNCATION, WINDOW, _fmt,
+                     collapsed_fraction, combine, paper_file, phim_fit, steady_window)
 
 #: the conventions: name -> (pair settings, what it is in Yade's history)
 CONVENTIONS = {
@@ -61,7 +61,7 @@ RIGID_MAX_COLLAPSED = 0.01
 #: in.shear's settings that the points do not name, fixed at the values they ran with
 UNKEYED = {"dtfactor": 0.8, "dtbound": 2.5, "dtfrac": 0.0, "theta": 0.55}
 #: where the figure of merit is taken (phi / phi_m, phi_m the paper's 0.58)
-MERIT_RANGE = (0.6, 0.95)
+MERIT_RANGE = WINDOW
 MERIT_TOL = 0.25
 
 
@@ -161,8 +161,7 @@ def point_stats(rows):
     l3 = np.array([float(r["eta33"]) / float(r["eta22"]) for r in rows])
     out["lambda1"], out["lambda3"] = float(l1.mean()), float(l3.mean())
     out["contacts"] = float(np.mean([2.0 * float(r["ncontact"]) / float(r["N"]) for r in rows]))
-    out["collapsed"] = float(np.mean([float(r["ncollapsed"]) / max(float(r["ncontact"]), 1e-300)
-                                      for r in rows]))
+    out["collapsed"] = float(np.mean([collapsed_fraction(r) for r in rows]))
     out["steady"] = min(steady_window(r) for r in rows)
     out["n"] = len(rows)
     out["wall_s"] = sum(float(r["wall_s"]) for r in rows)
@@ -321,7 +320,7 @@ def rigid_kappa(bykappa):
     convergence in k~ from there (two runs agree within two combined errors); (None, None) if no
     k~ is rigid-rough."""
     ks = sorted(bykappa)
-    frac = {k: float(bykappa[k]["ncollapsed"]) / max(float(bykappa[k]["ncontact"]), 1e-300) for k in ks}
+    frac = {k: collapsed_fraction(bykappa[k]) for k in ks}
     rigid = [k for k in ks if frac[k] < RIGID_MAX_COLLAPSED]
     if not rigid:
         return None, None
@@ -359,7 +358,7 @@ def rigid_lines(outdir):
         for k in sorted(bykappa):
             r = bykappa[k]
             lines.append(f"| {name} | {phi:.2f} | {k:g} | "
-                         f"{float(r['ncollapsed']) / max(float(r['ncontact']), 1e-300):.2g} | "
+                         f"{collapsed_fraction(r):.2g} | "
                          f"{2.0 * float(r['ncontact']) / float(r['N']):.2f} | "
                          f"{_fmt(float(r['etar']), float(r['etar_err']), 4)} | "
                          f"{_fmt(float(r['eta22']), float(r['eta22_err']))} | "

@@ -15,10 +15,9 @@ import numpy as np
 
 from .. import correlations as corr
 from . import convention, friction, predicted, resusp_large
-from .common import PHIM, phim_fit
+from .common import PHIM, WINDOW, collapsed_fraction, phim_fit
 
 TOL_VISC, TOL_PHIM, TOL_L3 = 0.25, 0.01, 0.05
-WINDOW = (0.6, 0.95)
 
 
 def _in_window(phi, phim=PHIM):
@@ -84,8 +83,7 @@ def split_row(rows, label, phim=PHIM):
         dominate.append(all(abs(lam[c + "C"]) > abs(lam[c + "L"]) for c in ("sxx", "syy", "szz")))
     ph = sorted(rows)
     wrong = [f"{p:.2f}" for p, ok in zip(ph, signs) if not ok]
-    soft = [f"{p:.2f} ({float(rows[p]['ncollapsed']) / max(float(rows[p]['ncontact']), 1e-300):.0%})"
-            for p in ph if float(rows[p]["ncollapsed"]) > 0.01 * float(rows[p]["ncontact"])]
+    soft = [f"{p:.2f} ({collapsed_fraction(rows[p]):.0%})" for p in ph if collapsed_fraction(rows[p]) > 0.01]
     return (f"{label}: contacts above lubrication in every normal component at "
             f"{sum(dominate)} of {len(ph)} phi ({ph[0]:.2f} ... {ph[-1]:.2f}, the lowest phi/phi_m "
             f"{ph[0] / phim:.2f}); signs +, -, - of lambda^L " +
@@ -112,7 +110,7 @@ def phim_mu_row(fr):
     if len(fr) < 2:
         return None
     known = sorted((mu, pm) for mu, (pm, _) in fr.items())
-    dec = all(b[1] < a[1] for a, b in zip(known, known[1:]))
+    dec = friction.decreasing(known)
     return ("phi_m(mu): " + ", ".join(f"{pm:.3f} at {mu:g}" for mu, pm in known)
             + (" (decreasing with mu)" if dec else " (not monotonic)"),
             "agree (decreasing; the 2019 curve is not available)" if dec else "disagree")
@@ -149,12 +147,7 @@ def profiles_row(done):
 
 def profile_vs_shear_row(done):
     """eta_ii of the finished N = 10^4 profiles over the shear at the same setting (median ratio)."""
-    ratios = []
-    for r in done:
-        try:
-            ratios.append((r, float(str(r["vs_shear"]).split()[0])))
-        except ValueError:      # 'n/a ...': no shear points, or no overlap in phi
-            continue
+    ratios = [(r, r["shear_ratio"]) for r in done if r.get("shear_ratio") is not None]
     if not ratios:
         return None
     ok = all(abs(v - 1.0) <= TOL_VISC for _, v in ratios)
@@ -208,15 +201,17 @@ def vanish_row(fr):
     return "; ".join(parts), "see the numbers (the paper gives no phi)"
 
 
-def figure_table(outdir, predicted_results=(), resusp10k=None):
-    """The table's lines; ``resusp10k``: resusp_large.large_results(outdir), if the caller has them."""
+def figure_table(outdir, predicted_results=(), resusp10k=None, friction_stats=None):
+    """The table's lines; ``resusp10k``: resusp_large.large_results(outdir), ``friction_stats``:
+    friction.sweep_stats(outdir), if the caller has them."""
     large = convention.default_at(outdir, convention.LARGE_N)
     grid = convention.collect(outdir)
     paper_means = {k[3]: {q: v[0] for q, v in convention.point_stats(rows).items()
                           if q in ("etar", "eta11", "eta22", "eta33")}
                    for k, rows in grid.items() if k[0] == convention.PAPER and k[1] == convention.REP
                    and k[2] == convention.KAPPA_GRID}
-    fr = friction.means(outdir)
+    friction_stats = friction.sweep_stats(outdir) if friction_stats is None else friction_stats
+    fr = friction.means(friction_stats)
     resusp10k = resusp_large.large_results(outdir) if resusp10k is None else resusp10k
     dlabel = "default c2_on, N 10^4"
     plabel = f"paper convention {convention.PAPER}, N 1000"
@@ -238,7 +233,7 @@ def figure_table(outdir, predicted_results=(), resusp10k=None):
         "25 % in 0.6 < phi/phi_m < 0.95 (each mu at its own phi_m)",
         "" if fr else "other mu: the friction sweep has not run")
     add("normal viscosities vs phi/phi_m", "the normal viscosities of every mu collapse on phi/phi_m, not on phi",
-        "validation/friction_viscosities.png", [collapse_row(friction.collapse_summary(outdir))],
+        "validation/friction_viscosities.png", [collapse_row(friction.collapse_summary(friction_stats))],
         "RMS of ln ratios <= ln 1.25 at the same phi/phi_m, and below the one at the same phi",
         "" if fr else "the friction sweep has not run")
     add("normal viscosities vs phi/phi_m", "eta_11 > eta_22 > eta_33 for phi/phi_m > 0.5",
@@ -261,7 +256,7 @@ def figure_table(outdir, predicted_results=(), resusp10k=None):
     add("profiles predicted from the fits", "integrating the balance with the fits gives the profiles",
         "validation/profiles_predicted_22.png, validation/profiles_predicted_33.png",
         [predicted.figure_row(list(predicted_results))],
-        f"mean height of the spheres within {predicted.H_TOL:.0%}", "N <= 1000, not the paper's 10^4")
+        f"mean height of the spheres within {predicted.H_TOL:.0%}")
     done = [r for r in resusp10k if "hh0" in r]
     not_yet = (f"at the paper's N = 10^4: {len(done)} of {len(resusp10k)} points finished (part resusp-large"
                + "".join(f"; {r['scene']} Sh {r['Sh']:g} {r['state']}" for r in resusp10k if "hh0" not in r)

@@ -27,7 +27,7 @@ import numpy as np
 from .. import correlations as corr
 from .. import plots, sweep
 from . import convention
-from .common import CHECKPOINT, SEEDS, SERIES, STEADY, STRAIN, TRUNCATION, _fmt, phim_fit
+from .common import CHECKPOINT, SEEDS, SERIES, STEADY, STRAIN, TRUNCATION, WINDOW, _fmt, collapsed_fraction, phim_fit
 
 MUS = (0.1, 0.2, 0.3, 0.5)
 #: frictionless last: it jams densest, so its points near phi_m are the slowest
@@ -39,8 +39,6 @@ CONVENTION = "c2_on"
 MAX_COLLAPSED = convention.RIGID_MAX_COLLAPSED
 #: phi/phi_m at which eta_22 counts as distinguishable from zero: |mean| > 2 standard errors
 NONZERO_SIGMAS = 2.0
-#: where the collapse on phi/phi_m is measured (the issue's window)
-WINDOW = (0.6, 0.95)
 
 
 def sweep_file(outdir):
@@ -60,10 +58,6 @@ def point(mu, phi, kappa, seed, quick=False):
             "Rep": convention.REP, **convention.CONVENTIONS[CONVENTION][0]}
 
 
-def _collapsed(r):
-    return float(r["ncollapsed"]) / max(float(r["ncontact"]), 1e-300)
-
-
 def collect(outdir):
     """{(mu, phi): {kappa: {seed: row}}} of the default convention at N = 1000 and St 3e-2: this
     sweep's table and the convention grid's mu 0.5 points."""
@@ -81,7 +75,7 @@ def collect(outdir):
 def rigid_kappa(bykappa):
     """The smallest k~ whose first-packing run is rigid-rough; None if none is (yet)."""
     ok = [k for k, seeds in sorted(bykappa.items()) if SEEDS[0] in seeds
-          and _collapsed(seeds[SEEDS[0]]) < MAX_COLLAPSED]
+          and collapsed_fraction(seeds[SEEDS[0]]) < MAX_COLLAPSED]
     return ok[0] if ok else None
 
 
@@ -164,9 +158,8 @@ def sweep_stats(outdir):
     for (mu, phi), bykappa in collect(outdir).items():
         k = rigid_kappa(bykappa)
         rigid = k is not None
-        if k is None:
-            k = max(kk for kk, s in bykappa.items() if SEEDS[0] in s) if any(
-                SEEDS[0] in s for s in bykappa.values()) else max(bykappa)
+        if k is None:      # the stiffest first-packing run (or the stiffest run)
+            k = max([kk for kk, s in bykappa.items() if SEEDS[0] in s] or bykappa)
         rows = list(bykappa[k].values())
         out.setdefault(mu, {})[phi] = (convention.point_stats(rows), k, rigid, rows)
     return out
@@ -237,8 +230,19 @@ def write_table(path, allstats, phims):
     return len(lines) - 1
 
 
-def friction_section(outdir):
-    allstats = sweep_stats(outdir)
+def reference_mu(curves):
+    """The mu the others are compared with: 0.5 (the paper's), else the largest run."""
+    return 0.5 if 0.5 in curves else (max(curves) if curves else None)
+
+
+def decreasing(known):
+    """Whether phi_m falls with mu over the sorted (mu, phi_m) pairs ``known``."""
+    return all(b[1] < a[1] for a, b in zip(known, known[1:]))
+
+
+def friction_section(outdir, allstats=None):
+    """Report lines; ``allstats``: sweep_stats(outdir), if the caller has them."""
+    allstats = sweep_stats(outdir) if allstats is None else allstats
     lines = ["## The friction sweep: normal viscosities for mu 0.1 ... 0.5", "",
              "Homogeneous shear (examples/in.shear, N = 1000, eps 1e-3, 4.5 strain units, St 3e-2, "
              "pymbar's transient cut) at the package's default convention (c2_on; no convention "
@@ -280,8 +284,7 @@ def phim_lines(allstats, phims):
     known = sorted((mu, pm) for mu, pm in phims.items() if pm is not None)
     order = ""
     if len(known) >= 2:
-        dec = all(b[1] < a[1] for a, b in zip(known, known[1:]))
-        order = (" phi_m " + ("decreases" if dec else "does not decrease monotonically") + " with mu over "
+        order = (" phi_m " + ("decreases" if decreasing(known) else "does not decrease monotonically") + " with mu over "
                  + ", ".join(f"{mu:g}" for mu, _ in known) + ".")
     anchor = corr.chevremont2019_phim(0.5)
     at05 = phims.get(0.5)
@@ -307,8 +310,8 @@ def _curves(allstats, phims):
 
 def collapse_lines(allstats, phims):
     curves = _curves(allstats, phims)
-    ref = 0.5 if 0.5 in curves else (max(curves) if curves else None)
-    if ref is None or len(curves) < 2:
+    ref = reference_mu(curves)
+    if len(curves) < 2:
         return []
     cells = []
     for q in ("eta11", "eta22", "eta33"):
@@ -359,11 +362,11 @@ def plot_lines(outdir, allstats, phims):
     return lines + [""]
 
 
-def means(outdir):
-    """{mu: (phi_m, {phi: {quantity: mean over the packings}})} for the figure table (the rows of
-    lubrough.campaigns.figures read the same names as a result row)."""
+def means(allstats):
+    """{mu: (phi_m, {phi: {quantity: mean over the packings}})} of sweep_stats for the figure
+    table (the rows of lubrough.campaigns.figures read the same names as a result row)."""
     out = {}
-    for mu, st in sweep_stats(outdir).items():
+    for mu, st in allstats.items():
         pm = phim_of(st)
         if pm is None:
             continue
@@ -379,15 +382,14 @@ def means(outdir):
     return out
 
 
-def collapse_summary(outdir):
+def collapse_summary(allstats):
     """(RMS at the same phi/phi_m, RMS at the same phi, reference mu, number of mu) of eta_22 and
-    eta_33 together; None with fewer than two mu."""
-    allstats = sweep_stats(outdir)
+    eta_33 together, from sweep_stats; None with fewer than two mu."""
     phims = {mu: phim_of(st) for mu, st in allstats.items()}
     curves = _curves(allstats, phims)
     if len(curves) < 2:
         return None
-    ref = 0.5 if 0.5 in curves else max(curves)
+    ref = reference_mu(curves)
     red = [collapse_rms(curves, ref, q, True) for q in ("eta22", "eta33")]
     raw = [collapse_rms(curves, ref, q, False) for q in ("eta22", "eta33")]
     if None in red or None in raw:

@@ -17,7 +17,7 @@ import math
 import numpy as np
 
 from .. import sweep
-from .common import SERIES, STEADY, TRUNCATION, _fmt
+from .common import SERIES, STEADY, TRUNCATION, _fmt, collapsed_fraction
 from .convention import CONVENTIONS, REP, UNKEYED
 
 PHIM_DEFAULT = 0.580
@@ -68,7 +68,7 @@ def hardest_section(outdir):
               f"{_fmt(float(r['eta22']), float(r['eta22_err']))}, eta_33 "
               f"{_fmt(float(r['eta33']), float(r['eta33_err']))}; atoms {float(r['atoms']):.0f} of {int(float(r['N']))}; "
               f"per step {float(r['substeps']):.3g} extra gap sub-steps, {float(r['fallbacks']):.3g} "
-              f"backward-Euler fallbacks, {float(r['ncollapsed']) / max(float(r['ncontact']), 1e-300):.2g} "
+              f"backward-Euler fallbacks, {collapsed_fraction(r):.2g} "
               f"of the contacts collapsed, {float(r['floor']):.3g} gaps at the floor (means after the "
               f"transient); every stress finite: {all(math.isfinite(float(r[q])) for q in ('etar', 'eta22', 'eta33'))}.",
               ""]

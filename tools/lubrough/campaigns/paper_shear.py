@@ -21,8 +21,8 @@ import numpy as np
 from .. import correlations as corr
 from .. import plots, sweep
 from .common import (CHECKPOINT, KAPPA, PHIM, PHIS, SEEDS, SERIES, SIZES, STEADY, STRAIN,
-                     TRUNCATION, _fmt, combine, paper_file, phim_fit, points, run_shear_points,
-                     steady_window, write_means)
+                     TRUNCATION, _fmt, collapsed_fraction, combine, paper_file, phim_fit, points,
+                     run_shear_points, steady_window, write_means)
 
 
 def restat(outdir, rolling):
@@ -112,7 +112,7 @@ def shear_section(outdir):
             mser = max(float(r["strain"]) * float(r.get("n_discarded_mser", r["n_discarded"]))
                        / float(r["n_samples"]) for r in rows)
             cont = np.mean([2.0 * float(r["ncontact"]) / float(r["N"]) for r in rows])
-            coll = np.mean([float(r["ncollapsed"]) / max(float(r["ncontact"]), 1e-300) for r in rows])
+            coll = np.mean([collapsed_fraction(r) for r in rows])
             table[(rolling, N, phi)] = dict(etar=(er, ee), eta22=(e22, e22e), eta33=(e33, e33e),
                                             lambda3=lambda3_error(l3, (e22, e22e), (e33, e33e)), n=n)
             lines.append(f"| {rolling} | {N} | {phi:.2f} | {n} | {_fmt(er, ee, 4)} | {si:.2g} | "

@@ -52,8 +52,8 @@ def compare(prof, comp):
 def predicted_section(figs, profiles):
     """``profiles``: {2: [gradient profile CSVs], 3: [vorticity profile CSVs]} (the headline's)."""
     lines = ["## Profiles predicted from the paper's fits", "",
-             "Each resuspension profile of the report (N = 1000 or less: the paper's N = 10^4 scenes have "
-             "not run) against the suspension balance integrated with the paper's eta_22 (gradient "
+             "Each resuspension profile of the report (the headline's: N = 1000 or less, and the "
+             "paper's N = 10^4 where part resusp-large has run) against the suspension balance integrated with the paper's eta_22 (gradient "
              "scene) or eta_33 (vorticity scene), phi_m 0.58, at the run's Sh and particle volume "
              "(lubrough.sbm.predict_profile; no free parameter). h: the interface (phi 1e-3) above the "
              "floor top; y-bar: the mean height of the spheres (int y phi dy / int phi dy); RMS: of "
@@ -95,5 +95,5 @@ def figure_row(results):
         return None
     ratios = [r for _, _, r in results]
     ok = sum(abs(r - 1.0) <= H_TOL for r in ratios)
-    return (f"mean height predicted / run {min(ratios):.2f} to {max(ratios):.2f} over {len(ratios)} profiles "
-            f"(N <= 1000), {ok} within {H_TOL:.0%}", "agree" if ok == len(ratios) else "disagree")
+    return (f"mean height predicted / run {min(ratios):.2f} to {max(ratios):.2f} over {len(ratios)} profiles, "
+            f"{ok} within {H_TOL:.0%}", "agree" if ok == len(ratios) else "disagree")

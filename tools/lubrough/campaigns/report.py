@@ -106,7 +106,8 @@ def write_report(outdir, c, elapsed, skip_resuspension=False):
     lines += paper_shear.shear_section(figs)
     lines += convention.convention_section(figs)
     lines += hardest.hardest_section(figs)
-    lines += friction.friction_section(figs)
+    friction_stats = friction.sweep_stats(figs)
+    lines += friction.friction_section(figs, friction_stats)
     lines += yade_authors.authors_section(figs)
     lines += yade.yade_section(figs)
     lines += resusp_setting.resusp_setting_section(figs)
@@ -136,6 +137,6 @@ def write_report(outdir, c, elapsed, skip_resuspension=False):
         lines += resusp_large.large_section(figs, resusp10k)
         pred_lines, predicted_results = predicted.predicted_section(figs, profs)
         lines += pred_lines
-    lines[at_table:at_table] = figures.figure_table(figs, predicted_results, resusp10k)
+    lines[at_table:at_table] = figures.figure_table(figs, predicted_results, resusp10k, friction_stats)
     (outdir / "validation.md").write_text("\n".join(lines) + "\n")
     return outdir / "validation.md"

@@ -166,10 +166,10 @@ def _against_paper(entry):
     return rng, f"{ratio:.2f}", ph, eta
 
 
-def _against_shear(ph, eta, shear_rows, comp):
+def _shear_ratio(ph, eta, shear_rows, comp):
     """Median ratio of the resuspension eta_ii to the homogeneous-shear eta_ii of the same campaign,
     interpolated in log eta between the shear volume fractions (only inside their range;
-    common.agreement over every phi)."""
+    common.agreement over every phi): (median, (phi lo, phi hi)), or the reason there is none."""
     if not shear_rows or not len(ph):
         return "n/a"
     name = f"eta{comp}{comp}"
@@ -180,7 +180,16 @@ def _against_shear(ph, eta, shear_rows, comp):
     res = agreement(ph, eta, sp, se, rng=(0.0, np.inf))
     if res is None:
         return "n/a (no overlap in phi)"
-    _, _, med, (lo, hi) = res
+    _, _, med, rng = res
+    return med, rng
+
+
+def _against_shear(ph, eta, shear_rows, comp, ratio=None):
+    """_shear_ratio as the tables write it (``ratio``: its result, if the caller has it)."""
+    ratio = _shear_ratio(ph, eta, shear_rows, comp) if ratio is None else ratio
+    if isinstance(ratio, str):
+        return ratio
+    med, (lo, hi) = ratio
     return f"{med:.2f} (phi {lo:.2f} … {hi:.2f})"
 
 

@@ -13,8 +13,8 @@ from pathlib import Path
 
 from .. import dumps, sweep
 from . import resusp_setting
-from .common import RESUSP_SERIES, Campaign, _profile_steady
-from .resusp import RESUSP_OUTPUTS, _against_paper, _against_shear, _height, _steady, resusp_results
+from .common import REPO, RESUSP_SERIES, Campaign, _profile_steady
+from .resusp import RESUSP_OUTPUTS, _against_paper, _against_shear, _height, _shear_ratio, _steady, resusp_results
 
 N = 10000
 SHIELDS = (0.5, 1.0)
@@ -41,7 +41,7 @@ def points(scene, quick=False):
 
 def run_large(outdir, quick=False):
     for scene in ("vorticity", "gradient"):
-        sweep.run_points(Path(__file__).resolve().parents[3] / "examples" / f"in.resusp.{scene}",
+        sweep.run_points(REPO / "examples" / f"in.resusp.{scene}",
                          points(scene, quick), large_file(outdir, scene), outputs=RESUSP_OUTPUTS,
                          series=RESUSP_SERIES, series_every="${every}", checkpoint=0.01 if quick else CHECKPOINT,
                          nprocs=1 if quick else 2, runner="subprocess", progress=False)
@@ -77,7 +77,8 @@ def large_results(outdir):
     shear_rows = shear_at_setting(outdir)
     out = []
     for scene, comp in COMPONENT.items():
-        res = resusp_results(outdir, scene, N, STRAIN[scene], SHIELDS, comp, out=large_file(outdir, scene))
+        res = resusp_results(outdir, scene, N, STRAIN[scene], SHIELDS, comp, out=large_file(outdir, scene),
+                             label_extra=", N = 10^4")
         for p in points(scene):
             item = {"scene": scene, "Sh": p["Sh"], "strain": p["strain"], "comp": comp}
             entry = res.get(p["Sh"])
@@ -88,9 +89,11 @@ def large_results(outdir):
                 continue
             _, hh0, h0 = _height(entry)
             rng, ratio, ph, eta = _against_paper(entry)
+            vs = _shear_ratio(ph, eta, shear_rows, comp)
             item.update(state=f"finished ({float(entry['row']['wall_s']) / 3600:.1f} h)", hh0=hh0,
                         drift=_steady(entry, h0), profile=_profile_steady(entry), range=rng, vs_paper=ratio,
-                        vs_shear=_against_shear(ph, eta, shear_rows, comp), profile_file=entry.get("csv"))
+                        vs_shear=_against_shear(ph, eta, shear_rows, comp, vs),
+                        shear_ratio=None if isinstance(vs, str) else vs[0], profile_file=entry.get("csv"))
             out.append(item)
     return out
 
@@ -117,7 +120,3 @@ def large_section(outdir, results=None):
     done = sum(1 for r in results if "hh0" in r)
     return lines + ["", f"{done} of {len(results)} points finished.", ""]
 
-
-def finished(outdir):
-    """{scene: number of finished points} (the figure table)."""
-    return {scene: len(sweep.read_results(large_file(outdir, scene))) for scene in COMPONENT}

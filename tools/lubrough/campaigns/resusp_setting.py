@@ -6,8 +6,8 @@ from pathlib import Path
 
 from .. import correlations as corr
 from .. import sweep
-from .common import (CHECKPOINT, PHIM, PHIS, SEEDS, STRAIN, _fmt, _sci, combine, paper_file,
-                     phim_fit, run_shear_points, steady_window, write_means)
+from .common import (CHECKPOINT, PHIM, PHIS, SEEDS, STRAIN, _fmt, _sci, collapsed_fraction, combine,
+                     paper_file, phim_fit, run_shear_points, steady_window, write_means)
 
 #: the interaction setting of examples/in.resusp.gradient and in.resusp.vorticity (their defaults):
 #: lubrication cutoff 1 mean radius, k~ 1e6, mu 0.5, rolling (and twisting) lubrication on; they
@@ -75,7 +75,7 @@ def resusp_setting_section(outdir):
             r22 = f"{e22 / combine(other, 'eta22')[0]:.2f}"
             r33 = f"{e33 / combine(other, 'eta33')[0]:.2f}"
         cont = 2.0 * float(r["ncontact"]) / float(r["N"])
-        coll = float(r["ncollapsed"]) / max(float(r["ncontact"]), 1e-300)
+        coll = collapsed_fraction(r)
         lines.append(f"| {N} | {phi:.2f} | {_fmt(er, ee, 4)} | {_fmt(e22, e22e)} | {e22 / p22:.2f} | "
                      f"{r22} | {_fmt(e33, e33e)} | {e33 / p33:.2f} | {r33} | {e33 / e22:.3g} | "
                      f"{steady_window(r):.2f} | {cont:.2f} | {coll:.2g} |")
