@@ -1,7 +1,8 @@
 """The friction sweep's stages (lubrough.campaigns.friction) decided from finished points: stage 1's
 phi, the phi near a phi_m that a Maron-Pierce law with a known phi_m gives back, the rigid-rough
-search up the stiffness ladder, the other packings at the rigid-rough k~; and the analysis helpers
-(collapse on phi/phi_m, where a mean vanishes) on synthetic data with a known answer."""
+search up the stiffness ladder, the other packings at the rigid-rough k~ (alongside the search of
+another phi); and the analysis helpers (collapse on phi/phi_m, where a mean vanishes) on synthetic
+data with a known answer."""
 
 import csv
 
@@ -51,14 +52,20 @@ def test_stages_follow_the_finished_points(tmp_path):
     # the densest point is not rigid-rough at its start (5 % collapsed): it goes one step up
     dense = max(p["phi"] for p in near)
     write(tmp_path, near, collapsed=lambda p: 0.05 if p["phi"] == dense else 0.0)
+    # while the other phi, rigid-rough already, run their other packings at their own k~
     up = f.next_batch(tmp_path, (mu,))
-    assert [(p["phi"], p["kappa"], p["seed"]) for p in up] == [(dense, 1e9, SEEDS[0])]
+    climb = [(p["phi"], p["kappa"], p["seed"]) for p in up if p["phi"] == dense]
+    assert climb == [(dense, 1e9, SEEDS[0])]
+    others = [p for p in up if p["phi"] != dense]
+    assert len(others) == 2 * (len(f.PHIS_FIRST) + len(f.NEAR) - 1)
+    assert {p["seed"] for p in others} == set(SEEDS[1:])
+    assert {p["phi"]: p["kappa"] for p in others} == {p["phi"]: p["kappa"] for p in first + near if p["phi"] != dense}
+    assert [p["kappa"] for p in up] == sorted(p["kappa"] for p in up)     # the ladder point, stiffest, last
     write(tmp_path, up)
-    # every phi rigid-rough: the other packings, each at its phi's rigid-rough k~
+    # every phi rigid-rough: the densest one's other packings, at its rigid-rough k~
     rest = f.next_batch(tmp_path, (mu,))
+    assert [(p["phi"], p["kappa"]) for p in rest] == [(dense, 1e9)] * 2
     assert {p["seed"] for p in rest} == set(SEEDS[1:])
-    assert len(rest) == 2 * (len(f.PHIS_FIRST) + len(f.NEAR))
-    assert {p["kappa"] for p in rest if p["phi"] == dense} == {1e9}
     write(tmp_path, rest)
     assert f.next_batch(tmp_path, (mu,)) == []
     stats = f.sweep_stats(tmp_path)[mu]

@@ -14,7 +14,7 @@ Each mu runs in stages, each decided from the finished points (so the sweep resu
 2. phi = 0.95, 0.98, 0.995 x phi_m, phi_m the Maron-Pierce fit of stage 1's eta_r;
 3. the rigid-rough search: a first-packing point with 1 % or more of its contacts collapsed runs
    again one step up the stiffness ladder (3e7, 1e8, 3e8, 1e9), until it is rigid-rough;
-4. the other two packings at each phi's rigid-rough k~.
+4. the other two packings at each phi's rigid-rough k~ (alongside stage 3 of the other phi).
 The starting k~ of a point comes from phi/phi_m by the ladder the convention grid's rigid-rough
 search measured at mu 0.5 (k~ 1e7 rigid at phi/phi_m 0.91, 3e7 at 0.95, 3e8 at 0.98), with the
 paper's phi_m 0.58 in stage 1 (a lower bound of phi_m for mu <= 0.5: the stiffer choice).
@@ -103,7 +103,9 @@ def phis_of(found, mu):
 def next_batch(outdir, mus, quick=False):
     """The points to run next for the friction coefficients ``mus`` (in priority order), from
     the finished ones, the softest k~ first (the cheapest: more points land in a session that is
-    cut; mu order within one k~); [] when the sweep of those mu is complete."""
+    cut; mu order within one k~); [] when the sweep of those mu is complete. Stages 3 and 4 run
+    together: a phi whose rigid-rough k~ is known runs its other packings while the ladder of
+    another phi climbs, so cheap packings do not wait behind the stiffest ladder points."""
     if quick:
         return [point(mus[0], 0.45, 1e7, SEEDS[0], quick=True)]
     found = collect(outdir)
@@ -127,7 +129,7 @@ def next_batch(outdir, mus, quick=False):
                     continue
                 rigid = top      # the ladder's top: the report says it is not rigid-rough
             stage[4] += [point(mu, phi, rigid, s) for s in SEEDS[1:] if s not in bykappa.get(rigid, {})]
-    return sorted(stage[1] or stage[2] or stage[3] or stage[4], key=lambda p: p["kappa"])
+    return sorted(stage[1] or stage[2] or stage[3] + stage[4], key=lambda p: p["kappa"])
 
 
 def run_sweep(outdir, quick=False, jobs=1):
