@@ -17,12 +17,11 @@ from .common import (KAPPA, PHIM, REPO, RESUSP_SERIES, _profile_steady, agreemen
 RESUSP_OUTPUTS = {"ytop_end": "v_ytop", "h0": "v_h0", "Sh_used": "v_Sh"}
 
 
-def resusp_file(outdir, name, N, strain=16.0):
-    """The results of a resuspension scene; runs of another strain than the first campaign's 16
-    have their own file (the statistics columns of the series grew since the 16-strain rows were
-    written)."""
-    return outdir / (f"resusp_{name}_N{N}.csv" if float(strain) == 16.0 else
-                     f"resusp_{name}_N{N}_s{float(strain):g}.csv")
+def resusp_file(outdir, name, N, strain):
+    """The results of a resuspension scene, one file per N and strain (the statistics columns of
+    the series grew between the campaigns, and one file holds one header): the rule of the
+    inertia study's files too."""
+    return Path(outdir) / f"resusp_{name}_N{N}_s{float(strain):g}.csv"
 
 
 def run_resusp(outdir, name, points, out, jobs):

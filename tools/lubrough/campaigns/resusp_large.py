@@ -14,7 +14,8 @@ from pathlib import Path
 from .. import dumps, sbm, sweep
 from . import resusp_setting
 from .common import REPO, RESUSP_SERIES, Campaign, _profile_steady
-from .resusp import RESUSP_OUTPUTS, _against_paper, _against_shear, _height, _shear_ratio, _steady, resusp_results
+from .resusp import (RESUSP_OUTPUTS, _against_paper, _against_shear, _height, _shear_ratio, _steady, resusp_file,
+                     resusp_results)
 
 N = 10000
 SHIELDS = (0.5, 1.0)
@@ -27,7 +28,7 @@ COMPONENT = {"gradient": 2, "vorticity": 3}
 
 
 def large_file(outdir, scene):
-    return Path(outdir) / f"resusp_{scene}_N{N}.csv"
+    return resusp_file(outdir, scene, N, STRAIN[scene])
 
 
 def points(scene, quick=False):
@@ -50,7 +51,7 @@ def run_large(outdir, quick=False):
 def _progress(outdir, scene, p):
     """Strain run so far by an unfinished point: its windows (one per strain unit, the examples'
     default window; the first at step 0), None if it has not started."""
-    f = Path(outdir) / f"resusp_{scene}_N{N}.d" / sweep._slug(p) / f"phi.{scene}.windows.txt"
+    f = large_file(outdir, scene).with_suffix(".d") / sweep._slug(p) / f"phi.{scene}.windows.txt"
     if not f.exists():
         return None
     try:
