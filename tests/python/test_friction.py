@@ -142,3 +142,42 @@ def test_phim_from_the_rigid_rough_points_only(tmp_path):
     stats = f.sweep_stats(tmp_path)[0.3]
     assert not stats[0.59][2] and len(stats) == 5
     assert f.phim_of(stats) == pytest.approx(0.60, abs=1e-6)
+
+
+def test_a_packing_that_collapses_climbs_its_own_ladder(tmp_path):
+    # stages 1 and 2 rigid-rough on the first packing (Maron-Pierce at phi_m 0.60); at phi 0.588
+    # (0.98 phi_m, first packing rigid at 3e8) the second packing has 12 % collapsed at 3e8, the
+    # third none: only the second goes up, and the point is rigid-rough once it is
+    mu, phi = 0.2, round(0.98 * 0.60, 4)
+    write(tmp_path, f.next_batch(tmp_path, (mu,)))
+    write(tmp_path, f.next_batch(tmp_path, (mu,)))
+    write(tmp_path, f.next_batch(tmp_path, (mu,)),
+          collapsed=lambda p: 0.12 if (p["phi"], p["seed"]) == (phi, SEEDS[1]) else 0.0)
+    found = f.collect(tmp_path)[(mu, phi)]
+    assert f.packing_kappa(found, SEEDS[0]) == (3e8, True)
+    assert f.packing_kappa(found, SEEDS[1]) == (3e8, False)
+    assert f.packing_kappa(found, 12345) is None
+    st = f.sweep_stats(tmp_path)[mu][phi]
+    assert not st[2] and st[0]["n"] == 3          # not rigid-rough while one packing collapses
+    batch = f.next_batch(tmp_path, (mu,))
+    assert [(p["phi"], p["kappa"], p["seed"]) for p in batch] == [(phi, 1e9, SEEDS[1])]
+    write(tmp_path, batch, phim=0.61)             # rigid at 1e9, another eta_r
+    st = f.sweep_stats(tmp_path)[mu][phi]
+    assert st[2] and st[1] == 1e9
+    # each packing's row at its own rigid-rough k~
+    assert sorted((int(float(r["seed"])), float(r["kappa"])) for r in st[3]) == sorted(
+        [(SEEDS[0], 3e8), (SEEDS[1], 1e9), (SEEDS[2], 3e8)])
+    assert f.next_batch(tmp_path, (mu,)) == []
+
+
+def test_within_one_stiffness_the_least_collapsed_climb_first(tmp_path):
+    # two mu, stages 1 and 2 run (Maron-Pierce at phi_m 0.60), each densest point collapsed at
+    # 3e8: mu 0.1's by 60 %, mu 0.3's by 4 %; mu 0.3's is nearer rigid-rough and climbs first
+    frac = {0.1: 0.6, 0.3: 0.04}
+    for mu in frac:
+        write(tmp_path, f.next_batch(tmp_path, (mu,)))
+        write(tmp_path, f.next_batch(tmp_path, (mu,)),
+              collapsed=lambda p: frac[p["mu"]] if p["phi"] == round(0.995 * 0.60, 4) else 0.0)
+    batch = f.next_batch(tmp_path, (0.1, 0.3))
+    assert [(p["mu"], p["seed"]) for p in batch if p["kappa"] == 1e9] == [(0.3, SEEDS[0]), (0.1, SEEDS[0])]
+    assert [p["kappa"] for p in batch] == sorted(p["kappa"] for p in batch)

@@ -14,7 +14,10 @@ Each mu runs in stages, each decided from the finished points (so the sweep resu
 2. phi = 0.95, 0.98, 0.995 x phi_m, phi_m the Maron-Pierce fit of stage 1's eta_r;
 3. the rigid-rough search: a first-packing point with 1 % or more of its contacts collapsed runs
    again one step up the stiffness ladder (3e7, 1e8, 3e8, 1e9), until it is rigid-rough;
-4. the other two packings at each phi's rigid-rough k~ (alongside stage 3 of the other phi).
+4. the other two packings, starting at the first packing's rigid-rough k~ of each phi (alongside
+   stage 3 of the other phi); a packing with 1 % or more collapsed there climbs the ladder on
+   its own, so that every packing of a point ends at its own rigid-rough k~ (the regime's
+   viscosities do not depend on k~; a point is rigid-rough when all its packings are).
 The starting k~ of a point comes from phi/phi_m by the ladder the convention grid's rigid-rough
 search measured at mu 0.5 (k~ 1e7 rigid at phi/phi_m 0.91, 3e7 at 0.95, 3e8 at 0.98), with the
 paper's phi_m 0.58 in stage 1 (a lower bound of phi_m for mu <= 0.5: the stiffer choice).
@@ -72,11 +75,21 @@ def collect(outdir):
     return out
 
 
-def rigid_kappa(bykappa):
-    """The smallest k~ whose first-packing run is rigid-rough; None if none is (yet)."""
-    ok = [k for k, seeds in sorted(bykappa.items()) if SEEDS[0] in seeds
-          and collapsed_fraction(seeds[SEEDS[0]]) < MAX_COLLAPSED]
+def rigid_kappa(bykappa, seed=SEEDS[0]):
+    """The smallest k~ whose run of packing ``seed`` is rigid-rough; None if none is (yet)."""
+    ok = [k for k, seeds in sorted(bykappa.items()) if seed in seeds
+          and collapsed_fraction(seeds[seed]) < MAX_COLLAPSED]
     return ok[0] if ok else None
+
+
+def packing_kappa(bykappa, seed):
+    """(k~, rigid) of one packing of a point: its smallest rigid-rough k~, else its stiffest run;
+    None if that packing has not run."""
+    ran = sorted(k for k, seeds in bykappa.items() if seed in seeds)
+    if not ran:
+        return None
+    k = rigid_kappa(bykappa, seed)
+    return (ran[-1], False) if k is None else (k, True)
 
 
 def first_phim(found, mu):
@@ -103,9 +116,11 @@ def phis_of(found, mu):
 def next_batch(outdir, mus, quick=False):
     """The points to run next for the friction coefficients ``mus`` (in priority order), from
     the finished ones, the softest k~ first (the cheapest: more points land in a session that is
-    cut; mu order within one k~); [] when the sweep of those mu is complete. Stages 3 and 4 run
-    together: a phi whose rigid-rough k~ is known runs its other packings while the ladder of
-    another phi climbs, so cheap packings do not wait behind the stiffest ladder points."""
+    cut; within one k~ the points closest to rigid-rough first, by the collapsed fraction of the
+    packing's run one step down the ladder, then mu order); [] when the sweep of those mu is
+    complete. Stages 3 and 4 run together: a phi whose rigid-rough k~ is known runs its other
+    packings while the ladder of another phi climbs, so cheap packings do not wait behind the
+    stiffest ladder points."""
     if quick:
         return [point(mus[0], 0.45, 1e7, SEEDS[0], quick=True)]
     found = collect(outdir)
@@ -128,8 +143,20 @@ def next_batch(outdir, mus, quick=False):
                     stage[3].append(point(mu, phi, up[0], SEEDS[0]))
                     continue
                 rigid = top      # the ladder's top: the report says it is not rigid-rough
-            stage[4] += [point(mu, phi, rigid, s) for s in SEEDS[1:] if s not in bykappa.get(rigid, {})]
-    return sorted(stage[1] or stage[2] or stage[3] + stage[4], key=lambda p: p["kappa"])
+            for s in SEEDS[1:]:
+                pk = packing_kappa(bykappa, s)
+                if pk is None:
+                    stage[4].append(point(mu, phi, rigid, s))
+                elif not pk[1]:  # collapsed where the first packing was not: up its own ladder
+                    up = [k for k in LADDER if k > pk[0]]
+                    if up:
+                        stage[4].append(point(mu, phi, up[0], s))
+    def below(p):    # the collapsed fraction of the packing's run one step down (0: none)
+        runs = found.get((p["mu"], p["phi"]), {})
+        down = [k for k in runs if k < p["kappa"] and p["seed"] in runs[k]]
+        return collapsed_fraction(runs[max(down)][p["seed"]]) if down else 0.0
+
+    return sorted(stage[1] or stage[2] or stage[3] + stage[4], key=lambda p: (p["kappa"], below(p)))
 
 
 def run_sweep(outdir, quick=False, jobs=1):
@@ -156,14 +183,16 @@ def run_sweep(outdir, quick=False, jobs=1):
 
 
 def sweep_stats(outdir):
-    """{mu: {phi: (point statistics over the packings at the rigid-rough k~, k~, rigid)}}."""
+    """{mu: {phi: (point statistics over the packings, k~, rigid, rows)}}: each packing's run at
+    its own rigid-rough k~ (packing_kappa; its stiffest run where none is), k~ the stiffest of
+    those, rigid whether every packing is rigid-rough."""
     out = {}
     for (mu, phi), bykappa in collect(outdir).items():
-        k = rigid_kappa(bykappa)
-        rigid = k is not None
-        if k is None:      # the stiffest first-packing run (or the stiffest run)
-            k = max([kk for kk, s in bykappa.items() if SEEDS[0] in s] or bykappa)
-        rows = list(bykappa[k].values())
+        seeds = sorted({s for runs in bykappa.values() for s in runs})
+        per = {s: packing_kappa(bykappa, s) for s in seeds}
+        rows = [bykappa[k][s] for s, (k, _ok) in per.items()]
+        rigid = all(ok for _k, ok in per.values())
+        k = max(k for k, _ok in per.values())
         out.setdefault(mu, {})[phi] = (convention.point_stats(rows), k, rigid, rows)
     return out
 
@@ -253,12 +282,12 @@ def friction_section(outdir, allstats=None):
              "Homogeneous shear (examples/in.shear, N = 1000, eps 1e-3, 4.5 strain units, St 3e-2, "
              "pymbar's transient cut) at the package's default convention (c2_on; no convention "
              "reproduces the paper, section below), per friction coefficient mu from phi 0.35 to "
-             "0.995 phi_m(mu), each point at its rigid-rough k~ (the smallest of the ladder 1e7, "
-             "3e7, 1e8, 3e8, 1e9 with fewer than 1 % of the first packing's contacts collapsed; "
-             "'rigid' says whether the ladder reached one), errors the spread of the packings "
-             "(part friction-sweep, lubrough.campaigns.friction). phi_m(mu): Maron-Pierce fit of "
-             "eta_r over all phi of that mu. The mu 0.5 points at phi <= 0.55 are the convention "
-             "grid's c2_on points.", ""]
+             "0.995 phi_m(mu), each packing at its rigid-rough k~ (the smallest of the ladder 1e7, "
+             "3e7, 1e8, 3e8, 1e9 with fewer than 1 % of its contacts collapsed; k~ lists the "
+             "packings' values, 'rigid' says whether every packing reached one), errors the spread "
+             "of the packings (part friction-sweep, lubrough.campaigns.friction). phi_m(mu): "
+             "Maron-Pierce fit of eta_r over the rigid-rough phi of that mu. The mu 0.5 points at "
+             "phi <= 0.55 are the convention grid's c2_on points.", ""]
     if not allstats:
         return lines + ["(no point has finished yet: tools/lubrough-validate --parts friction-sweep)", ""]
     phims = {mu: phim_of(st) for mu, st in allstats.items()}
@@ -268,10 +297,11 @@ def friction_section(outdir, allstats=None):
     walls = 0.0
     for mu in sorted(allstats):
         pm = phims[mu]
-        for phi, (s, k, rigid, _) in sorted(allstats[mu].items()):
+        for phi, (s, _k, rigid, rows) in sorted(allstats[mu].items()):
             walls += s["wall_s"]
             x = "—" if pm is None else f"{phi / pm:.3f}"
-            lines.append(f"| {mu:g} | {phi:.4g} | {x} | {k:g} | {'yes' if rigid else 'no'} | {s['n']} | "
+            kk = ", ".join(f"{k:g}" for k in sorted({float(r["kappa"]) for r in rows}))
+            lines.append(f"| {mu:g} | {phi:.4g} | {x} | {kk} | {'yes' if rigid else 'no'} | {s['n']} | "
                          f"{_fmt(*s['etar'][:2], 4)} | {_fmt(*s['eta11'][:2])} | {_fmt(*s['eta22'][:2])} | "
                          f"{_fmt(*s['eta33'][:2])} | {s['lambda1']:.3g} | {s['lambda3']:.3g} | "
                          f"{s['lambda3'] - float(corr.chevremont_lambda3(phi)):+.3f} | {s['collapsed']:.2g} | "
