@@ -181,3 +181,16 @@ def test_within_one_stiffness_the_least_collapsed_climb_first(tmp_path):
     batch = f.next_batch(tmp_path, (0.1, 0.3))
     assert [(p["mu"], p["seed"]) for p in batch if p["kappa"] == 1e9] == [(0.3, SEEDS[0]), (0.1, SEEDS[0])]
     assert [p["kappa"] for p in batch] == sorted(p["kappa"] for p in batch)
+
+
+def test_the_search_table_shows_each_climb():
+    def row(k, frac, eta):
+        return {"ncollapsed": 1000.0 * frac, "ncontact": 1000.0, "etar": eta, "kappa": k}
+    found = {(0.2, 0.59): {3e7: {SEEDS[0]: row(3e7, 0.3, 900.0)}, 1e8: {SEEDS[0]: row(1e8, 0.003, 1200.0),
+                                                                       SEEDS[1]: row(1e8, 0.0, 1100.0)}},
+             (0.2, 0.40): {1e7: {SEEDS[0]: row(1e7, 0.0, 11.0)}}}
+    lines = f.ladder_lines(found)
+    body = [ln for ln in lines if ln.startswith("| 0.2")]
+    # only the packing that ran at two k~; its fractions, eta_r and the last step's ratio 0.01
+    assert body == [f"| 0.2 | 0.59 | {SEEDS[0]} | 0.3 (900) | 0.003 (1.2e+03) | 0.01 |"]
+    assert f.ladder_lines({(0.2, 0.40): found[(0.2, 0.40)]}) == []

@@ -307,11 +307,43 @@ def friction_section(outdir, allstats=None):
                          f"{s['lambda3'] - float(corr.chevremont_lambda3(phi)):+.3f} | {s['collapsed']:.2g} | "
                          f"{s['steady']:.2f} |")
     lines += ["", f"Cost: {walls / 3600:.2f} h of wall time summed over the points shown (one core each).", ""]
+    lines += ladder_lines(collect(outdir))
     lines += phim_lines(allstats, phims)
     lines += collapse_lines(allstats, phims)
     lines += vanish_lines(allstats, phims)
     lines += plot_lines(outdir, allstats, phims)
     return lines
+
+
+def ladder_lines(found):
+    """The rigid-rough search of every packing that climbed: its collapsed fraction (and eta_r)
+    at each k~ it ran, and how much the last step reduced the fraction."""
+    climbed = []
+    for (mu, phi), bykappa in sorted(found.items()):
+        for seed in sorted({s for runs in bykappa.values() for s in runs}):
+            ks = sorted(k for k in bykappa if seed in bykappa[k])
+            if len(ks) >= 2:
+                climbed.append((mu, phi, seed, {k: bykappa[k][seed] for k in ks}))
+    if not climbed:
+        return []
+    cols = sorted({k for *_, runs in climbed for k in runs})
+    rows = []
+    for mu, phi, seed, runs in climbed:
+        frac = {k: collapsed_fraction(r) for k, r in runs.items()}
+        cells = [f"{frac[k]:.2g} ({float(runs[k]['etar']):.3g})" if k in runs else "—" for k in cols]
+        a, b = (frac[k] for k in sorted(runs)[-2:])
+        last = f"{b / a:.2g}" if a > 0 else "—"
+        rows.append(f"| {mu:g} | {phi:.4g} | {seed} | " + " | ".join(cells) + f" | {last} |")
+    head = " | ".join(f"k~ {k:g}" for k in cols)
+    return (["### The rigid-rough search", "",
+             "Each packing that ran at more than one k~: the fraction of its contacts collapsed (eta_r in "
+             "brackets) at each k~ it ran, and that fraction's ratio over its last step up. Where a "
+             "soft k~ is what lets the gaps collapse, the fraction falls with k~ and eta_r settles (the "
+             "rigid-rough regime); where the fraction stays and eta_r grows with k~, the contacts' "
+             "stiffness carries the stress: that phi does not flow without collapsed contacts at that "
+             "mu (it lies beyond the rigid-rough phi_m), whatever k~.", "",
+             f"| mu | phi | packing | {head} | last step |",
+             "|---|---|---|" + "---|" * len(cols) + "---|"] + rows + [""])
 
 
 def phim_lines(allstats, phims):
@@ -320,8 +352,8 @@ def phim_lines(allstats, phims):
     known = sorted((mu, pm) for mu, pm in phims.items() if pm is not None)
     order = ""
     if len(known) >= 2:
-        order = (" phi_m " + ("decreases" if decreasing(known) else "does not decrease monotonically") + " with mu over "
-                 + ", ".join(f"{mu:g}" for mu, _ in known) + ".")
+        trend = "decreases" if decreasing(known) else "does not decrease monotonically"
+        order = f" phi_m {trend} with mu over " + ", ".join(f"{mu:g}" for mu, _ in known) + "."
     anchor = corr.chevremont2019_phim(0.5)
     at05 = phims.get(0.5)
     cmp = ("" if at05 is None else f" At mu 0.5 ours is {at05:.3f} against the paper's {anchor:g} "

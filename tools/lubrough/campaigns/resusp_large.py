@@ -9,7 +9,6 @@ The section gives each point's state: finished (h/h0, the steady-profile test, e
 profile over the paper's fit) or how far it has run."""
 
 import csv
-from pathlib import Path
 
 from .. import dumps, sbm, sweep
 from . import resusp_setting
