@@ -181,6 +181,11 @@ def test_within_one_stiffness_the_least_collapsed_climb_first(tmp_path):
     batch = f.next_batch(tmp_path, (0.1, 0.3))
     assert [(p["mu"], p["seed"]) for p in batch if p["kappa"] == 1e9] == [(0.3, SEEDS[0]), (0.1, SEEDS[0])]
     assert [p["kappa"] for p in batch] == sorted(p["kappa"] for p in batch)
+    # at 1e9 mu 0.3's is rigid-rough, mu 0.1's is not (the top of the ladder): the other packings
+    # of both run there, mu 0.3's first (by the first packing's fraction at that k~)
+    write(tmp_path, batch, collapsed=lambda p: (0.003 if p["mu"] == 0.3 else 0.5) if p["kappa"] == 1e9 else 0.0)
+    top = [(p["mu"], p["seed"]) for p in f.next_batch(tmp_path, (0.1, 0.3)) if p["kappa"] == 1e9]
+    assert top == [(0.3, SEEDS[1]), (0.3, SEEDS[2]), (0.1, SEEDS[1]), (0.1, SEEDS[2])]
 
 
 def test_the_search_table_shows_each_climb():

@@ -117,7 +117,8 @@ def next_batch(outdir, mus, quick=False):
     """The points to run next for the friction coefficients ``mus`` (in priority order), from
     the finished ones, the softest k~ first (the cheapest: more points land in a session that is
     cut; within one k~ the points closest to rigid-rough first, by the collapsed fraction of the
-    packing's run one step down the ladder, then mu order); [] when the sweep of those mu is
+    packing's run one step down the ladder, or for a packing's first run that of the first
+    packing at the same k~, then mu order); [] when the sweep of those mu is
     complete. Stages 3 and 4 run together: a phi whose rigid-rough k~ is known runs its other
     packings while the ladder of another phi climbs, so cheap packings do not wait behind the
     stiffest ladder points."""
@@ -151,10 +152,13 @@ def next_batch(outdir, mus, quick=False):
                     up = [k for k in LADDER if k > pk[0]]
                     if up:
                         stage[4].append(point(mu, phi, up[0], s))
-    def below(p):    # the collapsed fraction of the packing's run one step down (0: none)
+    def below(p):    # how far from rigid-rough the point is likely to be (0: no run to tell)
         runs = found.get((p["mu"], p["phi"]), {})
         down = [k for k in runs if k < p["kappa"] and p["seed"] in runs[k]]
-        return collapsed_fraction(runs[max(down)][p["seed"]]) if down else 0.0
+        if down:
+            return collapsed_fraction(runs[max(down)][p["seed"]])
+        first = runs.get(p["kappa"], {}).get(SEEDS[0])
+        return collapsed_fraction(first) if first is not None else 0.0
 
     return sorted(stage[1] or stage[2] or stage[3] + stage[4], key=lambda p: (p["kappa"], below(p)))
 
