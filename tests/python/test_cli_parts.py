@@ -7,13 +7,14 @@ import pytest
 from lubrough.campaigns import cli
 from lubrough.campaigns.common import Campaign
 
-MODULES = ("convention", "forcing", "friction", "hardest", "paper_inertia", "paper_shear", "resusp",
+MODULES = ("convention", "forcing", "friction", "hardest", "packing", "paper_inertia", "paper_shear", "resusp",
            "resusp_large", "resusp_setting", "shear", "stress", "yade", "yade_authors")
 
 #: the runner each part must reach (module, function); the others: exactly one runner
 OWN = {"resusp-large": ("resusp_large", "run_large"), "resusp-gradient": ("resusp", "run_resusp"),
        "resusp-vorticity": ("resusp", "run_resusp"), "friction-sweep": ("friction", "run_sweep"),
-       "hardest-case": ("hardest", "run_hardest"), "convention-grid": ("convention", "run_grid")}
+       "hardest-case": ("hardest", "run_hardest"), "convention-grid": ("convention", "run_grid"),
+       "packing-phi": ("packing", "run_packing")}
 
 
 @pytest.fixture

@@ -37,6 +37,9 @@
    mu, the contact/lubrication split and where eta_22 and eta_33 vanish.
 9. Resuspension at the paper's N = 10^4 (part resusp-large, opt-in: hours per point on 2 ranks,
    resumable): both scenes at Sh 0.5 and 1 (lubrough.campaigns.resusp_large).
+10. The solid volume fraction of the shear packings (part packing-phi): in.shear's phi sizes the box
+   with the mean radius; the ratio of each campaign packing's solid fraction to it
+   (lubrough.campaigns.packing).
 Writes <out>/validation.md, the plots under <out>/validation/ and the raw tables (CSV) there;
 the sweeps resume (a re-run skips finished points). Prints the time it took.
 """
@@ -46,14 +49,14 @@ import sys
 import time
 from pathlib import Path
 
-from . import (convention, forcing, friction, hardest, paper_inertia, paper_shear, report, resusp, resusp_large,
-               resusp_setting, shear, stress, yade, yade_authors)
+from . import (convention, forcing, friction, hardest, packing, paper_inertia, paper_shear, report, resusp,
+               resusp_large, resusp_setting, shear, stress, yade, yade_authors)
 from .common import PHIS, REPO, SEEDS, SIZES, VORTICITY_STRAIN, Campaign
 
 PARTS = ("shear-rolling-yes", "shear-rolling-no", "shear-stress", "resusp-gradient", "resusp-vorticity",
          "inertia", "paper-shear-rolling-yes", "paper-shear-rolling-no", "shear-resusp-setting",
          "yade-crosscheck", "gradient-forcing", "resusp-paper-setting", "paper-shear-inertia",
-         "convention-grid", "yade-authors", "hardest-case", "friction-sweep", "resusp-large")
+         "convention-grid", "yade-authors", "hardest-case", "friction-sweep", "resusp-large", "packing-phi")
 #: parts that run only when named (they install Debian's yade)
 OPT_IN = ("yade-crosscheck", "yade-authors", "hardest-case", "resusp-large")
 
@@ -89,6 +92,8 @@ def run_part(outdir, c, part):
         yade_authors.run_authors(outdir, c.quick)
     elif part == "friction-sweep":
         friction.run_sweep(outdir, c.quick, c.jobs)
+    elif part == "packing-phi":
+        packing.run_packing(outdir, c.quick)
     elif part == "convention-grid":
         convention.run_grid(outdir, c.quick, c.jobs)
     elif part == "gradient-forcing":

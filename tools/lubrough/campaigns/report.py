@@ -5,8 +5,8 @@ campaigns."""
 from pathlib import Path
 
 from .. import plots, sbm, sweep
-from . import (convention, figures, forcing, friction, hardest, paper_inertia, paper_shear, predicted, resusp,
-               resusp_large, resusp_setting, shear, stress, yade, yade_authors)
+from . import (convention, figures, forcing, friction, hardest, packing, paper_inertia, paper_shear, predicted,
+               resusp, resusp_large, resusp_setting, shear, stress, yade, yade_authors)
 from .common import HEADLINE_TOL, PHIM, REPO, agreement
 
 
@@ -108,6 +108,7 @@ def write_report(outdir, c, elapsed, skip_resuspension=False):
     lines += hardest.hardest_section(figs)
     friction_stats = friction.sweep_stats(figs)
     lines += friction.friction_section(figs, friction_stats)
+    lines += packing.packing_section(figs)
     lines += yade_authors.authors_section(figs)
     lines += yade.yade_section(figs)
     lines += resusp_setting.resusp_setting_section(figs)

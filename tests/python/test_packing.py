@@ -1,0 +1,40 @@
+"""The solid volume fraction of in.shear's packings (lubrough.campaigns.packing): the mean and
+scatter of (1 + s X)^3 against a direct sample, the parser of in.shear's line, and the report
+section from a measured table."""
+
+import csv
+
+import numpy as np
+import pytest
+
+from lubrough.campaigns import packing
+
+
+def test_mean_and_scatter_of_the_cubed_radii_against_a_sample():
+    rng = np.random.default_rng(7)
+    y = (1.0 + packing.SPREAD * rng.standard_normal((4000, 1000))) ** 3
+    assert packing.expected_ratio() == pytest.approx(1.0075, abs=1e-12)
+    assert y.mean() == pytest.approx(packing.expected_ratio(), abs=2e-4)
+    # the spread of the sample means of 1000 spheres: 3 x 0.05 / sqrt(1000) to leading order
+    assert y.mean(axis=1).std() == pytest.approx(packing.ratio_scatter(1000), rel=0.05)
+    assert packing.ratio_scatter(1000) == pytest.approx(3 * 0.05 / np.sqrt(1000), rel=0.01)
+
+
+def test_the_line_in_shear_prints_is_parsed():
+    out = ("Steady shear, phi = 0.50, mu = 0.5, N = 300, averaged over the last half of 1.5 strain units\n"
+           "  solid volume fraction of the drawn radii = 0.50221 (phi sizes the box with the mean radius)\n")
+    assert packing.parse(out) == 0.50221
+    assert packing.parse("no such line") is None
+
+
+def test_section_from_a_measured_table(tmp_path):
+    assert "not measured" in "\n".join(packing.packing_section(tmp_path))
+    with open(packing.packing_file(tmp_path), "w", newline="") as fh:
+        w = csv.DictWriter(fh, packing.FIELDS)
+        w.writeheader()
+        for seed, r in ((1, 1.0075), (2, 1.0175)):
+            w.writerow({"seed": seed, "N": 1000, "nprocs": 1, "phi": 0.5, "phi_solid": 0.5 * r, "ratio": r})
+    text = "\n".join(packing.packing_section(tmp_path))
+    assert "| 1 | 1000 | 1 | 1.00750 | +0.0 |" in text
+    assert f"| 2 | 1000 | 1 | 1.01750 | {0.01 / packing.ratio_scatter(1000):+.1f} |" in text
+    assert "differ by 1.00 %" in text

@@ -1,0 +1,120 @@
+"""The volume fraction of examples/in.shear's packings (part packing-phi).
+
+in.shear sizes its box for phi with the mean radius a, N 4/3 pi a^3 / V = phi, and then draws the
+diameters 2a (1 + 0.05 X), X standard normal. The spheres therefore fill phi times the packing's
+sample mean of (r/a)^3: on average E[(1 + 0.05 X)^3] = 1 + 3 (0.05)^2 = 1.0075, with a scatter of
+about 3 x 0.05 / sqrt(N) between packings. The ratio depends on the packing (seed, N and the MPI
+ranks, whose random streams draw the radii), not on phi, so one short run per packing gives it:
+the run prints its solid volume fraction (the line "solid volume fraction of the drawn radii").
+"""
+
+import csv
+import math
+import os
+import subprocess
+import tempfile
+
+from .. import sweep
+from ..sweep import runners
+from .common import REPO, SEEDS
+
+#: (N, MPI ranks, seeds) of the campaigns' packings: the sweeps at N = 1000 run one rank; the
+#: paper-scale default at N = 10^4 ran on 2 ranks, the convention study's N = 10^4 on one
+PACKINGS = ((1000, 1, SEEDS), (10000, 1, SEEDS[:1]), (10000, 2, SEEDS[:1]))
+#: the polydispersity of in.shear's diameters (relative standard deviation)
+SPREAD = 0.05
+MARK = "solid volume fraction of the drawn radii ="
+FIELDS = ("seed", "N", "nprocs", "phi", "phi_solid", "ratio")
+
+
+def packing_file(outdir):
+    return outdir / "packing_phi.csv"
+
+
+def expected_ratio(spread=SPREAD):
+    """E[(1 + s X)^3] for X standard normal: 1 + 3 s^2."""
+    return 1.0 + 3.0 * spread ** 2
+
+
+def ratio_scatter(N, spread=SPREAD):
+    """The standard deviation of one packing's sample mean of (1 + s X)^3 over N spheres."""
+    var = 15.0 * spread ** 6 + 36.0 * spread ** 4 + 9.0 * spread ** 2   # Var[(1 + s X)^3]
+    return math.sqrt(var / N)
+
+
+def parse(text):
+    """The solid volume fraction that in.shear prints, None if the run printed none."""
+    for line in text.splitlines():
+        if MARK in line:
+            return float(line.split(MARK)[1].split()[0])
+    return None
+
+
+def measure(seed, N, nprocs, phi=0.5):
+    """The solid volume fraction of one packing at the nominal ``phi`` (a 0.01-strain shear)."""
+    cmd = [str(runners.lmp_binary()), "-in", str(REPO / "examples" / "in.shear"), "-log", "none",
+           "-nocite", "-var", "N", str(N), "-var", "seed", str(seed), "-var", "phi", str(phi),
+           "-var", "strain", "0.01"]
+    env = dict(os.environ)
+    if nprocs > 1:      # as the sweeps launch their ranks (lubrough.sweep.runners)
+        cmd = [os.environ.get(runners.MPIEXEC_ENV) or "mpirun", "-np", str(nprocs)] + cmd
+        for k in ("OMPI_ALLOW_RUN_AS_ROOT", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "OMPI_MCA_rmaps_base_oversubscribe"):
+            env.setdefault(k, "1")
+    with tempfile.TemporaryDirectory() as d:
+        res = subprocess.run(cmd, cwd=d, capture_output=True, text=True, timeout=3600, env=env)
+    val = parse(res.stdout)
+    if res.returncode != 0 or val is None:
+        raise sweep.SweepError(f"in.shear (seed {seed}, N {N}, {nprocs} ranks) printed no solid volume "
+                               f"fraction: {res.stdout[-2000:]}{res.stderr[-2000:]}")
+    return val
+
+
+def run_packing(outdir, quick=False):
+    plan = ((150, 1, SEEDS[:1]),) if quick else PACKINGS
+    rows = []
+    for N, nprocs, seeds in plan:
+        for seed in seeds:
+            phi = 0.5
+            solid = measure(seed, N, nprocs, phi)
+            rows.append({"seed": seed, "N": N, "nprocs": nprocs, "phi": phi, "phi_solid": solid,
+                         "ratio": solid / phi})
+    with open(packing_file(outdir), "w", newline="") as fh:
+        w = csv.DictWriter(fh, FIELDS)
+        w.writeheader()
+        w.writerows(rows)
+
+
+def read_ratios(outdir):
+    """{(seed, N, nprocs): phi_solid / phi} of the measured packings ({} if not measured)."""
+    path = packing_file(outdir)
+    if not path.exists():
+        return {}
+    with open(path, newline="") as fh:
+        return {(int(r["seed"]), int(r["N"]), int(r["nprocs"])): float(r["ratio"]) for r in csv.DictReader(fh)}
+
+
+def packing_section(outdir):
+    ratios = read_ratios(outdir)
+    lines = ["## The volume fraction of the shear packings", "",
+             "examples/in.shear sizes its box with the mean radius (phi = N 4/3 pi a^3 / V) and then draws "
+             f"the diameters with a {100 * SPREAD:g} % spread, so its spheres fill phi times the packing's "
+             f"mean of (r/a)^3: {expected_ratio():.4f} on average, with a scatter of "
+             f"{ratio_scatter(1000):.4f} between packings at N = 1000 and {ratio_scatter(10000):.4f} at "
+             "N = 10^4 (lubrough.campaigns.packing). Every phi of this report's shear tables is that "
+             "nominal phi; the solid volume fraction of a point is its phi times its packing's ratio "
+             "below (part packing-phi; the ratio does not depend on phi).", ""]
+    if not ratios:
+        return lines + ["(not measured: tools/lubrough-validate --parts packing-phi)", ""]
+    lines += ["| packing (seed) | N | MPI ranks | solid / nominal phi | (ratio - mean) / scatter |",
+              "|---|---|---|---|---|"]
+    for (seed, N, nprocs), r in sorted(ratios.items(), key=lambda kv: (kv[0][1], kv[0][2], kv[0][0])):
+        z = (r - expected_ratio()) / ratio_scatter(N)
+        lines.append(f"| {seed} | {N} | {nprocs} | {r:.5f} | {z:+.1f} |")
+    at1000 = [r for (_s, N, _p), r in ratios.items() if N == 1000]
+    if len(at1000) >= 2:
+        lines += ["", f"The packings at N = 1000 differ by {100 * (max(at1000) - min(at1000)):.2f} % in solid "
+                  "volume fraction at the same phi. Near phi_m, where eta grows as (1 - phi/phi_m)^-2, that "
+                  "separates a packing that flows rigid-rough from one that jams (section 'The rigid-rough "
+                  "search')."]
+    lines.append("")
+    return lines
