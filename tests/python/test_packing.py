@@ -38,3 +38,14 @@ def test_section_from_a_measured_table(tmp_path):
     assert "| 1 | 1000 | 1 | 1.00750 | +0.0 |" in text
     assert f"| 2 | 1000 | 1 | 1.01750 | {0.01 / packing.ratio_scatter(1000):+.1f} |" in text
     assert "differ by 1.00 %" in text
+
+
+def test_points_that_follow_the_fit_at_their_solid_phi_have_zero_merit_there():
+    from lubrough import correlations as corr
+    ratio = 1.009
+    rows = {phi: {"eta22": float(corr.chevremont_eta22(ratio * phi)),
+                  "eta33": float(corr.chevremont_eta33(ratio * phi))} for phi in (0.40, 0.45, 0.50, 0.53)}
+    at_solid, at_nominal = packing._merit_at(rows, ratio), packing._merit_at(rows, 1.0)
+    assert at_solid[0] == pytest.approx(0.0, abs=1e-12)
+    assert at_nominal[0] > 0.05                       # the nominal phi put them above the fit
+    assert at_solid[2] == pytest.approx([ratio * p for p in sorted(rows)])

@@ -14,9 +14,11 @@ import os
 import subprocess
 import tempfile
 
+from .. import correlations as corr
 from .. import sweep
 from ..sweep import runners
-from .common import REPO, SEEDS
+from . import convention
+from .common import PHIM, REPO, SEEDS
 
 #: (N, MPI ranks, seeds) of the campaigns' packings: the sweeps at N = 1000 run one rank; the
 #: paper-scale default at N = 10^4 ran on 2 ranks, the convention study's N = 10^4 on one
@@ -117,4 +119,45 @@ def packing_section(outdir):
                   "separates a packing that flows rigid-rough from one that jams (section 'The rigid-rough "
                   "search')."]
     lines.append("")
-    return lines
+    return lines + solid_lines(outdir, ratios)
+
+
+def _merit_at(rows_by_phi, ratio):
+    """convention.merit of eta_22 and eta_33 against the paper's fits with each row's phi scaled by
+    ``ratio`` (1: the nominal phi)."""
+    stats = {phi * ratio: {q: (float(r[q]),) for q in ("eta22", "eta33")} for phi, r in rows_by_phi.items()}
+    return convention.merit(stats)
+
+
+def solid_lines(outdir, ratios):
+    """The paper's phi is the solid fraction of its spheres (the authors' protocol compresses until
+    1 - porosity() passes the target: bench/yade_authors_shear.py): the N = 10^4 points (one packing
+    each, so one exact ratio) against the paper's fits at their nominal and at their solid phi."""
+    sets = [("default c2_on (St 3e-3, 2 ranks)", convention.default_at(outdir, convention.LARGE_N), 2),
+            (f"paper convention {convention.PAPER} (St 3e-2, 1 rank)",
+             {round(float(r["phi"]), 4): r for r in sweep.read_results(convention.large_file(outdir))}, 1)]
+    rows = []
+    for label, pts, nprocs in sets:
+        ratio = ratios.get((SEEDS[0], convention.LARGE_N, nprocs))
+        if not pts or ratio is None:
+            continue
+        for phi in sorted(pts):
+            r = pts[phi]
+            cells = [f"{float(r[q]) / float(fit(x, phim=PHIM)):.2f}"
+                     for q, fit in (("eta22", corr.chevremont_eta22), ("eta33", corr.chevremont_eta33))
+                     for x in (phi, phi * ratio)]
+            rows.append(f"| {label} | {phi:g} | {phi * ratio:.4f} | " + " | ".join(cells) + " |")
+        m0, m1 = _merit_at(pts, 1.0), _merit_at(pts, ratio)
+        if m0 is not None and m1 is not None:
+            rows.append(f"| {label}: RMS of ln(ours / fit) over 0.6 < phi/{PHIM:g} < 0.95 | | | {m0[0]:.3f} | "
+                        f"{m1[0]:.3f} | | |")
+    if not rows:
+        return []
+    return (["### The N = 10^4 points at their solid volume fraction", "",
+             "The paper's phi is the solid fraction of its spheres: the authors' protocol compresses until "
+             "1 - porosity() passes the target (bench/yade_authors_shear.py). Each N = 10^4 point is one "
+             "packing, so its solid phi is exact: eta_22 and eta_33 over the paper's fits (phi_m "
+             f"{PHIM:g}) at the nominal and at the solid phi. Read only: the other tables still give the "
+             "nominal phi.", "",
+             "| set | phi | solid phi | eta_22 / fit (nominal) | eta_22 / fit (solid) | eta_33 / fit (nominal) | "
+             "eta_33 / fit (solid) |", "|---|---|---|---|---|---|---|"] + rows + [""])
