@@ -15,7 +15,7 @@ import numpy as np
 
 from .. import correlations as corr
 from .. import sbm
-from . import convention, friction, predicted, resusp_large
+from . import convention, friction, packing, predicted, resusp_large
 from .common import PHIM, WINDOW, collapsed_fraction, finite_number, phim_fit
 
 TOL_VISC, TOL_PHIM, TOL_L3 = 0.25, 0.01, 0.05
@@ -305,7 +305,9 @@ def figure_table(outdir, predicted_results=(), resusp10k=None, friction_stats=No
 
     add("normal viscosities vs phi/phi_m", "eta_22, eta_33 follow the new expressions (fits) at mu 0.5",
         "validation/paper_viscosities_rolling_yes.png, validation/convention_ratios.png",
-        [viscosity_row(large, dlabel), viscosity_row(paper_means, plabel)] + friction_rows(fr, viscosity_row),
+        [viscosity_row(large, dlabel), viscosity_row(paper_means, plabel)] + friction_rows(fr, viscosity_row)
+        + [viscosity_row(packing.at_solid(pts, ratio), f"{label}, N 10^4, at its solid phi")
+           for label, pts, ratio in packing.large_sets(outdir) if pts and ratio is not None],
         "25 % in 0.6 < phi/phi_m < 0.95 (each mu at its own phi_m)",
         "" if fr else "other mu: the friction sweep has not run")
     add("normal viscosities vs phi/phi_m", "the normal viscosities of every mu collapse on phi/phi_m, not on phi",

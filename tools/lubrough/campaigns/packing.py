@@ -119,7 +119,23 @@ def packing_section(outdir):
                   "separates a packing that flows rigid-rough from one that jams (section 'The rigid-rough "
                   "search')."]
     lines.append("")
-    return lines + solid_lines(outdir, ratios)
+    return lines + solid_lines(outdir)
+
+
+def at_solid(rows_by_phi, ratio):
+    """{solid phi: row} of {nominal phi: row}, one packing of that solid/nominal ratio."""
+    return {round(phi * ratio, 4): r for phi, r in rows_by_phi.items()}
+
+
+def large_sets(outdir):
+    """(label, {nominal phi: row}, ratio or None) of the N = 10^4 shear points, one packing each:
+    the default (paper-scale shear, 2 ranks) and the paper convention (convention study, 1 rank)."""
+    ratios = read_ratios(outdir)
+    paper = {round(float(r["phi"]), 4): r for r in sweep.read_results(convention.large_file(outdir))}
+    return [("default c2_on (St 3e-3, 2 ranks)", convention.default_at(outdir, convention.LARGE_N),
+             ratios.get((SEEDS[0], convention.LARGE_N, 2))),
+            (f"paper convention {convention.PAPER} (St 3e-2, 1 rank)", paper,
+             ratios.get((SEEDS[0], convention.LARGE_N, 1)))]
 
 
 def _merit_at(rows_by_phi, ratio):
@@ -129,16 +145,12 @@ def _merit_at(rows_by_phi, ratio):
     return convention.merit(stats)
 
 
-def solid_lines(outdir, ratios):
+def solid_lines(outdir):
     """The paper's phi is the solid fraction of its spheres (the authors' protocol compresses until
     1 - porosity() passes the target: bench/yade_authors_shear.py): the N = 10^4 points (one packing
     each, so one exact ratio) against the paper's fits at their nominal and at their solid phi."""
-    sets = [("default c2_on (St 3e-3, 2 ranks)", convention.default_at(outdir, convention.LARGE_N), 2),
-            (f"paper convention {convention.PAPER} (St 3e-2, 1 rank)",
-             {round(float(r["phi"]), 4): r for r in sweep.read_results(convention.large_file(outdir))}, 1)]
     rows = []
-    for label, pts, nprocs in sets:
-        ratio = ratios.get((SEEDS[0], convention.LARGE_N, nprocs))
+    for label, pts, ratio in large_sets(outdir):
         if not pts or ratio is None:
             continue
         for phi in sorted(pts):
