@@ -194,8 +194,9 @@ def test_the_search_table_shows_each_climb():
     found = {(0.2, 0.59): {3e7: {SEEDS[0]: row(3e7, 0.3, 900.0)}, 1e8: {SEEDS[0]: row(1e8, 0.003, 1200.0),
                                                                        SEEDS[1]: row(1e8, 0.0, 1100.0)}},
              (0.2, 0.40): {1e7: {SEEDS[0]: row(1e7, 0.0, 11.0)}}}
-    lines = f.ladder_lines(found)
+    lines = f.ladder_lines(found, {(SEEDS[0], 1000, 1): 1.01})
     body = [ln for ln in lines if ln.startswith("| 0.2")]
-    # only the packing that ran at two k~; its fractions, eta_r and the last step's ratio 0.01
-    assert body == [f"| 0.2 | 0.59 | {SEEDS[0]} | 0.3 (900) | 0.003 (1.2e+03) | 0.01 |"]
+    # only the packing that ran at two k~; its solid phi, fractions, eta_r, the last step's ratio 0.01
+    assert body == [f"| 0.2 | 0.59 | {SEEDS[0]} | 0.5959 | 0.3 (900) | 0.003 (1.2e+03) | 0.01 |"]
+    assert f"| {SEEDS[0]} | — |" in f.ladder_lines(found)[-2]     # no measured ratio
     assert f.ladder_lines({(0.2, 0.40): found[(0.2, 0.40)]}) == []

@@ -29,7 +29,7 @@ import numpy as np
 
 from .. import correlations as corr
 from .. import plots, sweep
-from . import convention
+from . import convention, packing
 from .common import CHECKPOINT, SEEDS, SERIES, STEADY, STRAIN, TRUNCATION, WINDOW, _fmt, collapsed_fraction, phim_fit
 
 MUS = (0.1, 0.2, 0.3, 0.5)
@@ -311,7 +311,7 @@ def friction_section(outdir, allstats=None):
                          f"{s['lambda3'] - float(corr.chevremont_lambda3(phi)):+.3f} | {s['collapsed']:.2g} | "
                          f"{s['steady']:.2f} |")
     lines += ["", f"Cost: {walls / 3600:.2f} h of wall time summed over the points shown (one core each).", ""]
-    lines += ladder_lines(collect(outdir))
+    lines += ladder_lines(collect(outdir), packing.read_ratios(outdir))
     lines += phim_lines(allstats, phims)
     lines += collapse_lines(allstats, phims)
     lines += vanish_lines(allstats, phims)
@@ -319,9 +319,11 @@ def friction_section(outdir, allstats=None):
     return lines
 
 
-def ladder_lines(found):
-    """The rigid-rough search of every packing that climbed: its collapsed fraction (and eta_r)
-    at each k~ it ran, and how much the last step reduced the fraction."""
+def ladder_lines(found, ratios=None):
+    """The rigid-rough search of every packing that climbed: its solid phi (``ratios``:
+    packing.read_ratios), its collapsed fraction (and eta_r) at each k~ it ran, and how much the
+    last step reduced the fraction."""
+    ratios = ratios or {}
     climbed = []
     for (mu, phi), bykappa in sorted(found.items()):
         for seed in sorted({s for runs in bykappa.values() for s in runs}):
@@ -337,17 +339,21 @@ def ladder_lines(found):
         cells = [f"{frac[k]:.2g} ({float(runs[k]['etar']):.3g})" if k in runs else "—" for k in cols]
         a, b = (frac[k] for k in sorted(runs)[-2:])
         last = f"{b / a:.2g}" if a > 0 else "—"
-        rows.append(f"| {mu:g} | {phi:.4g} | {seed} | " + " | ".join(cells) + f" | {last} |")
+        ratio = ratios.get((int(seed), 1000, 1))
+        solid = "—" if ratio is None else f"{phi * ratio:.4f}"
+        rows.append(f"| {mu:g} | {phi:.4g} | {seed} | {solid} | " + " | ".join(cells) + f" | {last} |")
     head = " | ".join(f"k~ {k:g}" for k in cols)
     return (["### The rigid-rough search", "",
              "Each packing that ran at more than one k~: the fraction of its contacts collapsed (eta_r in "
-             "brackets) at each k~ it ran, and that fraction's ratio over its last step up. Where a "
+             "brackets) at each k~ it ran, and that fraction's ratio over its last step up; 'solid phi' "
+             "is the packing's solid volume fraction at that phi (section 'The volume fraction of the "
+             "shear packings'). Where a "
              "soft k~ is what lets the gaps collapse, the fraction falls with k~ and eta_r settles (the "
              "rigid-rough regime); where the fraction stays and eta_r grows with k~, the contacts' "
              "stiffness carries the stress: that phi does not flow without collapsed contacts at that "
              "mu (it lies beyond the rigid-rough phi_m), whatever k~.", "",
-             f"| mu | phi | packing | {head} | last step |",
-             "|---|---|---|" + "---|" * len(cols) + "---|"] + rows + [""])
+             f"| mu | phi | packing | solid phi | {head} | last step |",
+             "|---|---|---|---|" + "---|" * len(cols) + "---|"] + rows + [""])
 
 
 def phim_lines(allstats, phims):
