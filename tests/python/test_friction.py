@@ -200,3 +200,18 @@ def test_the_search_table_shows_each_climb():
     assert body == [f"| 0.2 | 0.59 | {SEEDS[0]} | 0.5959 | 0.3 (900) | 0.003 (1.2e+03) | 0.01 |"]
     assert f"| {SEEDS[0]} | — |" in f.ladder_lines(found)[-2]     # no measured ratio
     assert f.ladder_lines({(0.2, 0.40): found[(0.2, 0.40)]}) == []
+
+
+def test_a_phi_the_sweep_did_not_plan_takes_its_packings_to_the_first_ones_rigid_kappa(tmp_path):
+    # stages 1 and 2 done; an extra phi 0.575 (as the convention grid's mu 0.5 points) with every
+    # packing at 1e7 collapsed, the first packing also at 3e8, rigid-rough there: the other two go
+    # straight to 3e8, not up from 1e7 one step at a time
+    mu, phi = 0.5, 0.575
+    write(tmp_path, f.next_batch(tmp_path, (mu,)))
+    write(tmp_path, f.next_batch(tmp_path, (mu,)))
+    write(tmp_path, f.next_batch(tmp_path, (mu,)))
+    assert f.next_batch(tmp_path, (mu,)) == []
+    write(tmp_path, [f.point(mu, phi, 1e7, s) for s in SEEDS], collapsed=lambda p: 0.3)
+    write(tmp_path, [f.point(mu, phi, 3e8, SEEDS[0])])
+    batch = f.next_batch(tmp_path, (mu,))
+    assert sorted((p["phi"], p["kappa"], p["seed"]) for p in batch) == [(phi, 3e8, s) for s in sorted(SEEDS[1:])]

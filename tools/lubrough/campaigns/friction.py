@@ -106,11 +106,19 @@ def first_phim(found, mu):
     return phim_fit(PHIS_FIRST, eta)
 
 
+def near_of(pm):
+    return [] if pm is None else [round(f * pm, 4) for f in NEAR]
+
+
 def phis_of(found, mu):
-    """The phi of one mu: stage 1's and, once its phi_m is known, the ones near phi_m."""
+    """The phi of one mu: stage 1's and, once its phi_m is known, the ones near phi_m, and any other
+    phi a first packing has run at (the convention grid's mu 0.5 points, whose other packings the
+    sweep takes to their rigid-rough k~ too)."""
     pm = first_phim(found, mu)
-    near = [] if pm is None else [round(f * pm, 4) for f in NEAR]
-    return list(PHIS_FIRST) + near, pm
+    known = list(PHIS_FIRST) + near_of(pm)
+    more = sorted(phi for (m, phi), runs in found.items()
+                  if m == mu and phi not in known and any(SEEDS[0] in s for s in runs.values()))
+    return known + more, pm
 
 
 def next_batch(outdir, mus, quick=False):
@@ -133,6 +141,8 @@ def next_batch(outdir, mus, quick=False):
             first = phi in PHIS_FIRST
             k0 = start_kappa(phi / (convention.PHIM if first else pm))
             seed1 = {k: s[SEEDS[0]] for k, s in bykappa.items() if SEEDS[0] in s}
+            if seed1 and k0 not in seed1 and not (first or phi in near_of(pm)):
+                k0 = min(seed1)      # a phi the sweep did not plan: its first packing's runs stand
             if k0 not in seed1:
                 stage[1 if first else 2].append(point(mu, phi, k0, SEEDS[0]))
                 continue
@@ -148,8 +158,9 @@ def next_batch(outdir, mus, quick=False):
                 pk = packing_kappa(bykappa, s)
                 if pk is None:
                     stage[4].append(point(mu, phi, rigid, s))
-                elif not pk[1]:  # collapsed where the first packing was not: up its own ladder
-                    up = [k for k in LADDER if k > pk[0]]
+                elif not pk[1]:  # collapsed where the first packing was not: up its own ladder,
+                    # not below the first packing's rigid-rough k~
+                    up = [k for k in LADDER if k > pk[0] and k >= rigid]
                     if up:
                         stage[4].append(point(mu, phi, up[0], s))
     def below(p):    # how far from rigid-rough the point is likely to be (0: no run to tell)
