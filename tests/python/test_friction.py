@@ -116,6 +116,10 @@ def test_vanishing_phi_is_the_largest_indistinguishable_from_zero():
     stats = {0.35: s(0.1, 0.2), 0.40: s(-0.3, 0.2), 0.45: s(1.0, 0.1), 0.50: s(5.0, 0.2)}
     assert f.vanishing_phi(stats, "eta22") == 0.40
     assert f.vanishing_phi({0.5: s(5.0, 0.2)}, "eta22") is None
+    # a dense mean whose packings scatter widely (within 2 errors of 0) is not a vanishing one
+    stats[0.58] = s(9.9e4, 7.8e4)
+    assert f.vanishing_phi(stats, "eta22") == 0.40
+    assert f.vanishing_phi({0.35: s(1.0, 0.1), 0.58: s(9.9e4, 7.8e4)}, "eta22") is None
 
 
 def test_lambda1_row_spread_over_mu_and_zarragas_value():

@@ -245,11 +245,17 @@ def collapse_rms(curves, ref_mu, name, reduced):
 
 
 def vanishing_phi(stats, name):
-    """The largest phi at which the mean of ``name`` is within NONZERO_SIGMAS standard errors of
-    zero (None if every phi has it distinguishable from zero)."""
-    zero = [p for p, (s, *_r) in stats.items()
-            if not abs(s[name][0]) > NONZERO_SIGMAS * (s[name][1] if math.isfinite(s[name][1]) else 0.0)]
-    return max(zero) if zero else None
+    """The largest phi up to which, from the most dilute phi run, every mean of ``name`` is within
+    NONZERO_SIGMAS standard errors of zero (None if the most dilute one is distinguishable from
+    zero). The paper's claim is about the dilute end: a mean near phi_m whose packings scatter
+    widely is not a vanishing one."""
+    last = None
+    for p in sorted(stats):
+        m, e = stats[p][0][name][:2]
+        if abs(m) > NONZERO_SIGMAS * (e if math.isfinite(e) else 0.0):
+            break
+        last = p
+    return last
 
 
 def contact_dominance_limit(stats, pm):
@@ -426,8 +432,9 @@ def vanish_lines(allstats, phims):
         cells.append("every phi run" if lim is None else f"above phi/phi_m {lim:.2f}")
         rows.append(f"| {mu:g} | " + " | ".join(cells) + " |")
     return (["### Where eta_22 and eta_33 vanish, and where contacts dominate", "",
-             f"The largest phi whose mean is within {NONZERO_SIGMAS:g} standard errors of zero (the "
-             "paper draws those points by their standard deviation), and the phi/phi_m above which "
+             "The largest phi up to which every mean, from the most dilute phi run, is within "
+             f"{NONZERO_SIGMAS:g} standard errors of zero (the paper draws those points by their standard "
+             "deviation), and the phi/phi_m above which "
              "the contact part exceeds the lubrication part in every normal component.", "",
              "| mu | eta_22 indistinguishable from 0 up to | eta_33 indistinguishable from 0 up to | "
              "contacts dominate |", "|---|---|---|---|"] + rows + [""])
