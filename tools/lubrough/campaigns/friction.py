@@ -136,13 +136,14 @@ def next_batch(outdir, mus, quick=False):
     stage = {1: [], 2: [], 3: [], 4: []}
     for mu in mus:
         phis, pm = phis_of(found, mu)
+        planned = set(PHIS_FIRST) | set(near_of(pm))
         for phi in phis:
             bykappa = found.get((mu, phi), {})
             first = phi in PHIS_FIRST
             k0 = start_kappa(phi / (convention.PHIM if first else pm))
             seed1 = {k: s[SEEDS[0]] for k, s in bykappa.items() if SEEDS[0] in s}
-            if seed1 and k0 not in seed1 and not (first or phi in near_of(pm)):
-                k0 = min(seed1)      # a phi the sweep did not plan: its first packing's runs stand
+            if phi not in planned:
+                k0 = min(seed1)      # a phi the sweep did not plan (phis_of): its first packing's runs stand
             if k0 not in seed1:
                 stage[1 if first else 2].append(point(mu, phi, k0, SEEDS[0]))
                 continue
@@ -163,6 +164,7 @@ def next_batch(outdir, mus, quick=False):
                     up = [k for k in LADDER if k > pk[0] and k >= rigid]
                     if up:
                         stage[4].append(point(mu, phi, up[0], s))
+
     def below(p):    # how far from rigid-rough the point is likely to be (0: no run to tell)
         runs = found.get((p["mu"], p["phi"]), {})
         down = [k for k in runs if k < p["kappa"] and p["seed"] in runs[k]]

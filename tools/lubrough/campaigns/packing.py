@@ -10,7 +10,6 @@ the run prints its solid volume fraction (the line "solid volume fraction of the
 
 import csv
 import math
-import os
 import subprocess
 import tempfile
 
@@ -57,13 +56,9 @@ def measure(seed, N, nprocs, phi=0.5):
     cmd = [str(runners.lmp_binary()), "-in", str(REPO / "examples" / "in.shear"), "-log", "none",
            "-nocite", "-var", "N", str(N), "-var", "seed", str(seed), "-var", "phi", str(phi),
            "-var", "strain", "0.01"]
-    env = dict(os.environ)
-    if nprocs > 1:      # as the sweeps launch their ranks (lubrough.sweep.runners)
-        cmd = [os.environ.get(runners.MPIEXEC_ENV) or "mpirun", "-np", str(nprocs)] + cmd
-        for k in ("OMPI_ALLOW_RUN_AS_ROOT", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "OMPI_MCA_rmaps_base_oversubscribe"):
-            env.setdefault(k, "1")
     with tempfile.TemporaryDirectory() as d:
-        res = subprocess.run(cmd, cwd=d, capture_output=True, text=True, timeout=3600, env=env)
+        res = subprocess.run(runners.mpi_command(cmd, nprocs), cwd=d, capture_output=True, text=True,
+                             timeout=3600, env=runners.launch_env())
     val = parse(res.stdout)
     if res.returncode != 0 or val is None:
         raise sweep.SweepError(f"in.shear (seed {seed}, N {N}, {nprocs} ranks) printed no solid volume "
@@ -124,7 +119,7 @@ def packing_section(outdir):
 
 def at_solid(rows_by_phi, ratio):
     """{solid phi: row} of {nominal phi: row}, one packing of that solid/nominal ratio."""
-    return {round(phi * ratio, 4): r for phi, r in rows_by_phi.items()}
+    return {phi * ratio: r for phi, r in rows_by_phi.items()}
 
 
 def large_sets(outdir):
@@ -141,8 +136,8 @@ def large_sets(outdir):
 def _merit_at(rows_by_phi, ratio):
     """convention.merit of eta_22 and eta_33 against the paper's fits with each row's phi scaled by
     ``ratio`` (1: the nominal phi)."""
-    stats = {phi * ratio: {q: (float(r[q]),) for q in ("eta22", "eta33")} for phi, r in rows_by_phi.items()}
-    return convention.merit(stats)
+    return convention.merit({phi: {q: (float(r[q]),) for q in ("eta22", "eta33")}
+                             for phi, r in at_solid(rows_by_phi, ratio).items()})
 
 
 def solid_lines(outdir):

@@ -50,7 +50,7 @@ def run_large(outdir, quick=False):
 def _progress(outdir, scene, p):
     """Strain run so far by an unfinished point: its windows (one per strain unit, the examples'
     default window; the first at step 0), None if it has not started."""
-    f = large_file(outdir, scene).with_suffix(".d") / sweep._slug(p) / f"phi.{scene}.windows.txt"
+    f = sweep._default_workdir(large_file(outdir, scene)) / sweep._slug(p) / f"phi.{scene}.windows.txt"
     if not f.exists():
         return None
     try:

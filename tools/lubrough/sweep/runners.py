@@ -168,10 +168,25 @@ def subprocess_command(job, point, workdir, nprocs=1, lmp=None, mpiexec=None, mp
     cmd = [str(lmp_binary(lmp)), "-in", str(workdir / "in.sweep"), "-log", str(workdir / "log.lammps"),
            "-screen", "none", "-cite", str(workdir / "log.cite")]
     cmd += _varargs(point, workdir / "results.txt")
-    if int(nprocs) > 1:
-        mpi = mpiexec or os.environ.get(MPIEXEC_ENV) or "mpirun"
-        cmd = [mpi] + list(mpiexec_args) + ["-np", str(int(nprocs))] + cmd
-    return cmd
+    return mpi_command(cmd, nprocs, mpiexec, mpiexec_args)
+
+
+def mpi_command(cmd, nprocs, mpiexec=None, mpiexec_args=()):
+    """``cmd`` under mpiexec -np K when K > 1 (mpiexec: the argument, else $LUBROUGH_MPIEXEC, else
+    mpirun), as it is for one rank."""
+    if int(nprocs) <= 1:
+        return list(cmd)
+    mpi = mpiexec or os.environ.get(MPIEXEC_ENV) or "mpirun"
+    return [mpi] + list(mpiexec_args) + ["-np", str(int(nprocs))] + list(cmd)
+
+
+def launch_env():
+    """The environment of a LAMMPS subprocess: Open MPI allowed to run as root and oversubscribed."""
+    env = dict(os.environ)
+    env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
+    env.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+    env.setdefault("OMPI_MCA_rmaps_base_oversubscribe", "1")
+    return env
 
 
 def run_subprocess(job, point, workdir, nprocs=1, lmp=None, mpiexec=None, mpiexec_args=(),
@@ -180,10 +195,7 @@ def run_subprocess(job, point, workdir, nprocs=1, lmp=None, mpiexec=None, mpiexe
     workdir = Path(workdir)
     results_file, _ = _prepare_point(job, workdir, resume_step)
     cmd = subprocess_command(job, point, workdir, nprocs, lmp, mpiexec, mpiexec_args)
-    env = dict(os.environ)
-    env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
-    env.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
-    env.setdefault("OMPI_MCA_rmaps_base_oversubscribe", "1")
+    env = launch_env()
     try:
         proc = subprocess.run(cmd, cwd=str(workdir), capture_output=True, text=True, timeout=timeout,
                               env=env)
