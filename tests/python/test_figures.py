@@ -106,3 +106,26 @@ def test_height_rows_against_the_la_model(tmp_path):
 
 def test_nearby_phi_print_apart():
     assert [figures._phi(p) for p in (0.4, 0.35, 0.55, 0.5453, 0.6225)] == ["0.40", "0.35", "0.55", "0.5453", "0.6225"]
+
+
+def test_viscosity_row_leaves_out_points_that_are_not_rigid_rough():
+    from lubrough import correlations as corr
+    rows = {phi: {"eta22": float(corr.chevremont_eta22(phi, phim=0.58)) * 1.1,
+                  "eta33": float(corr.chevremont_eta33(phi, phim=0.58)) * 1.1, "ncontact": 100.0, "ncollapsed": 0.0}
+            for phi in (0.40, 0.45, 0.50, 0.53)}
+    text, verdict = figures.viscosity_row(rows, "set")
+    assert verdict == "agree" and "largest deviation 10% over phi 0.40, 0.45, 0.50, 0.53" in text
+    # a dense point whose contacts collapse (2 %) and whose eta is far above the fit: left out, named
+    rows[0.54] = {"eta22": 1e5, "eta33": 1e5, "ncontact": 100.0, "ncollapsed": 2.0}
+    text, verdict = figures.viscosity_row(rows, "set")
+    assert verdict == "agree" and "(not rigid-rough, left out: phi 0.54)" in text
+    # the friction sweep's means carry the point's own flag (every packing rigid-rough)
+    rows[0.54] = {"eta22": 1e5, "eta33": 1e5, "rigid": True}
+    assert figures.viscosity_row(rows, "set")[1] == "disagree"
+
+
+def test_phim_row_fits_the_rigid_rough_points_only():
+    rows = {phi: {"etar": (1.0 - phi / 0.58) ** -2, "ncontact": 100.0, "ncollapsed": 0.0} for phi in (0.40, 0.45, 0.50)}
+    rows[0.57] = {"etar": 10.0, "ncontact": 100.0, "ncollapsed": 30.0}     # collapsed: a softer eta_r
+    text, verdict = figures.phim_row(rows, "set")
+    assert verdict == "agree" and "phi_m 0.580" in text and "left out: phi 0.57" in text

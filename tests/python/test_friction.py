@@ -219,3 +219,64 @@ def test_a_phi_the_sweep_did_not_plan_takes_its_packings_to_the_first_ones_rigid
     write(tmp_path, [f.point(mu, phi, 3e8, SEEDS[0])])
     batch = f.next_batch(tmp_path, (mu,))
     assert sorted((p["phi"], p["kappa"], p["seed"]) for p in batch) == [(phi, 3e8, s) for s in sorted(SEEDS[1:])]
+
+
+def _ratios(outdir, ratios):
+    """A packing table (part packing-phi) with the given {seed: solid/nominal ratio} at N 1000."""
+    from lubrough.campaigns import common
+    with open(common.packing_file(outdir), "w", newline="") as fh:
+        w = csv.DictWriter(fh, ("seed", "N", "nprocs", "phi", "phi_solid", "ratio"))
+        w.writeheader()
+        for seed, r in ratios.items():
+            w.writerow({"seed": seed, "N": 1000, "nprocs": 1, "phi": 0.5, "phi_solid": 0.5 * r, "ratio": r})
+
+
+def test_phim_and_collapse_at_the_solid_phi_of_each_packing(tmp_path):
+    # each packing follows Maron-Pierce at phi_m 0.60 in its own solid phi (the paper's phi); the
+    # packings' solid/nominal ratios differ by 2 %, as in.shear's do at N = 1000
+    ratio = dict(zip(SEEDS, (1.006, 1.016, 1.002)))
+    _ratios(tmp_path, ratio)
+    phis = (0.40, 0.45, 0.50, 0.53, 0.55)
+    rows = []
+    for mu, pm in ((0.3, 0.62), (0.5, 0.60)):
+        for phi in phis:
+            for s in SEEDS:
+                p = f.point(mu, phi, 1e7, s)
+                eta = (1.0 - phi * ratio[s] / pm) ** -2
+                rows.append(dict(p, key=sweep.point_key(p), etar=eta, eta11=eta, eta22=eta, eta33=eta,
+                                 etar_err=0.1, eta11_err=0.1, eta22_err=0.1, eta33_err=0.1, ncontact=1000.0,
+                                 ncollapsed=0.0, n_samples=450, n_discarded=50, wall_s=1.0))
+    with open(f.sweep_file(tmp_path), "w", newline="") as fh:
+        w = csv.DictWriter(fh, COLS)
+        w.writeheader()
+        w.writerows(rows)
+    stats = f.sweep_stats(tmp_path)
+    assert f.phim_of(stats[0.5]) == pytest.approx(0.60, abs=1e-9)
+    assert f.phim_of(stats[0.3]) == pytest.approx(0.62, abs=1e-9)
+    mean = np.mean(list(ratio.values()))
+    assert stats[0.5][0.50][0]["phi_solid"] == pytest.approx(0.50 * mean)
+    # without the ratios (the nominal phi) the same rows give a phi_m lower by about the mean ratio
+    (tmp_path / "packing_phi.csv").unlink()
+    nominal = f.phim_of(f.sweep_stats(tmp_path)[0.5])
+    assert nominal == pytest.approx(0.60 / mean, abs=2e-3) and abs(nominal - 0.60) > 3e-3
+
+
+def test_the_collapse_takes_rigid_rough_points_only():
+    # one law in phi/phi_m for both mu; a point of mu 0.3 inside the window that is not rigid-rough
+    # (its contacts carry the stress: eta 100 times the law) is left out
+    def stats(pm, soft=None):
+        out = {}
+        for phi in np.linspace(0.62 * pm, 0.94 * pm, 6):
+            x = phi / pm
+            eta = (x / (1 - x)) ** 2 * (100.0 if phi == soft else 1.0)
+            s = {q: (eta, 0.1, 3) for q in ("eta11", "eta22", "eta33")}
+            s["etar"], s["phi_solid"] = (eta, 0.1, 3), None
+            out[phi] = (s, 1e7, phi != soft, [])
+        return out
+    st = {0.5: stats(0.58), 0.3: stats(0.60)}
+    soft = sorted(st[0.3])[3]
+    st[0.3] = stats(0.60, soft=soft)
+    phims = {0.5: 0.58, 0.3: 0.60}
+    curves = f._curves(st, phims)
+    assert len(curves[0.3][1]) == 5 and soft not in curves[0.3][1]
+    assert f.collapse_rms(curves, 0.5, "eta22", reduced=True) == pytest.approx(0.0, abs=2e-2)

@@ -49,3 +49,28 @@ def test_points_that_follow_the_fit_at_their_solid_phi_have_zero_merit_there():
     assert at_solid[0] == pytest.approx(0.0, abs=1e-12)
     assert at_nominal[0] > 0.05                       # the nominal phi put them above the fit
     assert at_solid[2] == pytest.approx([ratio * p for p in sorted(rows)])
+
+
+def test_solid_phi_of_a_point_is_the_mean_over_its_measured_packings():
+    from lubrough.campaigns import common, convention
+    ratios = {(1, 1000, 1): 1.01, (2, 1000, 1): 1.02, (1, 10000, 2): 1.005}
+    rows = [{"phi": "0.5", "seed": "1", "N": "1000"}, {"phi": "0.5", "seed": "2", "N": "1000"}]
+    assert common.solid_phi(rows, ratios) == pytest.approx(0.5 * 1.015)
+    assert common.row_solid_phi({"phi": 0.5, "seed": 1, "N": 10000}, ratios, nprocs=2) == pytest.approx(0.5025)
+    # a packing not measured (or the other rank count): no solid phi, the point stays at its nominal one
+    assert common.solid_phi(rows + [{"phi": "0.5", "seed": "3", "N": "1000"}], ratios) is None
+    assert common.row_solid_phi({"phi": 0.5, "seed": 1, "N": 10000}, ratios) is None
+    assert convention.phi_of(0.5, {"phi_solid": None}) == 0.5
+
+
+def test_the_convention_merit_is_taken_at_the_solid_phi():
+    from lubrough import correlations as corr
+    from lubrough.campaigns import convention
+    ratio = 1.008
+    stats = {phi: {"eta22": (float(corr.chevremont_eta22(phi * ratio)),),
+                   "eta33": (float(corr.chevremont_eta33(phi * ratio)),), "phi_solid": phi * ratio}
+             for phi in (0.40, 0.45, 0.50, 0.53, 0.55)}
+    m = convention.merit(stats)
+    assert m[0] == pytest.approx(0.0, abs=1e-12)
+    # 0.55 x 1.008 = 0.5544 is beyond 0.95 x 0.58 = 0.551: out of the window at its solid phi
+    assert m[2] == pytest.approx([p * ratio for p in (0.40, 0.45, 0.50, 0.53)])

@@ -4,6 +4,7 @@ the tables several campaigns read, the runner of checkpointed in.shear points, a
 and report helpers (means of packings, Maron-Pierce phi_m, the steady-profile test, the agreement
 of resuspension with shear)."""
 
+import csv
 import math
 from pathlib import Path
 
@@ -122,6 +123,40 @@ def write_means(path, rows):
     cols = list(rows[0])
     Path(path).write_text(",".join(cols) + "\n" + "".join(
         ",".join(r[c] if c == "rolling" else repr(float(r[c])) for c in cols) + "\n" for r in rows))
+
+
+def packing_file(outdir):
+    """The solid/nominal volume fraction of each campaign packing (part packing-phi)."""
+    return outdir / "packing_phi.csv"
+
+
+def read_ratios(outdir):
+    """{(seed, N, nprocs): phi_solid / phi} of the measured packings ({} if not measured)."""
+    path = packing_file(outdir)
+    if not path.exists():
+        return {}
+    with open(path, newline="") as fh:
+        return {(int(r["seed"]), int(r["N"]), int(r["nprocs"])): float(r["ratio"]) for r in csv.DictReader(fh)}
+
+
+def row_ratio(row, ratios, nprocs=1):
+    """The solid/nominal ratio of the packing one result row ran on (its seed and N, ``nprocs``
+    MPI ranks) from ``ratios`` (read_ratios); None if that packing has not been measured."""
+    return ratios.get((int(float(row["seed"])), int(float(row["N"])), nprocs))
+
+
+def row_solid_phi(row, ratios, nprocs=1):
+    """The solid volume fraction of one result row; None if its packing has not been measured."""
+    r = row_ratio(row, ratios, nprocs)
+    return None if r is None else float(row["phi"]) * r
+
+
+def solid_phi(rows, ratios, nprocs=1):
+    """The solid volume fraction of a point run on the packings ``rows``: the mean of their solid
+    fractions (to first order in their spread, the phi at which the mean over the packings is
+    taken); None unless every packing has been measured."""
+    vals = [row_solid_phi(r, ratios, nprocs) for r in rows]
+    return None if not vals or None in vals else float(sum(vals) / len(vals))
 
 
 def combine(rows, name):

@@ -25,7 +25,8 @@ from .. import correlations as corr
 from .. import plots, sweep
 from . import yade_authors
 from .common import (CHECKPOINT, PHIM, PHIS, SEEDS, SERIES, STEADY, STRAIN, TRUNCATION, WINDOW, _fmt,
-                     collapsed_fraction, combine, paper_file, phim_fit, steady_window)
+                     collapsed_fraction, combine, paper_file, phim_fit, read_ratios, row_solid_phi, solid_phi,
+                     steady_window)
 
 #: the conventions: name -> (pair settings, what it is in Yade's history)
 CONVENTIONS = {
@@ -154,9 +155,12 @@ def collect(outdir):
     return groups
 
 
-def point_stats(rows):
-    """The means over the packings of one point and its derived quantities."""
+def point_stats(rows, ratios=None, nprocs=1):
+    """The means over the packings of one point and its derived quantities; "phi_solid" its solid
+    volume fraction (common.solid_phi of the packings' ``ratios``, read_ratios; None where a
+    packing has not been measured)."""
     out = {q: combine(rows, q) for q in ("etar", "eta11", "eta22", "eta33")}
+    out["phi_solid"] = solid_phi(rows, ratios or {}, nprocs)
     l1 = np.array([float(r["eta11"]) / float(r["eta22"]) for r in rows])
     l3 = np.array([float(r["eta33"]) / float(r["eta22"]) for r in rows])
     out["lambda1"], out["lambda3"] = float(l1.mean()), float(l3.mean())
@@ -168,11 +172,20 @@ def point_stats(rows):
     return out
 
 
+def phi_of(phi, s):
+    """The volume fraction at which a point meets the paper's fits: its solid one (the paper's phi
+    is the solid fraction of its spheres), its nominal ``phi`` where that is not known."""
+    solid = s.get("phi_solid")
+    return phi if solid is None else solid
+
+
 def merit(stats, phim=PHIM, rng=MERIT_RANGE):
     """The figure of merit of one convention: RMS of ln(ours / paper's fit) of eta_22 and eta_33
-    over the phi with rng[0] < phi/phi_m < rng[1]; the largest |ratio - 1| there; the phi used."""
+    over the points with rng[0] < phi/phi_m < rng[1], each at its solid phi (phi_of); the largest
+    |ratio - 1| there; the (solid) phi used."""
     logs, phis = [], []
-    for phi, s in sorted(stats.items()):
+    for key, s in sorted(stats.items()):
+        phi = phi_of(key, s)
         if not rng[0] < phi / phim < rng[1]:
             continue
         phis.append(phi)
@@ -193,13 +206,16 @@ def boyer_etar(phi):
 def convention_section(outdir):
     """The report section "Which convention reproduces the paper"."""
     groups = collect(outdir)
+    ratios = read_ratios(outdir)
     lines = ["## Which convention reproduces the paper", "",
              "Homogeneous shear (examples/in.shear, N = 1000, mu 0.5, eps 1e-3, 4.5 strain units, "
              "pymbar's transient cut, errors the spread of the packings) at each convention: a "
              "setting of pair lubrough that one state of Yade's LubricationPhys integrates "
-             "(doc/validation/yade-history.md). '/ paper' divides by the paper's fits "
-             "(lubrough.correlations.chevremont_eta22/33, phi_m 0.58), '/ Boyer' eta_r by Boyer "
-             "2011's law (phi_m 0.585); lambda_1 = eta_11/eta_22, lambda_3 = eta_33/eta_22; "
+             "(doc/validation/yade-history.md). 'phi' is in.shear's nominal phi, 'solid phi' the "
+             "solid volume fraction of the point's packings (section 'The volume fraction of the "
+             "shear packings'), which is the paper's phi: '/ paper' divides by the paper's fits "
+             "(lubrough.correlations.chevremont_eta22/33, phi_m 0.58) and '/ Boyer' eta_r by Boyer "
+             "2011's law (phi_m 0.585), both at the solid phi; lambda_1 = eta_11/eta_22, lambda_3 = eta_33/eta_22; "
              "'contacts' per sphere, 'collapsed' the fraction of contacts with a collapsed gap. The "
              "grid runs at St = Re_p = 3e-2 (in.shear's capped step); the rows at St 3e-3 are the "
              "paper-scale shear's N = 1000 points (above), the check that St does not matter here.",
@@ -211,25 +227,27 @@ def convention_section(outdir):
     lines.append("")
     if not groups:
         return lines + ["(no point has finished yet)", ""]
-    lines += ["| convention | St | k~ | phi | packings | eta_r | / Boyer | eta_11 | eta_22 | / paper | "
+    lines += ["| convention | St | k~ | phi | solid phi | packings | eta_r | / Boyer | eta_11 | eta_22 | / paper | "
               "eta_33 | / paper | lambda_1 | lambda_3 | contacts | collapsed | steady (strain) |",
-              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     bysetting = {}
     for key in sorted(groups, key=lambda k: (ORDER.index(k[0]), -k[1], k[2], k[3])):
         name, st, kappa, phi = key
-        s = point_stats(groups[key])
+        s = point_stats(groups[key], ratios)
         bysetting.setdefault((name, st, kappa), {})[phi] = s
-        p22 = float(corr.chevremont_eta22(phi, phim=PHIM))
-        p33 = float(corr.chevremont_eta33(phi, phim=PHIM))
+        x = phi_of(phi, s)
+        p22 = float(corr.chevremont_eta22(x, phim=PHIM))
+        p33 = float(corr.chevremont_eta33(x, phim=PHIM))
         lines.append(
-            f"| {name} | {st:g} | {kappa:g} | {phi:.2f} | {s['n']} | {_fmt(*s['etar'][:2], 4)} | "
-            f"{s['etar'][0] / boyer_etar(phi):.2f} | {_fmt(*s['eta11'][:2])} | {_fmt(*s['eta22'][:2])} | "
+            f"| {name} | {st:g} | {kappa:g} | {phi:.2f} | {solid_cell(s)} | {s['n']} | {_fmt(*s['etar'][:2], 4)} | "
+            f"{s['etar'][0] / boyer_etar(x):.2f} | {_fmt(*s['eta11'][:2])} | {_fmt(*s['eta22'][:2])} | "
             f"{s['eta22'][0] / p22:.2f} | {_fmt(*s['eta33'][:2])} | {s['eta33'][0] / p33:.2f} | "
             f"{s['lambda1']:.3g} | {s['lambda3']:.3g} | {s['contacts']:.2f} | {s['collapsed']:.2g} | "
             f"{s['steady']:.2f} |")
-    lines += ["", "Per convention: phi_m from a Maron-Pierce fit of eta_r over its phi, and the figure "
-              "of merit, the RMS of ln(ours / paper's fit) of eta_22 and eta_33 over 0.6 < phi/0.58 < "
-              "0.95 (phi 0.40 ... 0.55), with the largest |ratio - 1| there. A convention reproduces "
+    lines += ["", "Per convention: phi_m from a Maron-Pierce fit of eta_r over its solid phi, and the "
+              "figure of merit, the RMS of ln(ours / paper's fit) of eta_22 and eta_33 over the points "
+              "with 0.6 < solid phi/0.58 < 0.95, with the largest |ratio - 1| there ('phi' lists their "
+              "solid phi). A convention reproduces "
               f"the paper when that largest deviation is below {MERIT_TOL:.0%} and |phi_m - 0.58| "
               "<= 0.01.", "",
               "| convention | St | k~ | phi | packings (fewest) | phi_m | RMS ln(ours/paper) | largest "
@@ -238,7 +256,8 @@ def convention_section(outdir):
     for (name, st, kappa), stats in sorted(bysetting.items(), key=lambda kv: (ORDER.index(kv[0][0]), -kv[0][1], kv[0][2])):
         walls += sum(s["wall_s"] for s in stats.values())
         ph = sorted(stats)
-        fit = phim_fit(ph, [stats[p]["etar"][0] for p in ph]) if kappa == KAPPA_GRID else None
+        fit = (phim_fit([phi_of(p, stats[p]) for p in ph], [stats[p]["etar"][0] for p in ph])
+               if kappa == KAPPA_GRID else None)
         m = merit(stats)
         nmin = min(s["n"] for s in stats.values())
         ok = (m is not None and fit is not None and m[1] < MERIT_TOL and abs(fit - PHIM) <= 0.01
@@ -247,7 +266,7 @@ def convention_section(outdir):
             verdicts.append((name, st, kappa))
         if m is None:      # no phi in the window (the rigid-rough search's single phi)
             continue
-        lines.append(f"| {name} | {st:g} | {kappa:g} | {', '.join(f'{p:.2f}' for p in ph)} | {nmin} | "
+        lines.append(f"| {name} | {st:g} | {kappa:g} | {', '.join(f'{p:.4f}' for p in m[2])} | {nmin} | "
                      f"{'—' if fit is None else f'{fit:.3f}'} | "
                      f"{'—' if m is None else f'{m[0]:.3f}'} | {'—' if m is None else f'{m[1]:.2f}'} | "
                      f"{'yes' if ok else 'no'} |")
@@ -267,6 +286,11 @@ def convention_section(outdir):
     return lines
 
 
+def solid_cell(s):
+    """A point's solid phi as the tables print it."""
+    return "—" if s.get("phi_solid") is None else f"{s['phi_solid']:.4f}"
+
+
 def default_at(outdir, N):
     """{phi: row} of the default (c2_on) at size N from the paper-scale shear (St 3e-3)."""
     return {round(float(r["phi"]), 4): r for r in sweep.read_results(paper_file(outdir, "yes"))
@@ -280,25 +304,30 @@ def large_lines(outdir):
     if not after:
         return []
     before = default_at(outdir, LARGE_N)
+    ratios = read_ratios(outdir)
     lines = [f"### N = 10^4: the default and the paper convention ({PAPER})", "",
-             "eta_22 and eta_33 over the paper's fits at the paper's N (one packing each): the default "
+             "eta_22 and eta_33 over the paper's fits at the paper's N (one packing each, so one solid "
+             "phi each: the default ran on 2 MPI ranks, which draw other radii than 1): the default "
              "(c2_on) from the paper-scale shear above (St 3e-3), the examples' `-var convention paper` "
-             f"({PAPER}) at St {REP:g}.", "",
-             "| phi | eta_22 c2_on | / paper | eta_22 paper convention | / paper | eta_33 c2_on | / paper | "
-             "eta_33 paper convention | / paper | eta_r paper convention | / Boyer |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             f"({PAPER}) at St {REP:g}; '/ paper' and '/ Boyer' at each point's solid phi.", "",
+             "| phi | solid phi c2_on | eta_22 c2_on | / paper | eta_33 c2_on | / paper | solid phi paper "
+             "convention | eta_22 paper convention | / paper | eta_33 paper convention | / paper | eta_r paper "
+             "convention | / Boyer |", "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for phi in sorted(after):
-        a, b = after[phi], before.get(phi)
-        p22 = float(corr.chevremont_eta22(phi, phim=PHIM))
-        p33 = float(corr.chevremont_eta33(phi, phim=PHIM))
         cells = []
-        for q, ref in (("eta22", p22), ("eta33", p33)):
-            if b is None:
-                cells += ["—", "—"]
-            else:
-                cells += [_fmt(float(b[q]), float(b[q + "_err"])), f"{float(b[q]) / ref:.2f}"]
-            cells += [_fmt(float(a[q]), float(a[q + "_err"])), f"{float(a[q]) / ref:.2f}"]
-        cells += [_fmt(float(a["etar"]), float(a["etar_err"]), 4), f"{float(a['etar']) / boyer_etar(phi):.2f}"]
+        for row, nprocs in ((before.get(phi), 2), (after[phi], 1)):
+            if row is None:
+                cells += ["—"] * 5
+                continue
+            x = row_solid_phi(row, ratios, nprocs)
+            cells.append("—" if x is None else f"{x:.4f}")
+            x = phi if x is None else x
+            for q, fit in (("eta22", corr.chevremont_eta22), ("eta33", corr.chevremont_eta33)):
+                cells += [_fmt(float(row[q]), float(row[q + "_err"])),
+                          f"{float(row[q]) / float(fit(x, phim=PHIM)):.2f}"]
+        a = after[phi]
+        x = row_solid_phi(a, ratios, 1) or phi
+        cells += [_fmt(float(a["etar"]), float(a["etar_err"]), 4), f"{float(a['etar']) / boyer_etar(x):.2f}"]
         lines.append(f"| {phi:.2f} | " + " | ".join(cells) + " |")
     return lines + [""]
 
@@ -392,7 +421,7 @@ def axis_lines(bysetting):
         c1, c2 = at.get(("c1_off", KAPPA_GRID), {}).get(phi), at.get(("c2_off", KAPPA_GRID), {}).get(phi)
         pos = "—"
         if c1 and c2 and c2["eta22"][0] > c1["eta22"][0] > 0:
-            paper = float(corr.chevremont_eta22(phi, phim=PHIM))
+            paper = float(corr.chevremont_eta22(phi_of(phi, c2), phim=PHIM))
             pos = f"{math.log(paper / c1['eta22'][0]) / math.log(c2['eta22'][0] / c1['eta22'][0]):.2f}"
         rows.append(f"| {phi:.2f} | " + " | ".join(cells) + f" | {pos} |")
     if not rows:
@@ -427,15 +456,16 @@ def verdict_lines(bysetting, verdicts):
     ranking = "; ".join(f"{k[0]} {r:.2f}" for r, k, _ in scored)
     text += (f" Figure of merit at St {REP:g}, k~ {KAPPA_GRID:g} (RMS of ln(ours/paper), smaller is "
              f"closer): {ranking}. The closest, {best[0]}, deviates by up to {m[1]:.0%} over phi "
-             f"{', '.join(f'{p:.2f}' for p in m[2])}.")
+             f"{', '.join(f'{p:.4f}' for p in m[2])}.")
     out = [text, ""]
     if verdicts:
         return out
     # what is left: which conventions lie below the paper's fit and which above, over the window
     below, above, across, mostly_below = [], [], [], set()
     for (name, _, _), stats in sorted(grid.items(), key=lambda kv: ORDER.index(kv[0][0])):
-        r = [stats[p]["eta22"][0] / float(corr.chevremont_eta22(p, phim=PHIM)) for p in stats
-             if MERIT_RANGE[0] < p / PHIM < MERIT_RANGE[1]]
+        xs = {p: phi_of(p, s) for p, s in stats.items()}
+        r = [stats[p]["eta22"][0] / float(corr.chevremont_eta22(x, phim=PHIM)) for p, x in xs.items()
+             if MERIT_RANGE[0] < x / PHIM < MERIT_RANGE[1]]
         if not r:
             continue
         desc = f"{name} ({min(r):.2f} to {max(r):.2f})"
@@ -458,8 +488,9 @@ def far_band_lines(outdir, bysetting):
     if eff is None or not c2:
         return []
     st, ratio, aborted = eff
-    r = [c2[p]["eta22"][0] / float(corr.chevremont_eta22(p, phim=PHIM)) * ratio for p in c2
-         if MERIT_RANGE[0] < p / PHIM < MERIT_RANGE[1]]
+    xs = {p: phi_of(p, s) for p, s in c2.items()}
+    r = [c2[p]["eta22"][0] / float(corr.chevremont_eta22(x, phim=PHIM)) * ratio for p, x in xs.items()
+         if MERIT_RANGE[0] < x / PHIM < MERIT_RANGE[1]]
     return [f"**The far-band torque.** In Yade with the authors' protocol (section below) the rolling and "
             f"twisting torques of scheme 2 with MaxDist 2, which act only beyond one mean radius and "
             f"are anti-dissipative there, multiply eta_22 by {ratio:.2f} at St {st:g}. That factor would "
@@ -479,19 +510,20 @@ def plot_ratios(bysetting, out):
         stats = bysetting.get((name, REP, KAPPA_GRID))
         if not stats:
             continue
-        ph = np.array(sorted(stats))
+        keys = sorted(stats)
+        ph = np.array([phi_of(p, stats[p]) for p in keys])
         mk = plots.MARKERS[i % len(plots.MARKERS)]
         for ax, q, ref in ((axes[0], "etar", boyer_etar),
                            (axes[1], "eta22", lambda p: float(corr.chevremont_eta22(p, phim=PHIM))),
                            (axes[2], "eta33", lambda p: float(corr.chevremont_eta33(p, phim=PHIM)))):
-            r = np.array([stats[p][q][0] / ref(p) for p in ph])
-            e = np.array([stats[p][q][1] / ref(p) for p in ph])
+            r = np.array([stats[p][q][0] / ref(x) for p, x in zip(keys, ph)])
+            e = np.array([stats[p][q][1] / ref(x) for p, x in zip(keys, ph)])
             ax.errorbar(ph, r, yerr=np.where(np.isfinite(e), e, 0.0), marker=mk, capsize=2, label=name)
     for ax, title in zip(axes, ("eta_r / Boyer 2011", "eta_22 / paper's fit", "eta_33 / paper's fit")):
         ax.axhspan(1 - MERIT_TOL, 1 + MERIT_TOL, color="0.9")
         ax.axhline(1.0, color="k", lw=0.8)
         ax.set_yscale("log")
-        ax.set_xlabel("phi")
+        ax.set_xlabel("solid phi")
         ax.set_title(title)
     axes[0].legend(fontsize=8)
     fig.tight_layout()

@@ -16,7 +16,7 @@ import numpy as np
 from .. import correlations as corr
 from .. import sbm
 from . import convention, friction, packing, predicted, resusp_large
-from .common import PHIM, WINDOW, collapsed_fraction, finite_number, phim_fit
+from .common import PHIM, WINDOW, collapsed_fraction, finite_number, phim_fit, read_ratios
 
 TOL_VISC, TOL_PHIM, TOL_L3 = 0.25, 0.01, 0.05
 
@@ -32,9 +32,19 @@ def _in_window(phi, phim=PHIM):
     return WINDOW[0] < phi / phim < WINDOW[1]
 
 
+def rigid_rough(row):
+    """Whether a point is rigid-rough (the issue's setting): its "rigid" flag where the caller
+    has one (friction.means: every packing), else fewer than 1 % of its contacts collapsed."""
+    if "rigid" in row:
+        return bool(row["rigid"])
+    return "ncontact" not in row or collapsed_fraction(row) < convention.RIGID_MAX_COLLAPSED
+
+
 def viscosity_row(rows, label, phim=PHIM):
-    """Largest |ours/paper - 1| of eta_22 and eta_33 over the window (the paper's fits at phi_m)."""
-    dev = []
+    """Largest |ours/paper - 1| of eta_22 and eta_33 over the window (the paper's fits at phi_m),
+    over the rigid-rough points (one whose contacts collapse is not at the paper's setting)."""
+    dev, soft = [], sorted(p for p, r in rows.items() if _in_window(p, phim) and not rigid_rough(r))
+    rows = {p: r for p, r in rows.items() if p not in soft}
     for phi, r in rows.items():
         if _in_window(phi, phim):
             dev += [abs(float(r["eta22"]) / float(corr.chevremont_eta22(phi, phim=phim)) - 1.0),
@@ -43,7 +53,8 @@ def viscosity_row(rows, label, phim=PHIM):
         return None
     worst = max(dev)
     return (f"{label}: largest deviation {worst:.0%} over phi "
-            f"{', '.join(_phi(p) for p in sorted(rows) if _in_window(p, phim))}",
+            f"{', '.join(_phi(p) for p in sorted(rows) if _in_window(p, phim))}"
+            + (f" (not rigid-rough, left out: phi {', '.join(_phi(p) for p in soft)})" if soft else ""),
             "agree" if worst <= TOL_VISC else "disagree")
 
 
@@ -71,11 +82,14 @@ def lambda3_row(rows, label):
 
 
 def phim_row(rows, label):
-    ph = sorted(rows)
+    """phi_m of Maron-Pierce over the rigid-rough points (as the friction sweep's phi_m)."""
+    soft = sorted(p for p, r in rows.items() if not rigid_rough(r))
+    ph = sorted(p for p in rows if p not in soft)
     fit = phim_fit(ph, [float(rows[p]["etar"]) for p in ph])
     if fit is None:
         return None
-    return (f"{label}: phi_m {fit:.3f} (Maron-Pierce of eta_r over phi {_phi(ph[0])} ... {_phi(ph[-1])})",
+    return (f"{label}: phi_m {fit:.3f} (Maron-Pierce of eta_r over phi {_phi(ph[0])} ... {_phi(ph[-1])}"
+            + (f"; not rigid-rough, left out: phi {', '.join(_phi(p) for p in soft)})" if soft else ")"),
             "agree" if abs(fit - PHIM) <= TOL_PHIM else "disagree")
 
 
@@ -277,19 +291,42 @@ def vanish_row(fr):
     return "; ".join(parts), "agree" if vanished else "disagree"
 
 
+class _Points(dict):
+    """{phi: row} with ``solid``: whether phi is the solid volume fraction (else the nominal one)."""
+    solid = True
+
+
+def solid_points(pts, ratio):
+    """{phi: row} of one packing's points {nominal phi: row} at their solid phi (``ratio``: the
+    packing's solid/nominal ratio); at the nominal phi (``solid`` False) where it is None."""
+    out = _Points(pts if ratio is None else packing.at_solid(pts, ratio))
+    out.solid = ratio is not None or not pts
+    return out
+
+
+def _label(label, pts):
+    return label if pts.solid else label + " (at its nominal phi: its packing is not measured)"
+
+
 def figure_table(outdir, predicted_results=(), resusp10k=None, friction_stats=None):
     """The table's lines; ``resusp10k``: resusp_large.large_results(outdir), ``friction_stats``:
     friction.sweep_stats(outdir), if the caller has them."""
-    large = convention.default_at(outdir, convention.LARGE_N)
+    sets = packing.large_sets(outdir)
+    large = solid_points(*sets["default"][1:])
+    paper_large = solid_points(*sets["paper"][1:])
+    ratios = read_ratios(outdir)
     grid = convention.collect(outdir)
-    paper_means = {k[3]: {q: v[0] for q, v in convention.point_stats(rows).items()
-                          if q in ("etar", "eta11", "eta22", "eta33")}
-                   for k, rows in grid.items() if k[0] == convention.PAPER and k[1] == convention.REP
-                   and k[2] == convention.KAPPA_GRID}
+    paper_means = {}
+    for k, rows in grid.items():
+        if k[0] == convention.PAPER and k[1] == convention.REP and k[2] == convention.KAPPA_GRID:
+            s = convention.point_stats(rows, ratios)
+            paper_means[convention.phi_of(k[3], s)] = dict(
+                {q: s[q][0] for q in ("etar", "eta11", "eta22", "eta33")},
+                rigid=all(collapsed_fraction(r) < convention.RIGID_MAX_COLLAPSED for r in rows))
     friction_stats = friction.sweep_stats(outdir) if friction_stats is None else friction_stats
     fr = friction.means(friction_stats)
     resusp10k = resusp_large.large_results(outdir) if resusp10k is None else resusp10k
-    dlabel = "default c2_on, N 10^4"
+    dlabel = _label("default c2_on, N 10^4", large)
     plabel = f"paper convention {convention.PAPER}, N 1000"
     missing = "not run"
     rows = []
@@ -306,8 +343,7 @@ def figure_table(outdir, predicted_results=(), resusp10k=None, friction_stats=No
     add("normal viscosities vs phi/phi_m", "eta_22, eta_33 follow the new expressions (fits) at mu 0.5",
         "validation/paper_viscosities_rolling_yes.png, validation/convention_ratios.png",
         [viscosity_row(large, dlabel), viscosity_row(paper_means, plabel)] + friction_rows(fr, viscosity_row)
-        + [viscosity_row(packing.at_solid(pts, ratio), f"{label}, N 10^4, at its solid phi")
-           for label, pts, ratio in packing.large_sets(outdir) if pts and ratio is not None],
+        + [viscosity_row(paper_large, _label(f"{sets['paper'][0]}, N 10^4", paper_large))],
         "25 % in 0.6 < phi/phi_m < 0.95 (each mu at its own phi_m)",
         "" if fr else "other mu: the friction sweep has not run")
     add("normal viscosities vs phi/phi_m", "the normal viscosities of every mu collapse on phi/phi_m, not on phi",
@@ -359,6 +395,8 @@ def figure_table(outdir, predicted_results=(), resusp10k=None, friction_stats=No
              "criterion given. No convention reproduces the paper (section 'Which convention reproduces "
              "the paper'), so the rows use the package's default (c2_on, the paper-scale shear at "
              f"N = 10^4, St 3e-3) and, where it has run, the examples' paper convention "
-             f"({convention.PAPER}, N = 1000, 3 packings, St {convention.REP:g}).", "",
+             f"({convention.PAPER}, N = 1000, 3 packings, and N = 10^4, St {convention.REP:g}). Every phi "
+             "here is the solid volume fraction of the packings, as the paper's (section 'The volume "
+             "fraction of the shear packings'; in.shear's phi sizes the box with the mean radius).", "",
              "| figure | the paper's claim | our plot | our number | verdict | criterion |",
              "|---|---|---|---|---|---|"] + rows + [""])

@@ -30,7 +30,8 @@ import numpy as np
 from .. import correlations as corr
 from .. import plots, sweep
 from . import convention, packing
-from .common import CHECKPOINT, SEEDS, SERIES, STEADY, STRAIN, TRUNCATION, WINDOW, _fmt, collapsed_fraction, phim_fit
+from .common import (CHECKPOINT, SEEDS, SERIES, STEADY, STRAIN, TRUNCATION, WINDOW, _fmt, collapsed_fraction,
+                     phim_fit, read_ratios, row_solid_phi)
 
 MUS = (0.1, 0.2, 0.3, 0.5)
 #: frictionless last: it jams densest, so its points near phi_m are the slowest
@@ -202,15 +203,20 @@ def run_sweep(outdir, quick=False, jobs=1):
 def sweep_stats(outdir):
     """{mu: {phi: (point statistics over the packings, k~, rigid, rows)}}: each packing's run at
     its own rigid-rough k~ (packing_kappa; its stiffest run where none is), k~ the stiffest of
-    those, rigid whether every packing is rigid-rough."""
+    those, rigid whether every packing is rigid-rough. phi is in.shear's nominal phi (the key the
+    points ran under); the statistics' "phi_solid" is the point's solid volume fraction, the
+    paper's phi, at which the analysis below places it (convention.phi_of)."""
+    ratios = read_ratios(outdir)
     out = {}
     for (mu, phi), bykappa in collect(outdir).items():
         seeds = sorted({s for runs in bykappa.values() for s in runs})
         per = {s: packing_kappa(bykappa, s) for s in seeds}
         rows = [bykappa[k][s] for s, (k, _ok) in per.items()]
+        for r in rows:
+            r["phi_solid"] = row_solid_phi(r, ratios)
         rigid = all(ok for _k, ok in per.values())
         k = max(k for k, _ok in per.values())
-        out.setdefault(mu, {})[phi] = (convention.point_stats(rows), k, rigid, rows)
+        out.setdefault(mu, {})[phi] = (convention.point_stats(rows, ratios), k, rigid, rows)
     return out
 
 
@@ -219,12 +225,23 @@ def mean_parts(rows):
             for q in ("sxxC", "sxxL", "syyC", "syyL", "szzC", "szzL")}
 
 
+def solid_of(phi, entry):
+    """The solid phi of one sweep_stats entry (its nominal ``phi`` where a packing is not measured)."""
+    return convention.phi_of(phi, entry[0])
+
+
 def phim_of(stats):
     """phi_m of one mu: the Maron-Pierce fit of eta_r over its rigid-rough points (a point whose
-    contacts collapse flows as a softer suspension, so its eta_r would push phi_m up); None with
-    fewer than two."""
+    contacts collapse flows as a softer suspension, so its eta_r would push phi_m up), each packing
+    at its own solid phi (sweep_stats' rows; the nominal phi where a packing is not measured), since
+    near phi_m a mean over packings of different solid phi is not eta_r at their mean phi; None
+    with fewer than two rigid-rough phi."""
     ph = sorted(p for p, (_s, _k, rigid, _rows) in stats.items() if rigid)
-    return phim_fit(ph, [stats[p][0]["etar"][0] for p in ph]) if len(ph) >= 2 else None
+    if len(ph) < 2:
+        return None
+    rows = [(p, r) for p in ph for r in stats[p][3]]
+    return phim_fit([p if r.get("phi_solid") is None else r["phi_solid"] for p, r in rows],
+                    [float(r["etar"]) for _p, r in rows])
 
 
 def collapse_rms(curves, ref_mu, name, reduced):
@@ -265,15 +282,15 @@ def contact_dominance_limit(stats, pm):
     component (below it contacts no longer dominate every one); None if contacts dominate at
     every phi run."""
     lost = []
-    for phi, (_, _, _, rows) in stats.items():
-        m = mean_parts(rows)
+    for phi, entry in stats.items():
+        m = mean_parts(entry[3])
         if any(abs(m[c + "C"]) <= abs(m[c + "L"]) for c in ("sxx", "syy", "szz")):
-            lost.append(phi / pm)
+            lost.append(solid_of(phi, entry) / pm)
     return max(lost) if lost else None
 
 
 def write_table(path, allstats, phims):
-    cols = ["mu", "phi", "phim", "kappa", "etar", "etar_err", "eta11", "eta11_err", "eta22", "eta22_err",
+    cols = ["mu", "phi", "phi_nominal", "phim", "kappa", "etar", "etar_err", "eta11", "eta11_err", "eta22", "eta22_err",
             "eta33", "eta33_err", "sxxC", "sxxL", "syyC", "syyL", "szzC", "szzL"]
     lines = [",".join(cols)]
     for mu in sorted(allstats):
@@ -281,7 +298,7 @@ def write_table(path, allstats, phims):
             continue
         for phi, (s, k, _, rows) in sorted(allstats[mu].items()):
             m = mean_parts(rows)
-            vals = [mu, phi, phims[mu], k] + [v for q in ("etar", "eta11", "eta22", "eta33")
+            vals = [mu, convention.phi_of(phi, s), phi, phims[mu], k] + [v for q in ("etar", "eta11", "eta22", "eta33")
                                               for v in s[q][:2]] + [m[q] for q in cols[-6:]]
             lines.append(",".join(repr(float(v)) for v in vals))
     path.write_text("\n".join(lines) + "\n")
@@ -308,26 +325,34 @@ def friction_section(outdir, allstats=None):
              "0.995 phi_m(mu), each packing at its rigid-rough k~ (the smallest of the ladder 1e7, "
              "3e7, 1e8, 3e8, 1e9 with fewer than 1 % of its contacts collapsed; k~ lists the "
              "packings' values, 'rigid' says whether every packing reached one), errors the spread "
-             "of the packings (part friction-sweep, lubrough.campaigns.friction). phi_m(mu): "
-             "Maron-Pierce fit of eta_r over the rigid-rough phi of that mu. The mu 0.5 points at "
-             "phi <= 0.55 are the convention grid's c2_on points.", ""]
+             "of the packings (part friction-sweep, lubrough.campaigns.friction). 'phi' is in.shear's "
+             "nominal phi, under which the points ran; 'solid phi' is the mean solid volume fraction "
+             "of the point's packings (section 'The volume fraction of the shear packings'), the "
+             "paper's phi, at which phi/phi_m, lambda_3 - fit and everything below are taken. "
+             "phi_m(mu): Maron-Pierce fit of eta_r over the rigid-rough phi of that mu, each packing at "
+             "its own solid phi. The mu 0.5 points at phi <= 0.55 are the convention grid's c2_on "
+             "points.", ""]
     if not allstats:
         return lines + ["(no point has finished yet: tools/lubrough-validate --parts friction-sweep)", ""]
     phims = {mu: phim_of(st) for mu, st in allstats.items()}
-    lines += ["| mu | phi | phi/phi_m | k~ | rigid | packings | eta_r | eta_11 | eta_22 | eta_33 | lambda_1 | "
+    lines += ["| mu | phi | solid phi | phi/phi_m | k~ | rigid | packings | eta_r | eta_11 | eta_22 | eta_33 | "
+              "lambda_1 | "
               "lambda_3 | lambda_3 - fit | collapsed | steady (strain) |",
-              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     walls = 0.0
     for mu in sorted(allstats):
         pm = phims[mu]
         for phi, (s, _k, rigid, rows) in sorted(allstats[mu].items()):
             walls += s["wall_s"]
-            x = "—" if pm is None else f"{phi / pm:.3f}"
+            xs = convention.phi_of(phi, s)
+            x = "—" if pm is None else f"{xs / pm:.3f}"
             kk = ", ".join(f"{k:g}" for k in sorted({float(r["kappa"]) for r in rows}))
-            lines.append(f"| {mu:g} | {phi:.4g} | {x} | {kk} | {'yes' if rigid else 'no'} | {s['n']} | "
+            lines.append(f"| {mu:g} | {phi:.4g} | {convention.solid_cell(s)} | {x} | {kk} | "
+                         f"{'yes' if rigid else 'no'} | "
+                         f"{s['n']} | "
                          f"{_fmt(*s['etar'][:2], 4)} | {_fmt(*s['eta11'][:2])} | {_fmt(*s['eta22'][:2])} | "
                          f"{_fmt(*s['eta33'][:2])} | {s['lambda1']:.3g} | {s['lambda3']:.3g} | "
-                         f"{s['lambda3'] - float(corr.chevremont_lambda3(phi)):+.3f} | {s['collapsed']:.2g} | "
+                         f"{s['lambda3'] - float(corr.chevremont_lambda3(xs)):+.3f} | {s['collapsed']:.2g} | "
                          f"{s['steady']:.2f} |")
     lines += ["", f"Cost: {walls / 3600:.2f} h of wall time summed over the points shown (one core each).", ""]
     lines += ladder_lines(collect(outdir), packing.read_ratios(outdir))
@@ -394,13 +419,18 @@ def phim_lines(allstats, phims):
 
 
 def _curves(allstats, phims):
+    """{mu: (phi/phi_m, phi, {eta_ii: means}, phi_m)} over the rigid-rough points of each mu, at their
+    solid phi: the claim is the rigid-rough one (a point whose contacts collapse flows with its
+    stiffness, by another law, and is not at the issue's setting)."""
     out = {}
-    for mu, st in allstats.items():
+    for mu, everything in allstats.items():
         pm = phims.get(mu)
+        st = {p: e for p, e in everything.items() if e[2]}
         if pm is None or len(st) < 2:
             continue
-        ph = np.array(sorted(st))
-        ys = {q: np.array([st[p][0][q][0] for p in ph]) for q in ("eta11", "eta22", "eta33")}
+        keys = sorted(st, key=lambda p: solid_of(p, st[p]))
+        ph = np.array([solid_of(p, st[p]) for p in keys])
+        ys = {q: np.array([st[p][0][q][0] for p in keys]) for q in ("eta11", "eta22", "eta33")}
         out[mu] = (ph / pm, ph, ys, pm)
     return out
 
@@ -416,8 +446,9 @@ def collapse_lines(allstats, phims):
         cells.append(f"| {q} | {'—' if a is None else f'{a:.3f}'} | {'—' if b is None else f'{b:.3f}'} |")
     return (["### Does it collapse on phi/phi_m?", "",
              f"RMS over the other mu of ln(eta_ii(mu) / eta_ii(mu {ref:g})), the reference interpolated "
-             "(linear in ln eta) at the same phi/phi_m, or at the same phi, over 0.6 < phi/phi_m < 0.95 "
-             "(the paper: a collapse on phi/phi_m, none on phi).", "",
+             "(linear in ln eta) at the same phi/phi_m, or at the same phi, over 0.6 < phi/phi_m < 0.95, "
+             "rigid-rough points only, at their solid phi (the paper: a collapse on phi/phi_m, none on "
+             "phi).", "",
              "| component | at the same phi/phi_m | at the same phi |", "|---|---|---|"] + cells + [""])
 
 
@@ -428,8 +459,9 @@ def vanish_lines(allstats, phims):
         cells = []
         for q in ("eta22", "eta33"):
             v = vanishing_phi(st, q)
+            v = None if v is None else solid_of(v, st[v])
             cells.append("distinguishable at every phi run" if v is None else
-                         f"phi {v:.3g}" + ("" if pm is None else f" (phi/phi_m {v / pm:.2f})"))
+                         f"solid phi {v:.3g}" + ("" if pm is None else f" (phi/phi_m {v / pm:.2f})"))
         lim = None if pm is None else contact_dominance_limit(st, pm)
         cells.append("every phi run" if lim is None else f"above phi/phi_m {lim:.2f}")
         rows.append(f"| {mu:g} | " + " | ".join(cells) + " |")
@@ -462,21 +494,23 @@ def plot_lines(outdir, allstats, phims):
 
 
 def means(allstats):
-    """{mu: (phi_m, {phi: {quantity: mean over the packings}})} of sweep_stats for the figure
-    table (the rows of lubrough.campaigns.figures read the same names as a result row)."""
+    """{mu: (phi_m, {solid phi: {quantity: mean over the packings}})} of sweep_stats for the figure
+    table (the rows of lubrough.campaigns.figures read the same names as a result row; the
+    nominal phi is "phi_nominal")."""
     out = {}
     for mu, st in allstats.items():
         pm = phim_of(st)
         if pm is None:
             continue
         rows = {}
-        for phi, (s, _k, _rigid, raw) in st.items():
+        for phi, (s, _k, rigid, raw) in st.items():
             r = {q: s[q][0] for q in ("etar", "eta11", "eta22", "eta33")}
+            r["phi_nominal"], r["rigid"] = phi, rigid
             r.update({q + "_err": s[q][1] for q in ("eta22", "eta33")})
             r.update(mean_parts(raw))
             r["ncollapsed"] = float(np.mean([float(x["ncollapsed"]) for x in raw]))
             r["ncontact"] = float(np.mean([float(x["ncontact"]) for x in raw]))
-            rows[phi] = r
+            rows[convention.phi_of(phi, s)] = r
         out[mu] = (pm, rows)
     return out
 

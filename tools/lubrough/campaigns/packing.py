@@ -17,19 +17,16 @@ from .. import correlations as corr
 from .. import sweep
 from ..sweep import runners
 from . import convention
-from .common import PHIM, REPO, SEEDS
+from .common import PHIM, REPO, SEEDS, packing_file, read_ratios
 
 #: (N, MPI ranks, seeds) of the campaigns' packings: the sweeps at N = 1000 run one rank; the
-#: paper-scale default at N = 10^4 ran on 2 ranks, the convention study's N = 10^4 on one
-PACKINGS = ((1000, 1, SEEDS), (10000, 1, SEEDS[:1]), (10000, 2, SEEDS[:1]))
+#: paper-scale shear at N = 4000 and 10^4 ran on 2 ranks (paper_shear.ranks), the convention
+#: study's N = 10^4 on one
+PACKINGS = ((1000, 1, SEEDS), (10000, 1, SEEDS[:1]), (10000, 2, SEEDS[:1]), (4000, 2, SEEDS[:1]))
 #: the polydispersity of in.shear's diameters (relative standard deviation)
 SPREAD = 0.05
 MARK = "solid volume fraction of the drawn radii ="
 FIELDS = ("seed", "N", "nprocs", "phi", "phi_solid", "ratio")
-
-
-def packing_file(outdir):
-    return outdir / "packing_phi.csv"
 
 
 def expected_ratio(spread=SPREAD):
@@ -67,27 +64,27 @@ def measure(seed, N, nprocs, phi=0.5):
 
 
 def run_packing(outdir, quick=False):
+    """Measure every packing of the plan that the table does not hold yet (the table is rewritten
+    after each, so the part resumes)."""
     plan = ((150, 1, SEEDS[:1]),) if quick else PACKINGS
+    path = packing_file(outdir)
     rows = []
+    if path.exists():
+        with open(path, newline="") as fh:
+            rows = list(csv.DictReader(fh))
+    have = {(int(r["seed"]), int(r["N"]), int(r["nprocs"])) for r in rows}
     for N, nprocs, seeds in plan:
         for seed in seeds:
+            if (seed, N, nprocs) in have:
+                continue
             phi = 0.5
             solid = measure(seed, N, nprocs, phi)
             rows.append({"seed": seed, "N": N, "nprocs": nprocs, "phi": phi, "phi_solid": solid,
                          "ratio": solid / phi})
-    with open(packing_file(outdir), "w", newline="") as fh:
-        w = csv.DictWriter(fh, FIELDS)
-        w.writeheader()
-        w.writerows(rows)
-
-
-def read_ratios(outdir):
-    """{(seed, N, nprocs): phi_solid / phi} of the measured packings ({} if not measured)."""
-    path = packing_file(outdir)
-    if not path.exists():
-        return {}
-    with open(path, newline="") as fh:
-        return {(int(r["seed"]), int(r["N"]), int(r["nprocs"])): float(r["ratio"]) for r in csv.DictReader(fh)}
+            with open(path, "w", newline="") as fh:
+                w = csv.DictWriter(fh, FIELDS)
+                w.writeheader()
+                w.writerows(rows)
 
 
 def packing_section(outdir):
@@ -97,9 +94,12 @@ def packing_section(outdir):
              f"the diameters with a {100 * SPREAD:g} % spread, so its spheres fill phi times the packing's "
              f"mean of (r/a)^3: {expected_ratio():.4f} on average, with a scatter of "
              f"{ratio_scatter(1000):.4f} between packings at N = 1000 and {ratio_scatter(10000):.4f} at "
-             "N = 10^4 (lubrough.campaigns.packing). Every phi of this report's shear tables is that "
-             "nominal phi; the solid volume fraction of a point is its phi times its packing's ratio "
-             "below (part packing-phi; the ratio does not depend on phi).", ""]
+             "N = 10^4 (lubrough.campaigns.packing). The shear points ran under that nominal phi, and "
+             "the tables list it as 'phi'; the solid volume fraction of a point is its phi times its "
+             "packing's ratio below (part packing-phi; the ratio does not depend on phi), the mean over "
+             "its packings where several ran. The paper's phi is the solid fraction, so every comparison "
+             "with the paper (its fits, phi_m, lambda_3's fit, phi/phi_m, the profiles' phi) is taken at "
+             "the solid phi.", ""]
     if not ratios:
         return lines + ["(not measured: tools/lubrough-validate --parts packing-phi)", ""]
     lines += ["| packing (seed) | N | MPI ranks | solid / nominal phi | (ratio - mean) / scatter |",
@@ -123,14 +123,15 @@ def at_solid(rows_by_phi, ratio):
 
 
 def large_sets(outdir):
-    """(label, {nominal phi: row}, ratio or None) of the N = 10^4 shear points, one packing each:
-    the default (paper-scale shear, 2 ranks) and the paper convention (convention study, 1 rank)."""
+    """{"default" | "paper": (label, {nominal phi: row}, ratio or None)} of the N = 10^4 shear
+    points, one packing each: the default (paper-scale shear, 2 ranks) and the paper convention
+    (convention study, 1 rank)."""
     ratios = read_ratios(outdir)
     paper = {round(float(r["phi"]), 4): r for r in sweep.read_results(convention.large_file(outdir))}
-    return [("default c2_on (St 3e-3, 2 ranks)", convention.default_at(outdir, convention.LARGE_N),
-             ratios.get((SEEDS[0], convention.LARGE_N, 2))),
-            (f"paper convention {convention.PAPER} (St 3e-2, 1 rank)", paper,
-             ratios.get((SEEDS[0], convention.LARGE_N, 1)))]
+    return {"default": ("default c2_on (St 3e-3, 2 ranks)", convention.default_at(outdir, convention.LARGE_N),
+                        ratios.get((SEEDS[0], convention.LARGE_N, 2))),
+            "paper": (f"paper convention {convention.PAPER} (St 3e-2, 1 rank)", paper,
+                      ratios.get((SEEDS[0], convention.LARGE_N, 1)))}
 
 
 def _merit_at(rows_by_phi, ratio):
@@ -145,7 +146,7 @@ def solid_lines(outdir):
     1 - porosity() passes the target: bench/yade_authors_shear.py): the N = 10^4 points (one packing
     each, so one exact ratio) against the paper's fits at their nominal and at their solid phi."""
     rows = []
-    for label, pts, ratio in large_sets(outdir):
+    for label, pts, ratio in large_sets(outdir).values():
         if not pts or ratio is None:
             continue
         for phi in sorted(pts):
@@ -164,7 +165,7 @@ def solid_lines(outdir):
              "The paper's phi is the solid fraction of its spheres: the authors' protocol compresses until "
              "1 - porosity() passes the target (bench/yade_authors_shear.py). Each N = 10^4 point is one "
              "packing, so its solid phi is exact: eta_22 and eta_33 over the paper's fits (phi_m "
-             f"{PHIM:g}) at the nominal and at the solid phi. Read only: the other tables still give the "
-             "nominal phi.", "",
+             f"{PHIM:g}) at the nominal and at the solid phi. The figure table and the convention and "
+             "friction sections compare every point with the paper at its solid phi.", "",
              "| set | phi | solid phi | eta_22 / fit (nominal) | eta_22 / fit (solid) | eta_33 / fit (nominal) | "
              "eta_33 / fit (solid) |", "|---|---|---|---|---|---|---|"] + rows + [""])

@@ -22,7 +22,12 @@ from .. import correlations as corr
 from .. import plots, sweep
 from .common import (CHECKPOINT, KAPPA, PHIM, PHIS, SEEDS, SERIES, SIZES, STEADY, STRAIN,
                      TRUNCATION, _fmt, collapsed_fraction, combine, paper_file, phim_fit, points,
-                     run_shear_points, steady_window, write_means)
+                     read_ratios, run_shear_points, solid_phi, steady_window, write_means)
+
+
+def ranks(N):
+    """The MPI ranks a paper-scale point of size N runs on (its packing's radii depend on them)."""
+    return 1 if N <= 1000 else 2
 
 
 def restat(outdir, rolling):
@@ -36,7 +41,7 @@ def run(outdir, rolling, sizes=SIZES, phis=PHIS, seeds=SEEDS, strain=STRAIN, che
     """Run (or resume) the points of every size in ``sizes``: N = 1000 on one rank, larger N on 2."""
     for N in sizes:
         run_shear_points(points(N, rolling, phis, seeds, strain), paper_file(outdir, rolling),
-                         checkpoint, nprocs=1 if N <= 1000 else 2, jobs=jobs)
+                         checkpoint, nprocs=ranks(N), jobs=jobs)
 
 
 # ------------------------------------------------------------------------------------------------
@@ -82,7 +87,11 @@ def shear_section(outdir):
              "comparison); "
              "the errors of one run are block averages (10 blocks), with the error from pymbar's "
              "statistical inefficiency beside them (`si`); where several packings ran (N = 1000: up "
-             "to 3 seeds) the error is the spread of the packings, std/sqrt(n). 'steady' is the strain "
+             "to 3 seeds) the error is the spread of the packings, std/sqrt(n). 'phi' is in.shear's "
+             "nominal phi, 'solid phi' the solid volume fraction of the packings (section 'The volume "
+             "fraction of the shear packings'), the paper's phi, at which '/ paper', the paper's "
+             "lambda_3, phi_m and the tables of means are taken ('—': a packing not measured, the "
+             "nominal phi is used). 'steady' is the strain "
              "kept after the cut (the target is >= 3); 'contacts' the mean number of asperity contacts "
              "per sphere, 'collapsed' the mean fraction of contacts with a collapsed gap "
              "(u < 0.01 h_c: rigid-rough holds while it is small).", ""]
@@ -90,13 +99,13 @@ def shear_section(outdir):
     for rolling in ("yes", "no"):
         for r in sweep.read_results(paper_file(figs, rolling), numeric=True):
             groups.setdefault((rolling, int(r["N"])), {}).setdefault(round(float(r["phi"]), 4), []).append(r)
-            nproc = 1 if int(r["N"]) <= 1000 else 2
-            walls.append((float(r["wall_s"]), nproc))
+            walls.append((float(r["wall_s"]), ranks(int(r["N"]))))
     if not groups:
         return lines + ["(no point has finished yet)", ""]
-    lines += ["| rolling | N | phi | packings | eta_r | si | eta_22 | / paper | eta_33 | / paper | "
+    lines += ["| rolling | N | phi | solid phi | packings | eta_r | si | eta_22 | / paper | eta_33 | / paper | "
               "lambda_3 | paper | steady (strain) | MSER cut (strain) | contacts | collapsed |",
-              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    ratios = read_ratios(figs)
     table = {}
     for (rolling, N), byphi in sorted(groups.items(), key=lambda kv: (kv[0][0] != "yes", kv[0][1])):
         for phi, rows in sorted(byphi.items()):
@@ -105,17 +114,20 @@ def shear_section(outdir):
             e33, e33e, _ = combine(rows, "eta33")
             l3 = np.array([float(r["eta33"]) / float(r["eta22"]) for r in rows])
             si = float(np.sqrt(np.mean([float(r["etar_err_si"]) ** 2 for r in rows]) / len(rows)))
-            p22 = float(corr.chevremont_eta22(phi, phim=PHIM))
-            p33 = float(corr.chevremont_eta33(phi, phim=PHIM))
-            pl3 = float(corr.chevremont_lambda3(phi))
+            solid = solid_phi(rows, ratios, ranks(N))
+            x = phi if solid is None else solid
+            p22 = float(corr.chevremont_eta22(x, phim=PHIM))
+            p33 = float(corr.chevremont_eta33(x, phim=PHIM))
+            pl3 = float(corr.chevremont_lambda3(x))
             steady = min(steady_window(r) for r in rows)
             mser = max(float(r["strain"]) * float(r.get("n_discarded_mser", r["n_discarded"]))
                        / float(r["n_samples"]) for r in rows)
             cont = np.mean([2.0 * float(r["ncontact"]) / float(r["N"]) for r in rows])
             coll = np.mean([collapsed_fraction(r) for r in rows])
             table[(rolling, N, phi)] = dict(etar=(er, ee), eta22=(e22, e22e), eta33=(e33, e33e),
-                                            lambda3=lambda3_error(l3, (e22, e22e), (e33, e33e)), n=n)
-            lines.append(f"| {rolling} | {N} | {phi:.2f} | {n} | {_fmt(er, ee, 4)} | {si:.2g} | "
+                                            lambda3=lambda3_error(l3, (e22, e22e), (e33, e33e)), n=n, solid=x)
+            cell = "—" if solid is None else f"{solid:.4f}"
+            lines.append(f"| {rolling} | {N} | {phi:.2f} | {cell} | {n} | {_fmt(er, ee, 4)} | {si:.2g} | "
                          f"{_fmt(e22, e22e)} | {e22 / p22:.2f} | {_fmt(e33, e33e)} | {e33 / p33:.2f} | "
                          f"{l3.mean():.3g} | {pl3:.3g} | {steady:.2f} | {mser:.2f} | {cont:.2f} | {coll:.2g} |")
     lines.append("")
@@ -133,7 +145,8 @@ def shear_section(outdir):
                 cells.append("—" if fit is None else f"{_fmt(fit[0], fit[1])} (slope {fit[2]:.3g})")
             ext.append(f"| {rolling} | {phi:.2f} | {', '.join(str(N) for N in sizes)} | " + " | ".join(cells) + " |")
     if ext:
-        lines += ["Finite size: value(N) = v_inf + b/N, weighted least squares through the sizes run "
+        lines += ["Finite size: value(N) = v_inf + b/N, weighted least squares through the sizes run at "
+                  "the same nominal phi (their solid phi differ by the packings' ratios) "
                   "(b, the slope in 1/N, says how far N = 1000 is from N -> infinity: v(1000) - v_inf = "
                   "b/1000). lambda_3 = eta_33/eta_22 per size, its error the packings' standard error "
                   "where there are several, else the two viscosities' relative errors added in "
@@ -147,10 +160,12 @@ def shear_section(outdir):
         Ns = sorted({N for (rol, N, _) in table if rol == rolling})
         for N in Ns:
             ph = [p for (rol, n, p) in table if rol == rolling and n == N]
-            fit = phim_fit(ph, [table[(rolling, N, p)]["etar"][0] for p in ph])
+            at = [table[(rolling, N, p)] for p in ph]
+            fit = phim_fit([v["solid"] for v in at], [v["etar"][0] for v in at])
             if fit:
-                lines.append(f"phi_m from a Maron-Pierce fit of eta_r (rolling {rolling}, N = {N}, "
-                             f"phi = {', '.join(f'{p:.2f}' for p in sorted(ph))}): {fit:.3f} (the paper: 0.58).")
+                lines.append(f"phi_m from a Maron-Pierce fit of eta_r over the solid phi (rolling {rolling}, "
+                             f"N = {N}, phi = {', '.join(f'{p:.2f}' for p in sorted(ph))}): {fit:.3f} "
+                             "(the paper: 0.58).")
     core = sum(w * n for w, n in walls)
     lines += ["", f"Cost of these runs: {sum(w for w, _ in walls) / 3600:.2f} h of wall time summed over "
               f"the points, {core / 3600:.2f} core-hours (points of N > 1000 ran on 2 ranks).", ""]
@@ -168,7 +183,7 @@ def shear_section(outdir):
             rows = []
             for (rol, n, p), v in sorted(table.items()):
                 if rol == rolling and n == N:
-                    rows.append({"phi": p, "N": N, "rolling": rolling,
+                    rows.append({"phi": v["solid"], "phi_nominal": p, "N": N, "rolling": rolling,
                                  **{q: v[q][0] for q in ("etar", "eta22", "eta33")},
                                  **{q + "_err": v[q][1] for q in ("etar", "eta22", "eta33")},
                                  "eta11": float("nan")})

@@ -7,7 +7,8 @@ from pathlib import Path
 from .. import correlations as corr
 from .. import sweep
 from .common import (CHECKPOINT, PHIM, PHIS, SEEDS, STRAIN, _fmt, _sci, collapsed_fraction, combine,
-                     paper_file, phim_fit, run_shear_points, steady_window, write_means)
+                     paper_file, phim_fit, read_ratios, row_solid_phi, run_shear_points, steady_window,
+                     write_means)
 
 #: the interaction setting of examples/in.resusp.gradient and in.resusp.vorticity (their defaults):
 #: lubrication cutoff 1 mean radius, k~ 1e6, mu 0.5, rolling (and twisting) lubrication on; they
@@ -49,7 +50,10 @@ def resusp_setting_section(outdir):
              f"{STRAIN:g} strain units, the paper-scale points' statistics and checkpoints); the "
              "headline below compares the resuspension profiles with both. 'collapsed' is the mean "
              "fraction of contacts with a collapsed gap (k~ 1e6 is not rigid-rough at the larger "
-             "phi); '/ cutoff 2' divides by the paper-setting point of the same phi and N.", ""]
+             "phi); '/ cutoff 2' divides by the paper-setting point of the same phi and N. 'phi' is "
+             "in.shear's nominal phi, 'solid phi' the packing's solid volume fraction (section 'The "
+             "volume fraction of the shear packings'): '/ paper', phi_m and the table of means the "
+             "headline reads are at the solid phi, as the profiles' phi is.", ""]
     rows = sweep.read_results(resusp_setting_file(figs), numeric=True) \
         if resusp_setting_file(figs).exists() else []
     if not rows:
@@ -58,17 +62,20 @@ def resusp_setting_section(outdir):
     if paper_file(figs, "yes").exists():
         for r in sweep.read_results(paper_file(figs, "yes"), numeric=True):
             ref.setdefault((int(r["N"]), round(float(r["phi"]), 4)), []).append(r)
-    lines += ["| N | phi | eta_r | eta_22 | / paper | / cutoff 2 | eta_33 | / paper | / cutoff 2 | "
+    lines += ["| N | phi | solid phi | eta_r | eta_22 | / paper | / cutoff 2 | eta_33 | / paper | / cutoff 2 | "
               "lambda_3 | steady (strain) | contacts | collapsed |",
-              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    ratios = read_ratios(figs)
     means, walls = [], []
     for r in sorted(rows, key=lambda r: (int(r["N"]), float(r["phi"]))):
         N, phi = int(r["N"]), round(float(r["phi"]), 4)
         er, ee, _ = combine([r], "etar")
         e22, e22e, _ = combine([r], "eta22")
         e33, e33e, _ = combine([r], "eta33")
-        p22 = float(corr.chevremont_eta22(phi, phim=PHIM))
-        p33 = float(corr.chevremont_eta33(phi, phim=PHIM))
+        solid = row_solid_phi(r, ratios)
+        x = phi if solid is None else solid
+        p22 = float(corr.chevremont_eta22(x, phim=PHIM))
+        p33 = float(corr.chevremont_eta33(x, phim=PHIM))
         other = ref.get((N, phi))
         r22 = r33 = "—"
         if other:
@@ -76,10 +83,11 @@ def resusp_setting_section(outdir):
             r33 = f"{e33 / combine(other, 'eta33')[0]:.2f}"
         cont = 2.0 * float(r["ncontact"]) / float(r["N"])
         coll = collapsed_fraction(r)
-        lines.append(f"| {N} | {phi:.2f} | {_fmt(er, ee, 4)} | {_fmt(e22, e22e)} | {e22 / p22:.2f} | "
+        cell = "—" if solid is None else f"{solid:.4f}"
+        lines.append(f"| {N} | {phi:.2f} | {cell} | {_fmt(er, ee, 4)} | {_fmt(e22, e22e)} | {e22 / p22:.2f} | "
                      f"{r22} | {_fmt(e33, e33e)} | {e33 / p33:.2f} | {r33} | {e33 / e22:.3g} | "
                      f"{steady_window(r):.2f} | {cont:.2f} | {coll:.2g} |")
-        means.append({"phi": phi, "N": N, "rolling": "yes", "etar": er, "eta22": e22, "eta33": e33,
+        means.append({"phi": x, "phi_nominal": phi, "N": N, "rolling": "yes", "etar": er, "eta22": e22, "eta33": e33,
                       "etar_err": ee, "eta22_err": e22e, "eta33_err": e33e, "eta11": float("nan")})
         walls.append(float(r["wall_s"]))
     fit = phim_fit([m["phi"] for m in means], [m["etar"] for m in means])

@@ -47,7 +47,9 @@ def shear_section(outdir, c):
              "standard errors (lubrough.sweep series mode). "
              f"This campaign: N = {c.N}, strain {c.strain:g} (rolling lubrication on) and "
              f"{c.strain_norolling:g} (off); the rows of other N are earlier, smaller runs kept in "
-             "the same tables for the finite-size comparison.", "",
+             "the same tables for the finite-size comparison. phi is in.shear's nominal phi here (the "
+             "solid fraction is about 0.75 % larger: section 'The volume fraction of the shear packings'), "
+             "so the ratios to the paper are nominal too; the later sections compare at the solid phi.", "",
              "| rolling | N | strain | phi | eta_r | eta_22 | eta_22 paper | ratio | eta_33 | "
              "eta_33 paper | ratio | lambda_3 | lambda_3 paper |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
