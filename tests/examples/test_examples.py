@@ -175,3 +175,37 @@ def test_gradient_scene_refuses_a_bad_start(tmp_path):
                              cwd=tmp_path, capture_output=True, text=True, timeout=120)
         assert res.returncode != 0
         assert msg in (tmp_path / "log.lammps").read_text()
+
+
+@pytest.mark.parametrize("example", ["in.shear", "in.shear.stress"])
+def test_phi_is_the_solid_fraction_of_the_drawn_radii_unless_nominal(example, tmp_path, monkeypatch):
+    """-var phidef solid (the default) sizes the box so that the drawn spheres fill phi; nominal so
+    that N spheres of the mean radius would (phi = N 4/3 pi a^3 / V). Checked on the final state
+    through the Python module: the radii and the box volume, summed here."""
+    from lammps import lammps
+    monkeypatch.chdir(tmp_path)
+    N, phi, got = 300, 0.5, {}
+    for phidef in ("solid", "nominal"):
+        lmp = lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+        for k, v in (("N", N), ("phi", phi), ("strain", 0.005), ("phidef", phidef)):
+            lmp.command(f"variable {k} index {v}")
+        lmp.file(str(REPO / "examples" / example))
+        r = np.array(lmp.numpy.extract_atom("radius")[: lmp.get_natoms()], dtype=float)
+        assert r.size == N and r.std() / r.mean() == pytest.approx(0.05, rel=0.2)
+        got[phidef] = (float(np.sum(4.0 / 3.0 * np.pi * r ** 3)) / lmp.get_thermo("vol"),
+                       lmp.get_thermo("vol"), float(np.mean(r ** 3)))
+        lmp.close()
+    assert got["solid"][0] == pytest.approx(phi, rel=1e-9)
+    assert got["nominal"][1] == pytest.approx(N * 4.0 / 3.0 * np.pi / phi, rel=1e-9)
+    # the same draws: the nominal box holds phi times their mean (r/a)^3, here not 1 (a 0.44 % excess)
+    assert got["nominal"][2] == pytest.approx(got["solid"][2], rel=1e-12)
+    assert got["nominal"][0] == pytest.approx(phi * got["nominal"][2], rel=1e-9)
+    assert abs(got["nominal"][0] / phi - 1.0) > 1e-3
+
+
+def test_an_unknown_phidef_is_refused(tmp_path):
+    lmp = str(Path(os.environ.get("LUBROUGH_LMP", REPO / "build" / "lmp")).resolve())
+    for example in ("in.shear", "in.shear.stress"):
+        res = subprocess.run([lmp, "-in", str(REPO / "examples" / example), "-log", "none", "-nocite",
+                              "-var", "phidef", "mean"], cwd=tmp_path, capture_output=True, text=True, timeout=120)
+        assert res.returncode != 0 and "phidef mean is not solid" in res.stdout

@@ -232,7 +232,7 @@ def test_campaign_runs_hold_the_stored_points_setting(tmp_path, monkeypatch):
     calls.clear()
     stress.run_stress(tmp_path, common.Campaign())
     assert calls and calls[0][0][0].name == "in.shear.stress"
-    assert calls[0][1]["unkeyed"] == stress.STRESS_UNKEYED == {"dtbound": 0.0}
+    assert calls[0][1]["unkeyed"] == stress.STRESS_UNKEYED == {"dtbound": 0.0, "phidef": "nominal"}
 
 
 def test_stored_points_ran_at_the_unkeyed_re_p():

@@ -32,10 +32,12 @@ TRUNCATION = "pymbar"
 
 
 #: the settings of examples/in.shear that the campaign's points do not name, at the values every
-#: point of doc/validation/ ran with (in.shear's defaults when they ran): passed to every run of
-#: the campaign outside the points' keys (sweep.run_points' unkeyed), so that a changed default of
-#: the example cannot change what a resumed or rerun point computes (tests/python/test_paper.py)
-SHEAR_UNKEYED = {"Rep": 3e-3, "dtfactor": 0.8, "dtbound": 0.0, "dtfrac": 0.0, "theta": 0.55}
+#: point of doc/validation/ ran with (in.shear's defaults when they ran; phidef nominal: the box
+#: sized with the mean radius, so a point's phi is nominal, lubrough.campaigns.packing): passed to
+#: every run of the campaign outside the points' keys (sweep.run_points' unkeyed), so that a changed
+#: default of the example cannot change what a resumed or rerun point computes
+#: (tests/python/test_paper.py)
+SHEAR_UNKEYED = {"Rep": 3e-3, "dtfactor": 0.8, "dtbound": 0.0, "dtfrac": 0.0, "theta": 0.55, "phidef": "nominal"}
 
 
 #: strain units of the vorticity scene (the gradient scene: --resusp-strain, 16)

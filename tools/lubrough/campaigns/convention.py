@@ -60,7 +60,7 @@ RIGID_CASES = (("c2_on", 0.55), ("c2_on", 0.57), ("c2_off", 0.57), ("c1_off", 0.
 RIGID_KAPPAS = (3e7, 1e8, 3e8)
 RIGID_MAX_COLLAPSED = 0.01
 #: in.shear's settings that the points do not name, fixed at the values they ran with
-UNKEYED = {"dtfactor": 0.8, "dtbound": 2.5, "dtfrac": 0.0, "theta": 0.55}
+UNKEYED = {"dtfactor": 0.8, "dtbound": 2.5, "dtfrac": 0.0, "theta": 0.55, "phidef": "nominal"}
 #: where the figure of merit is taken (phi / phi_m, phi_m the paper's 0.58)
 MERIT_RANGE = WINDOW
 MERIT_TOL = 0.25

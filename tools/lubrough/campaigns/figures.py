@@ -397,6 +397,7 @@ def figure_table(outdir, predicted_results=(), resusp10k=None, friction_stats=No
              f"N = 10^4, St 3e-3) and, where it has run, the examples' paper convention "
              f"({convention.PAPER}, N = 1000, 3 packings, and N = 10^4, St {convention.REP:g}). Every phi "
              "here is the solid volume fraction of the packings, as the paper's (section 'The volume "
-             "fraction of the shear packings'; in.shear's phi sizes the box with the mean radius).", "",
+             "fraction of the shear packings'; the campaigns ran in.shear with phidef nominal, whose phi sizes "
+             "the box with the mean radius).", "",
              "| figure | the paper's claim | our plot | our number | verdict | criterion |",
              "|---|---|---|---|---|---|"] + rows + [""])

@@ -1,7 +1,8 @@
 """The volume fraction of examples/in.shear's packings (part packing-phi).
 
-in.shear sizes its box for phi with the mean radius a, N 4/3 pi a^3 / V = phi, and then draws the
-diameters 2a (1 + 0.05 X), X standard normal. The spheres therefore fill phi times the packing's
+With -var phidef nominal, as every shear point of doc/validation/ ran (common.SHEAR_UNKEYED,
+convention.UNKEYED), in.shear sizes its box for phi with the mean radius a, N 4/3 pi a^3 / V = phi,
+after drawing the diameters 2a (1 + 0.05 X), X standard normal. The spheres therefore fill phi times the packing's
 sample mean of (r/a)^3: on average E[(1 + 0.05 X)^3] = 1 + 3 (0.05)^2 = 1.0075, with a scatter of
 about 3 x 0.05 / sqrt(N) between packings. The ratio depends on the packing (seed, N and the MPI
 ranks, whose random streams draw the radii), not on phi, so one short run per packing gives it:
@@ -52,7 +53,7 @@ def measure(seed, N, nprocs, phi=0.5):
     """The solid volume fraction of one packing at the nominal ``phi`` (a 0.01-strain shear)."""
     cmd = [str(runners.lmp_binary()), "-in", str(REPO / "examples" / "in.shear"), "-log", "none",
            "-nocite", "-var", "N", str(N), "-var", "seed", str(seed), "-var", "phi", str(phi),
-           "-var", "strain", "0.01"]
+           "-var", "strain", "0.01", "-var", "phidef", "nominal"]
     with tempfile.TemporaryDirectory() as d:
         res = subprocess.run(runners.mpi_command(cmd, nprocs), cwd=d, capture_output=True, text=True,
                              timeout=3600, env=runners.launch_env())
@@ -90,7 +91,8 @@ def run_packing(outdir, quick=False):
 def packing_section(outdir):
     ratios = read_ratios(outdir)
     lines = ["## The volume fraction of the shear packings", "",
-             "examples/in.shear sizes its box with the mean radius (phi = N 4/3 pi a^3 / V) and then draws "
+             "The shear points ran examples/in.shear with -var phidef nominal (its default is now the "
+             "solid phi): it sizes its box with the mean radius (phi = N 4/3 pi a^3 / V) and draws "
              f"the diameters with a {100 * SPREAD:g} % spread, so its spheres fill phi times the packing's "
              f"mean of (r/a)^3: {expected_ratio():.4f} on average, with a scatter of "
              f"{ratio_scatter(1000):.4f} between packings at N = 1000 and {ratio_scatter(10000):.4f} at "

@@ -43,8 +43,9 @@ def stress_points(outdir, c):
 
 
 #: examples/in.shear.stress's automatic step as its stored points ran it: without the cap of fix
-#: lubrough/timestep bound (in.shear.stress's dtbound), which came after them
-STRESS_UNKEYED = {"dtbound": 0.0}
+#: lubrough/timestep bound (in.shear.stress's dtbound), which came after them; and its box as they
+#: sized it, phi = N 4/3 pi a^3 / V (phidef nominal)
+STRESS_UNKEYED = {"dtbound": 0.0, "phidef": "nominal"}
 
 
 def run_stress(outdir, c):

@@ -78,7 +78,8 @@ def run_authors(outdir, quick=False):
                      ours_file(outdir), outputs=sweep.SHEAR_OUTPUTS, series=SERIES,
                      series_every=sweep.SHEAR_SERIES_EVERY, derive=sweep.shear_derive, steady=STEADY,
                      checkpoint=0.02 if quick else CHECKPOINT, truncation=TRUNCATION, runner="subprocess",
-                     progress=False, unkeyed={"dtfactor": 0.8, "dtbound": 2.5, "dtfrac": 0.0})
+                     progress=False, unkeyed={"dtfactor": 0.8, "dtbound": 2.5, "dtfrac": 0.0,
+                                                        "phidef": "nominal"})
 
 
 def summarize(path):
