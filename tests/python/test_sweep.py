@@ -419,3 +419,17 @@ def test_generic_cli_on_in_shear(python_point, tmp_path):
     assert row["key"] == row_py["key"]
     assert row["f_avg_5"] == row_py["syyC"]
     assert row["eta22"] == pytest.approx(row_py["eta22"], rel=1e-13)
+
+
+def test_wall_time_of_a_checkpointed_point_sums_the_work_its_segments_kept(tmp_path):
+    from lubrough.sweep import store
+    ckpt = tmp_path / "ckpt.100.restart"
+    store.start_segment(tmp_path, 100.0)                 # a fresh start at t = 100
+    ckpt.write_text("x")
+    os.utime(ckpt, (150.0, 150.0))                       # its last restart file, written at t = 150
+    store.start_segment(tmp_path, 200.0, ckpt)           # cut; resumed at t = 200: 50 s kept
+    store.start_segment(tmp_path, 300.0, ckpt)           # cut again before a new restart file: 0 s
+    assert store.finish_segments(tmp_path, 360.0) == pytest.approx(50.0 + 0.0 + 60.0)
+    assert store.finish_segments(tmp_path, 999.0) == pytest.approx(110.0)    # closed: unchanged
+    store.start_segment(tmp_path, 1000.0)                # a fresh start forgets them
+    assert store.finish_segments(tmp_path, 1010.0) == pytest.approx(10.0)

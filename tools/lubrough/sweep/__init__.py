@@ -91,7 +91,9 @@ Points longer than a job may run: with ``checkpoint`` (``--checkpoint S``; serie
 with ``checkpoint``/``resume`` variables such as examples/in.shear) each point writes a restart file
 every S strain units into its work directory, and a rerun of the sweep continues every unfinished
 point from its newest restart file, its series cut back to the samples up to that step (see
-:func:`run_points`).
+:func:`run_points`). Its ``wall_s`` sums its run segments (``segments.txt`` in the work directory):
+each cut one up to its newest restart file (the work the cut kept), the last one whole; segments
+run before this record existed count 0.
 
 Command line: ``tools/lubrough-sweep`` (see :func:`main`)::
 

@@ -16,7 +16,8 @@ from .inputs import _check_outputs, _lammps_value, _slug, point_key
 from .runners import _stage_files, run_python, run_subprocess
 from .statistics import read_ave_time, series_statistics
 from .store import (FINAL_RESTART, ResultsWriter, _default_workdir, _PointLock,
-                    _restart_unreadable, checkpoints, drop_repeated_samples, read_results)
+                    _restart_unreadable, checkpoints, drop_repeated_samples, finish_segments, read_results,
+                    start_segment)
 
 
 # ================================================================================================
@@ -75,6 +76,9 @@ def run_point(job, point, workdir, runner="python", nprocs=1, lmp=None, mpiexec=
     resumes_file = workdir / "resumes.txt"
     if ckpt is not None and not checkpoints(workdir) and resumes_file.exists():
         resumes_file.unlink()           # a fresh start: no earlier cuts count
+    if ckpt is not None:                # wall time across cuts: this segment and the kept work of earlier ones
+        found = checkpoints(workdir)
+        start_segment(workdir, t0, found[-1][1] if found else None)
     while True:
         found = checkpoints(workdir) if ckpt is not None else []
         step, restart = found[-1] if found else (None, None)
@@ -122,7 +126,7 @@ def run_point(job, point, workdir, runner="python", nprocs=1, lmp=None, mpiexec=
             f.unlink()
         if found:
             found[-1][1].replace(workdir / FINAL_RESTART)
-    row["wall_s"] = round(time.time() - t0, 3)
+    row["wall_s"] = round(finish_segments(workdir, time.time()) if ckpt is not None else time.time() - t0, 3)
     row["workdir"] = str(workdir)
     return row
 

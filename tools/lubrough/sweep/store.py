@@ -189,6 +189,42 @@ def checkpoints(workdir):
     return sorted(found)
 
 
+#: a checkpointed point's run segments, one line each: its start (epoch seconds) and, once it is
+#: over, the wall seconds of the work it kept
+SEGMENTS_FILE = "segments.txt"
+
+
+def _segments(path):
+    return [line.split() for line in path.read_text().splitlines() if line.strip()] if path.exists() else []
+
+
+def _write_segments(path, rows):
+    path.write_text("".join(" ".join(r) + "\n" for r in rows))
+
+
+def start_segment(workdir, now, resume_from=None):
+    """Record that a run segment of a checkpointed point starts at ``now``. A segment cut before it
+    (its line still open) is closed at the time its newest restart file ``resume_from`` was
+    written, the work the cut kept (0 if it wrote none). A fresh start (``resume_from`` None)
+    forgets the earlier segments; segments of a cut run made before this record count 0."""
+    path = Path(workdir) / SEGMENTS_FILE
+    rows = _segments(path) if resume_from is not None else []
+    if rows and len(rows[-1]) == 1:
+        rows[-1].append(repr(max(0.0, Path(resume_from).stat().st_mtime - float(rows[-1][0]))))
+    rows.append([repr(float(now))])
+    _write_segments(path, rows)
+
+
+def finish_segments(workdir, now):
+    """Close the open segment at ``now``; the wall seconds of every segment recorded."""
+    path = Path(workdir) / SEGMENTS_FILE
+    rows = _segments(path)
+    if rows and len(rows[-1]) == 1:
+        rows[-1].append(repr(max(0.0, float(now) - float(rows[-1][0]))))
+        _write_segments(path, rows)
+    return sum(float(r[1]) for r in rows if len(r) > 1)
+
+
 def truncate_series(path, step):
     """Keep the comment lines and the complete samples before time step ``step`` of a series
     file (a line cut by a kill goes too)."""
