@@ -6,7 +6,7 @@ from lubrough.campaigns import figures
 
 HEIGHT = """A,h_h0,Rep,ycm,ycm_err,source
 0.2,1.25,0.003,9.0,0.03,vorticity direction (N = 1000)
-0.4,1.5,0.003,,,vorticity direction (N = 1000)
+0.4,1.35,0.003,,,vorticity direction (N = 1000)
 0.2,1.2,0.003,9.0,0.03,vorticity direction (inertia; N = 1000)
 0.2,1.26,0.05,9.5,0.04,vorticity direction (inertia; N = 1000)
 0.2,1.23,0.02,9.05,0.04,vorticity direction (inertia; N = 1000)
@@ -18,13 +18,17 @@ def test_height_rows(tmp_path):
     assert figures.height_rows(tmp_path) == []
     (tmp_path / "height.csv").write_text(HEIGHT)
     (text, verdict), (inset, iverdict) = figures.height_rows(tmp_path)
-    # the vorticity runs against the Leighton & Acrivos model: 1.3008 at A 0.1, 1.4423 at A 0.3
-    # (references.md §1.6); here 1.25 at 0.2 and 1.5 at 0.4 are within 10 % of it
-    la02, la04 = (sbm.leighton_acrivos_height(A)[0] for A in (0.2, 0.4))
-    assert 1.3008 < la02 < 1.4423 < la04 < 1.6558
+    # the vorticity runs against the Leighton & Acrivos model for their bed's packing 0.5. The same
+    # particle volume and Sh at the packing 0.58 of references.md §1.6 has h0 0.5/0.58 as high and
+    # A 0.58/0.5 as large: A 0.2 -> 0.232 lies between the table's 0.1 (1.301) and 0.3 (1.442),
+    # A 0.4 -> 0.464 between 0.3 and 1.0 (1.656), and h/h0 at 0.5 is 0.5/0.58 of those; here 1.25
+    # at 0.2 and 1.35 at 0.4 are within 10 % of the model
+    la02, la04 = (sbm.leighton_acrivos_height(A, phi0=0.5)[0] for A in (0.2, 0.4))
+    k = 0.5 / 0.58
+    assert 1.301 * k < la02 < 1.442 * k < la04 < 1.656 * k
     assert verdict == "agree"
     assert text.startswith(f"h/h0 1.250 at A 0.2 (vorticity direction (N = 1000); {1.25 / la02:.3f} x the LA model); "
-                           f"1.500 at A 0.4 (vorticity direction (N = 1000); {1.5 / la04:.3f} x the LA model)")
+                           f"1.350 at A 0.4 (vorticity direction (N = 1000); {1.35 / la04:.3f} x the LA model)")
     # the inset's runs in order of Re_p, each against the smallest
     assert "Re_p 0.003, 0.01, 0.02, 0.05: h/h0 1.200, 1.220, 1.230, 1.260 (+1.7%, +2.5%, +5.0% against" in inset
     # mean heights: +0.09 over sqrt(0.03^2 + 0.04^2) = 0.05 is +1.8 sigma; +0.05 is 1.0;
@@ -89,7 +93,7 @@ def test_vanish_row_against_the_papers_lowest_phi():
 
 def test_height_rows_against_the_la_model(tmp_path):
     # a vorticity run 20 % above the model disagrees; a gradient run is not compared
-    la = sbm.leighton_acrivos_height(0.2)[0]
+    la = sbm.leighton_acrivos_height(0.2, phi0=0.5)[0]
     (tmp_path / "height.csv").write_text("A,h_h0,Rep,ycm,ycm_err,source\n"
                                          f"0.2,{1.2 * la!r},0.003,,,vorticity direction (N = 1000)\n"
                                          "0.2,1.03,0.003,,,gradient direction (N = 1000)\n")

@@ -315,6 +315,21 @@ def test_leighton_acrivos_height_matches_reference_table(A, hh0, phib):
     assert abs(h - hh0) < 6e-4 and abs(pb - phib) < 6e-4
 
 
+def test_leighton_acrivos_height_does_not_depend_on_the_packing_that_defines_h0():
+    # one particle volume V per area and one Sh: h0 = V/phi0 and A = 4.5 a Sh/h0 change with the
+    # packing phi0 chosen to define h0, the layer height h = (h/h0) h0 does not (the model holds
+    # the volume phi0 h0 = V whatever phi0)
+    V, Sh = 6.41, 0.02
+    hs = []
+    for phi0 in (0.45, 0.5, 0.58):
+        h0 = V / phi0
+        hs.append(sbm.leighton_acrivos_height(4.5 * Sh / h0, phi0=phi0)[0] * h0)
+    assert hs == pytest.approx([hs[0]] * 3, rel=1e-7)
+    # while the model at the packing 0.58 with h0 and A of the packing 0.5 holds 16 % more particles
+    h0 = V / 0.5
+    assert sbm.leighton_acrivos_height(4.5 * Sh / h0)[0] * h0 > 1.1 * hs[1]
+
+
 def test_leighton_acrivos_profile_conserves_the_sediment():
     # the profile itself, integrated up from phi_b by the flux balance dphi/dy~ = -phi f/(A D^):
     # it must hold the initial sediment (phi0 h0) and end at h/h0

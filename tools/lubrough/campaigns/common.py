@@ -40,6 +40,10 @@ TRUNCATION = "pymbar"
 SHEAR_UNKEYED = {"Rep": 3e-3, "dtfactor": 0.8, "dtbound": 0.0, "dtfrac": 0.0, "theta": 0.55, "phidef": "nominal"}
 
 
+#: the packing of the resuspension examples' initial bed: their h0 = N 4/3 pi a^3 / (BED_PHI0 Lxz^2),
+#: and A = (9/2) a Sh / h0 with it
+BED_PHI0 = 0.5
+
 #: strain units of the vorticity scene (the gradient scene: --resusp-strain, 16)
 VORTICITY_STRAIN = 32.0
 #: Re_p of the inertia study (part inertia): the viscous 3e-3 first, the reference of the others

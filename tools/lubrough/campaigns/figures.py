@@ -16,7 +16,7 @@ import numpy as np
 from .. import correlations as corr
 from .. import sbm
 from . import convention, friction, packing, predicted, resusp_large
-from .common import PHIM, WINDOW, collapsed_fraction, finite_number, phim_fit, read_ratios
+from .common import BED_PHI0, PHIM, WINDOW, collapsed_fraction, finite_number, phim_fit, read_ratios
 
 TOL_VISC, TOL_PHIM, TOL_L3 = 0.25, 0.01, 0.05
 
@@ -184,7 +184,10 @@ TOL_HEIGHT = 0.10
 
 
 def _la_ratio(A, hh0):
-    return hh0 / sbm.leighton_acrivos_height(A)[0]
+    """h/h0 of a run over the Leighton & Acrivos model's at its A. The runs' h0 and A are those of
+    a sediment at the bed's packing BED_PHI0, so the model holds that particle volume (phi0): its
+    h is then the same whatever packing defines h0 (sbm.leighton_acrivos_height, tested)."""
+    return hh0 / sbm.leighton_acrivos_height(A, phi0=BED_PHI0)[0]
 
 
 def _la_verdict(ratios):
@@ -388,7 +391,8 @@ def figure_table(outdir, predicted_results=(), resusp10k=None, friction_stats=No
         "validation/height.png", height_rows(outdir) + [large_height_row(done)],
         f"h/h0 of the vorticity-direction runs within {TOL_HEIGHT:.0%} of the Leighton-Acrivos model (a "
         "stand-in for the experiments: their points are not available here; the model's functions "
-        "recalled, not checked, references.md §1.6); inset: the smallest Re_p whose mean height exceeds the Re_p 3e-3 run's by more than "
+        f"recalled, not checked, references.md §1.6), at the runs' A and h0, those of a bed at phi0 {BED_PHI0:g}; "
+        "inset: the smallest Re_p whose mean height exceeds the Re_p 3e-3 run's by more than "
         f"{INERTIA_SIGMAS:g} combined standard errors is at most {INERTIA_ONSET_MAX:g}", not_yet)
     return (["## The paper's figures beside ours", "",
              "One row per figure of the 2021 paper: its claim, our plot, our number and the verdict by the "
