@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import sweep
-from .common import CHECKPOINT, REPO, SERIES, STEADY, TRUNCATION, _fmt
+from .common import CHECKPOINT, REPO, SERIES, STEADY, TRUNCATION, _fmt, read_ratios, row_solid_phi
 
 SCRIPT = REPO / "bench" / "yade_authors_shear.py"
 #: (St, seed, torques): the authors' St 1, 0.1 and the grid's 3e-2 on the first packings, and at
@@ -40,6 +40,16 @@ def run_file(outdir, st, seed, torques):
 
 def ours_file(outdir):
     return Path(outdir) / "yade_authors_ours.csv"
+
+
+def ours_solid_file(outdir):
+    return Path(outdir) / "yade_authors_ours_solid.csv"
+
+
+#: the torque-free Yade run whose solid phi the comparison at the same phi takes
+SAME_PHI_RUN = (1.0, 2, "off")
+#: in.shear's settings outside the points' keys, as the stored points ran them
+OURS_UNKEYED = {"dtfactor": 0.8, "dtbound": 2.5, "dtfrac": 0.0, "phidef": "nominal"}
 
 
 def run_one(outdir, st, seed, torques, yade="yade"):
@@ -74,12 +84,35 @@ def run_authors(outdir, quick=False):
     for st, seed, torques in RUNS[:1] if quick else RUNS:
         run_one(outdir, st, seed, torques)
     pts = [dict(OURS, Rep=st) for st in OURS_REP]
-    sweep.run_points(sweep.SHEAR_INPUT, [dict(pts[0], strain=0.06, N=150)] if quick else pts,
-                     ours_file(outdir), outputs=sweep.SHEAR_OUTPUTS, series=SERIES,
+    _run_ours([dict(pts[0], strain=0.06, N=150)] if quick else pts, ours_file(outdir), quick)
+    if not quick:
+        run_ours_at_yade_phi(outdir)
+
+
+def _run_ours(pts, out, quick=False):
+    sweep.run_points(sweep.SHEAR_INPUT, pts, out, outputs=sweep.SHEAR_OUTPUTS, series=SERIES,
                      series_every=sweep.SHEAR_SERIES_EVERY, derive=sweep.shear_derive, steady=STEADY,
                      checkpoint=0.02 if quick else CHECKPOINT, truncation=TRUNCATION, runner="subprocess",
-                     progress=False, unkeyed={"dtfactor": 0.8, "dtbound": 2.5, "dtfrac": 0.0,
-                                                        "phidef": "nominal"})
+                     progress=False, unkeyed=OURS_UNKEYED)
+
+
+def yade_phi(outdir, run=SAME_PHI_RUN):
+    """The solid volume fraction (1 - porosity) of a finished Yade run's shear; None if it has not
+    finished."""
+    path = run_file(outdir, *run)
+    if not path.exists():
+        return None
+    return summarize(path).get("phi")
+
+
+def run_ours_at_yade_phi(outdir):
+    """in.shear at OURS and the St of SAME_PHI_RUN, its box sized so that its spheres fill the solid
+    phi of that Yade run (phidef solid): the two at the same solid volume fraction (Yade's protocol
+    stops its compression once 1 - porosity passes the target, in.shear's nominal phi 0.5 filled
+    its packing's ratio times that)."""
+    phi = yade_phi(outdir)
+    if phi is not None:
+        _run_ours([dict(OURS, Rep=SAME_PHI_RUN[0], phi=round(phi, 5), phidef="solid")], ours_solid_file(outdir))
 
 
 def summarize(path):
@@ -185,16 +218,25 @@ def authors_section(outdir):
               + (f" to {max(loss):.1e} at worst" if loss else "")
               + ", so the scene does not lose lubricated pairs and no loss lowers its stresses."]
     ours = sweep.read_results(ours_file(outdir))
+    same = sweep.read_results(ours_solid_file(outdir))
     if ours:
+        solid = row_solid_phi(ours[0], read_ratios(outdir))
         lines += ["", "pair lubrough at the settings of the torque-free Yade runs (examples/in.shear, "
                   + ", ".join(f"{k} {v}" for k, v in OURS.items()) + ", its own packing compressed "
-                  "isotropically, the usual statistics):"]
-        for r in sorted(ours, key=lambda r: -float(r["Rep"])):
-            st = float(r["Rep"])
-            yade = [v for (s_, _, tq), v in done.items() if s_ == st and not tq]
-            versus = ("; over the torque-free Yade run at this St: " + ", ".join(
-                f"{float(r[q]) / yade[0][q][0]:.2f}" for q in ("etar", "eta22", "eta33"))) if yade else ""
-            lines.append(f"St {st:g}: eta_r {_fmt(float(r['etar']), float(r['etar_err']))}, "
-                         f"eta_22 {_fmt(float(r['eta22']), float(r['eta22_err']))}, eta_33 "
-                         f"{_fmt(float(r['eta33']), float(r['eta33_err']))}{versus}.")
+                  "isotropically, the usual statistics; phi nominal"
+                  + ("" if solid is None else f", a solid phi of {solid:.5f}") + "):"]
+    for r in sorted(ours, key=lambda r: -float(r["Rep"])) + same:
+        st = float(r["Rep"])
+        yade = [v for (s_, _, tq), v in done.items() if s_ == st and not tq]
+        versus = ("; over the torque-free Yade run at this St: " + ", ".join(
+            f"{float(r[q]) / yade[0][q][0]:.2f}" for q in ("etar", "eta22", "eta33"))) if yade else ""
+        at = (f" at Yade's solid phi {float(r['phi']):.5f} (phidef solid, the same packing draws)"
+              if r.get("phidef") == "solid" else "")
+        lines.append(f"St {st:g}{at}: eta_r {_fmt(float(r['etar']), float(r['etar_err']))}, "
+                     f"eta_22 {_fmt(float(r['eta22']), float(r['eta22_err']))}, eta_33 "
+                     f"{_fmt(float(r['eta33']), float(r['eta33_err']))}{versus}.")
+    if same:
+        lines += ["", "The solid phi of the torque-free Yade run is its 1 - porosity over the shear; in.shear "
+                  "at phi 0.5 nominal filled its packing's ratio times 0.5 (section 'The volume fraction of "
+                  "the shear packings'), so the last line compares the two at one solid volume fraction."]
     return lines + [""]
