@@ -74,3 +74,25 @@ def test_the_convention_merit_is_taken_at_the_solid_phi():
     assert m[0] == pytest.approx(0.0, abs=1e-12)
     # 0.55 x 1.008 = 0.5544 is beyond 0.95 x 0.58 = 0.551: out of the window at its solid phi
     assert m[2] == pytest.approx([p * ratio for p in (0.40, 0.45, 0.50, 0.53)])
+
+
+def test_each_packing_meets_the_fit_at_its_own_solid_phi():
+    # three packings of one nominal phi 0.55 whose eta follow the paper's fits exactly at their own
+    # solid phi (ratios 1.002 to 1.016, as in.shear's at N = 1000): per packing they are on the fit;
+    # their mean, set at their mean solid phi, is not (the fits are convex near phi_m)
+    from lubrough import correlations as corr
+    from lubrough.campaigns import convention
+    ratios = {(1, 1000, 1): 1.002, (2, 1000, 1): 1.006, (3, 1000, 1): 1.016}
+    rows = [{"phi": 0.55, "seed": s, "N": 1000, "eta11": 1.0, "ncontact": 1.0, "ncollapsed": 0.0, "n_samples": 10,
+             "n_discarded": 0, "strain": 1.0, "wall_s": 1.0, "etar": 10.0,
+             "eta22": float(corr.chevremont_eta22(0.55 * ratios[(s, 1000, 1)])),
+             "eta33": float(corr.chevremont_eta33(0.55 * ratios[(s, 1000, 1)]))} for s in (1, 2, 3)]
+    s = convention.point_stats(rows, ratios)
+    for q in ("eta22", "eta33"):
+        assert s["vs_paper"][q][0] == pytest.approx(1.0, abs=1e-12)
+        assert convention.to_paper(0.55, s, q) == pytest.approx(1.0, abs=1e-12)
+        fit = corr.chevremont_eta22 if q == "eta22" else corr.chevremont_eta33
+        assert s[q][0] / float(fit(s["phi_solid"])) > 1.01      # the mean at the mean solid phi
+    # without the ratios: no per-packing comparison, the mean at the nominal phi
+    s = convention.point_stats(rows, {})
+    assert s["vs_paper"] is None and convention.to_paper(0.55, s, "eta22") > 1.1

@@ -158,9 +158,11 @@ def collect(outdir):
 def point_stats(rows, ratios=None, nprocs=1):
     """The means over the packings of one point and its derived quantities; "phi_solid" its solid
     volume fraction (common.solid_phi of the packings' ``ratios``, read_ratios; None where a
-    packing has not been measured)."""
+    packing has not been measured) and "vs_paper" its eta_22, eta_33 over the paper's fits
+    (vs_paper)."""
     out = {q: combine(rows, q) for q in ("etar", "eta11", "eta22", "eta33")}
     out["phi_solid"] = solid_phi(rows, ratios or {}, nprocs)
+    out["vs_paper"] = vs_paper(rows, ratios or {}, nprocs)
     l1 = np.array([float(r["eta11"]) / float(r["eta22"]) for r in rows])
     l3 = np.array([float(r["eta33"]) / float(r["eta22"]) for r in rows])
     out["lambda1"], out["lambda3"] = float(l1.mean()), float(l3.mean())
@@ -172,6 +174,30 @@ def point_stats(rows, ratios=None, nprocs=1):
     return out
 
 
+def vs_paper(rows, ratios, nprocs=1, phim=PHIM):
+    """{eta22 | eta33: (mean, standard error)} over the packings ``rows`` of eta_ii over the paper's
+    fit (phi_m ``phim``), each packing at its own solid phi: the packings of one nominal phi fill
+    different solid fractions, and eta_ii follows its packing's (at phi 0.50 of c2_off the three
+    packings' eta_22 rank as their solid phi). None unless every packing has been measured."""
+    xs = [row_solid_phi(r, ratios, nprocs) for r in rows]
+    if not xs or None in xs:
+        return None
+    out = {}
+    for q, fit in (("eta22", corr.chevremont_eta22), ("eta33", corr.chevremont_eta33)):
+        v = np.array([float(r[q]) / float(fit(x, phim=phim)) for r, x in zip(rows, xs)])
+        out[q] = (float(v.mean()), float(v.std(ddof=1) / math.sqrt(v.size)) if v.size > 1 else float("nan"))
+    return out
+
+
+def to_paper(phi, s, q, phim=PHIM):
+    """eta_ii (``q``) of one point over the paper's fit: per packing at its solid phi where every
+    packing is measured (vs_paper), else the mean over the fit at phi_of."""
+    if phim == PHIM and s.get("vs_paper"):
+        return s["vs_paper"][q][0]
+    fit = corr.chevremont_eta22 if q == "eta22" else corr.chevremont_eta33
+    return s[q][0] / float(fit(phi_of(phi, s), phim=phim))
+
+
 def phi_of(phi, s):
     """The volume fraction at which a point meets the paper's fits: its solid one (the paper's phi
     is the solid fraction of its spheres), its nominal ``phi`` where that is not known."""
@@ -181,18 +207,18 @@ def phi_of(phi, s):
 
 def merit(stats, phim=PHIM, rng=MERIT_RANGE):
     """The figure of merit of one convention: RMS of ln(ours / paper's fit) of eta_22 and eta_33
-    over the points with rng[0] < phi/phi_m < rng[1], each at its solid phi (phi_of); the largest
-    |ratio - 1| there; the (solid) phi used."""
+    (to_paper: each packing at its solid phi) over the points whose mean solid phi (phi_of) has
+    rng[0] < phi/phi_m < rng[1]; the largest |ratio - 1| there; the (solid) phi used."""
     logs, phis = [], []
     for key, s in sorted(stats.items()):
         phi = phi_of(key, s)
         if not rng[0] < phi / phim < rng[1]:
             continue
         phis.append(phi)
-        for comp, fit in ((2, corr.chevremont_eta22), (3, corr.chevremont_eta33)):
-            m = s[f"eta{comp}{comp}"][0]
+        for q in ("eta22", "eta33"):
+            m = to_paper(key, s, q, phim)
             if m > 0:
-                logs.append(math.log(m / float(fit(phi, phim=phim))))
+                logs.append(math.log(m))
     if not logs:
         return None
     logs = np.array(logs)
@@ -213,9 +239,10 @@ def convention_section(outdir):
              "setting of pair lubrough that one state of Yade's LubricationPhys integrates "
              "(doc/validation/yade-history.md). 'phi' is in.shear's nominal phi, 'solid phi' the "
              "solid volume fraction of the point's packings (section 'The volume fraction of the "
-             "shear packings'), which is the paper's phi: '/ paper' divides by the paper's fits "
-             "(lubrough.correlations.chevremont_eta22/33, phi_m 0.58) and '/ Boyer' eta_r by Boyer "
-             "2011's law (phi_m 0.585), both at the solid phi; lambda_1 = eta_11/eta_22, lambda_3 = eta_33/eta_22; "
+             "shear packings'), which is the paper's phi: '/ paper' is the mean over the packings of "
+             "eta_ii over the paper's fits (lubrough.correlations.chevremont_eta22/33, phi_m 0.58) at "
+             "each packing's own solid phi, '/ Boyer' the mean eta_r over Boyer 2011's law (phi_m "
+             "0.585) at the mean solid phi; lambda_1 = eta_11/eta_22, lambda_3 = eta_33/eta_22; "
              "'contacts' per sphere, 'collapsed' the fraction of contacts with a collapsed gap. The "
              "grid runs at St = Re_p = 3e-2 (in.shear's capped step); the rows at St 3e-3 are the "
              "paper-scale shear's N = 1000 points (above), the check that St does not matter here.",
@@ -236,12 +263,10 @@ def convention_section(outdir):
         s = point_stats(groups[key], ratios)
         bysetting.setdefault((name, st, kappa), {})[phi] = s
         x = phi_of(phi, s)
-        p22 = float(corr.chevremont_eta22(x, phim=PHIM))
-        p33 = float(corr.chevremont_eta33(x, phim=PHIM))
         lines.append(
             f"| {name} | {st:g} | {kappa:g} | {phi:.2f} | {solid_cell(s)} | {s['n']} | {_fmt(*s['etar'][:2], 4)} | "
             f"{s['etar'][0] / boyer_etar(x):.2f} | {_fmt(*s['eta11'][:2])} | {_fmt(*s['eta22'][:2])} | "
-            f"{s['eta22'][0] / p22:.2f} | {_fmt(*s['eta33'][:2])} | {s['eta33'][0] / p33:.2f} | "
+            f"{to_paper(phi, s, 'eta22'):.2f} | {_fmt(*s['eta33'][:2])} | {to_paper(phi, s, 'eta33'):.2f} | "
             f"{s['lambda1']:.3g} | {s['lambda3']:.3g} | {s['contacts']:.2f} | {s['collapsed']:.2g} | "
             f"{s['steady']:.2f} |")
     lines += ["", "Per convention: phi_m from a Maron-Pierce fit of eta_r over its solid phi, and the "
@@ -463,9 +488,8 @@ def verdict_lines(bysetting, verdicts):
     # what is left: which conventions lie below the paper's fit and which above, over the window
     below, above, across, mostly_below = [], [], [], set()
     for (name, _, _), stats in sorted(grid.items(), key=lambda kv: ORDER.index(kv[0][0])):
-        xs = {p: phi_of(p, s) for p, s in stats.items()}
-        r = [stats[p]["eta22"][0] / float(corr.chevremont_eta22(x, phim=PHIM)) for p, x in xs.items()
-             if MERIT_RANGE[0] < x / PHIM < MERIT_RANGE[1]]
+        r = [to_paper(p, s, "eta22") for p, s in stats.items()
+             if MERIT_RANGE[0] < phi_of(p, s) / PHIM < MERIT_RANGE[1]]
         if not r:
             continue
         desc = f"{name} ({min(r):.2f} to {max(r):.2f})"
@@ -488,9 +512,8 @@ def far_band_lines(outdir, bysetting):
     if eff is None or not c2:
         return []
     st, ratio, aborted = eff
-    xs = {p: phi_of(p, s) for p, s in c2.items()}
-    r = [c2[p]["eta22"][0] / float(corr.chevremont_eta22(x, phim=PHIM)) * ratio for p, x in xs.items()
-         if MERIT_RANGE[0] < x / PHIM < MERIT_RANGE[1]]
+    r = [to_paper(p, s, "eta22") * ratio for p, s in c2.items()
+         if MERIT_RANGE[0] < phi_of(p, s) / PHIM < MERIT_RANGE[1]]
     return [f"**The far-band torque.** In Yade with the authors' protocol (section below) the rolling and "
             f"twisting torques of scheme 2 with MaxDist 2, which act only beyond one mean radius and "
             f"are anti-dissipative there, multiply eta_22 by {ratio:.2f} at St {st:g}. That factor would "
@@ -516,8 +539,13 @@ def plot_ratios(bysetting, out):
         for ax, q, ref in ((axes[0], "etar", boyer_etar),
                            (axes[1], "eta22", lambda p: float(corr.chevremont_eta22(p, phim=PHIM))),
                            (axes[2], "eta33", lambda p: float(corr.chevremont_eta33(p, phim=PHIM)))):
-            r = np.array([stats[p][q][0] / ref(x) for p, x in zip(keys, ph)])
-            e = np.array([stats[p][q][1] / ref(x) for p, x in zip(keys, ph)])
+            if q == "etar":
+                r = np.array([stats[p][q][0] / ref(x) for p, x in zip(keys, ph)])
+                e = np.array([stats[p][q][1] / ref(x) for p, x in zip(keys, ph)])
+            else:       # each packing at its solid phi (to_paper); the error the packings' spread
+                r = np.array([to_paper(p, stats[p], q) for p in keys])
+                e = np.array([stats[p]["vs_paper"][q][1] if stats[p].get("vs_paper") else stats[p][q][1] / ref(x)
+                              for p, x in zip(keys, ph)])
             ax.errorbar(ph, r, yerr=np.where(np.isfinite(e), e, 0.0), marker=mk, capsize=2, label=name)
     for ax, title in zip(axes, ("eta_r / Boyer 2011", "eta_22 / paper's fit", "eta_33 / paper's fit")):
         ax.axhspan(1 - MERIT_TOL, 1 + MERIT_TOL, color="0.9")

@@ -42,13 +42,16 @@ def rigid_rough(row):
 
 def viscosity_row(rows, label, phim=PHIM):
     """Largest |ours/paper - 1| of eta_22 and eta_33 over the window (the paper's fits at phi_m),
-    over the rigid-rough points (one whose contacts collapse is not at the paper's setting)."""
+    over the rigid-rough points (one whose contacts collapse is not at the paper's setting). A row
+    with "vs_paper" (convention.vs_paper: each packing over the fit at its own solid phi, phi_m
+    0.58) gives its ratios where phi_m is the paper's."""
     dev, soft = [], sorted(p for p, r in rows.items() if _in_window(p, phim) and not rigid_rough(r))
     rows = {p: r for p, r in rows.items() if p not in soft}
     for phi, r in rows.items():
         if _in_window(phi, phim):
-            dev += [abs(float(r["eta22"]) / float(corr.chevremont_eta22(phi, phim=phim)) - 1.0),
-                    abs(float(r["eta33"]) / float(corr.chevremont_eta33(phi, phim=phim)) - 1.0)]
+            vs = r.get("vs_paper") if phim == PHIM else None
+            dev += [abs((vs[q][0] if vs else float(r[q]) / float(fit(phi, phim=phim))) - 1.0)
+                    for q, fit in (("eta22", corr.chevremont_eta22), ("eta33", corr.chevremont_eta33))]
     if not dev:
         return None
     worst = max(dev)
@@ -324,7 +327,7 @@ def figure_table(outdir, predicted_results=(), resusp10k=None, friction_stats=No
         if k[0] == convention.PAPER and k[1] == convention.REP and k[2] == convention.KAPPA_GRID:
             s = convention.point_stats(rows, ratios)
             paper_means[convention.phi_of(k[3], s)] = dict(
-                {q: s[q][0] for q in ("etar", "eta11", "eta22", "eta33")},
+                {q: s[q][0] for q in ("etar", "eta11", "eta22", "eta33")}, vs_paper=s["vs_paper"],
                 rigid=all(collapsed_fraction(r) < convention.RIGID_MAX_COLLAPSED for r in rows))
     friction_stats = friction.sweep_stats(outdir) if friction_stats is None else friction_stats
     fr = friction.means(friction_stats)
