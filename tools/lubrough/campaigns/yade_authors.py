@@ -15,8 +15,9 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import correlations as corr
 from .. import sweep
-from .common import CHECKPOINT, REPO, SERIES, STEADY, TRUNCATION, _fmt, read_ratios, row_solid_phi
+from .common import CHECKPOINT, PHIM, REPO, SERIES, STEADY, TRUNCATION, _fmt, read_ratios, row_solid_phi
 
 SCRIPT = REPO / "bench" / "yade_authors_shear.py"
 #: (St, seed, torques): the authors' St 1, 0.1 and the grid's 3e-2 on the first packings, and at
@@ -184,21 +185,26 @@ def authors_section(outdir):
              "number of Yade's real interactions over the pairs whose undeformed gap is below MaxDist "
              "mean radii, counted from the positions every 0.05 strain of the shear (mean and "
              f"smallest after the first {SKIP:g} strain unit); the viscosities are means over the same "
-             "window (errors from 5 blocks). Torques 'off' is a diagnostic beyond the script.", ""]
+             "window (errors from 5 blocks); 'solid phi' is the run's 1 - porosity over the window, "
+             "'/ paper' its eta_ii over the paper's fits (phi_m 0.58) at it. Torques 'off' is a "
+             "diagnostic beyond the script.", ""]
     if not summ:
         return lines + ["(not run yet: tools/lubrough-validate --parts yade-authors)", ""]
     lines += ["| St | packing | torques | status | strain reached | pairs in range | real / in range "
-              "(mean, smallest) | eta_r | eta_22 | eta_33 | wall (min) |",
-              "|---|---|---|---|---|---|---|---|---|---|---|"]
+              "(mean, smallest) | solid phi | eta_r | eta_22 | / paper | eta_33 | / paper | wall (min) |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for s in summ:
         has = "ratio_mean" in s
+        vs = ([s["eta22"][0] / float(corr.chevremont_eta22(s["phi"], phim=PHIM)),
+               s["eta33"][0] / float(corr.chevremont_eta33(s["phi"], phim=PHIM))] if has else None)
         lines.append(
             f"| {s['St']:g} | {s['seed']} | {'on' if s['torques'] else 'off'} | {s['status']} | "
             f"{s['strain']:.2f} | {s['pairs']:.0f} | {s['ratio_mean']:.5f}, {s['ratio_min']:.5f} | "
-            f"{_fmt(*s['etar'])} | {_fmt(*s['eta22'])} | {_fmt(*s['eta33'])} | {s['wall_s'] / 60:.1f} |"
+            f"{s['phi']:.5f} | {_fmt(*s['etar'])} | {_fmt(*s['eta22'])} | {vs[0]:.2f} | {_fmt(*s['eta33'])} | "
+            f"{vs[1]:.2f} | {s['wall_s'] / 60:.1f} |"
             if has else
             f"| {s['St']:g} | {s['seed']} | {'on' if s['torques'] else 'off'} | {s['status']} | "
-            f"{s['strain']:.2f} | — | — | — | — | — | {s['wall_s'] / 60:.1f} |")
+            f"{s['strain']:.2f} | — | — | — | — | — | — | — | — | {s['wall_s'] / 60:.1f} |")
     # the torques of scheme 2 (they act only for gaps beyond one mean radius): on over off, same
     # packing and St
     done, pairs = torque_pairs(summ)
