@@ -1,5 +1,5 @@
 """The friction sweep (part friction-sweep; issue 30, items 1 to 4): homogeneous shear at N = 1000
-for the contact friction coefficients mu = 0.1, 0.2, 0.3, 0.5 (and 0, last), from phi 0.35 to
+for the contact friction coefficients mu = 0.1, 0.2, 0.3, 0.5 and 0, from phi 0.35 to
 0.995 phi_m(mu), three packings, at a rigid-rough stiffness (fewer than 1 % of the contacts with a
 collapsed gap).
 
@@ -34,8 +34,10 @@ from .common import (CHECKPOINT, SEEDS, SERIES, STEADY, STRAIN, TRUNCATION, WIND
                      phim_fit, read_ratios, row_solid_phi)
 
 MUS = (0.1, 0.2, 0.3, 0.5)
-#: frictionless last: it jams densest, so its points near phi_m are the slowest
+#: frictionless: it jams densest, so its points near phi_m are the slowest; it runs in the same
+#: batches as the others (cheapest first), after them within one stage and k~
 MU_ZERO = 0.0
+ALL_MUS = MUS + (MU_ZERO,)
 PHIS_FIRST = (0.35, 0.40, 0.45, 0.50, 0.53, 0.55)
 NEAR = (0.95, 0.98, 0.995)
 LADDER = (1e7, 3e7, 1e8, 3e8, 1e9)
@@ -179,20 +181,17 @@ def next_batch(outdir, mus, quick=False):
 
 def run_sweep(outdir, quick=False, jobs=1):
     done = {r.get("key") for r in sweep.read_results(convention.grid_file(outdir), numeric=False)}
-    for mus in (MUS, (MU_ZERO,)):
-        for _ in range(12):        # the stages of a mu follow from the last batch's results
-            batch = [p for p in next_batch(outdir, mus, quick) if sweep.point_key(p) not in done]
-            if not batch:
-                break
-            res = sweep.run_points(sweep.SHEAR_INPUT, batch, sweep_file(outdir), outputs=sweep.SHEAR_OUTPUTS,
-                                   series=SERIES, series_every=sweep.SHEAR_SERIES_EVERY,
-                                   derive=sweep.shear_derive, steady=STEADY,
-                                   checkpoint=0.02 if quick else CHECKPOINT, truncation=TRUNCATION,
-                                   nprocs=1, jobs=jobs, runner="subprocess", progress=False,
-                                   unkeyed=convention.UNKEYED)
-            if quick or not res.ok:
-                break
-        if quick:
+    for _ in range(30):        # the stages follow from the last batch's results
+        batch = [p for p in next_batch(outdir, ALL_MUS, quick) if sweep.point_key(p) not in done]
+        if not batch:
+            break
+        res = sweep.run_points(sweep.SHEAR_INPUT, batch, sweep_file(outdir), outputs=sweep.SHEAR_OUTPUTS,
+                               series=SERIES, series_every=sweep.SHEAR_SERIES_EVERY,
+                               derive=sweep.shear_derive, steady=STEADY,
+                               checkpoint=0.02 if quick else CHECKPOINT, truncation=TRUNCATION,
+                               nprocs=1, jobs=jobs, runner="subprocess", progress=False,
+                               unkeyed=convention.UNKEYED)
+        if quick or not res.ok:
             break
 
 
