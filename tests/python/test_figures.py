@@ -133,3 +133,11 @@ def test_phim_row_fits_the_rigid_rough_points_only():
     rows[0.57] = {"etar": 10.0, "ncontact": 100.0, "ncollapsed": 30.0}     # collapsed: a softer eta_r
     text, verdict = figures.phim_row(rows, "set")
     assert verdict == "agree" and "phi_m 0.580" in text and "left out: phi 0.57" in text
+
+
+def test_collapse_row_says_when_the_error_straddles_the_criterion():
+    text, verdict = figures.collapse_row((0.15, 1.4, 0.5, 4, 0.01))     # ln 1.25 = 0.223
+    assert verdict == "agree" and "0.150 ± 0.010" in text and "not decided" not in text
+    text, verdict = figures.collapse_row((0.23, 1.4, 0.5, 4, 0.02))
+    assert verdict == "disagree" and "not decided" in text
+    assert figures.collapse_row((0.20, 0.19, 0.5, 4, 0.01))[1] == "disagree"  # no better than at the same phi

@@ -139,12 +139,15 @@ def test_lambda1_row_spread_over_mu_and_zarragas_value():
 def test_phim_from_the_rigid_rough_points_only(tmp_path):
     # Maron-Pierce at phi_m 0.60 on rigid points; a dense point whose contacts collapse (at the
     # top of the ladder, so it stays in the statistics) has a softer eta_r, that of phi_m 0.62
-    pts = [f.point(0.3, phi, 1e7, SEEDS[0]) for phi in (0.40, 0.45, 0.50, 0.55)]
+    pts = [f.point(0.3, phi, 1e7, SEEDS[0]) for phi in (0.35, 0.40, 0.45, 0.50, 0.53)]
     write(tmp_path, pts)
     dense = f.point(0.3, 0.59, f.LADDER[-1], SEEDS[0])
     write(tmp_path, [dense], phim=0.62, collapsed=lambda p: 0.3)
     stats = f.sweep_stats(tmp_path)[0.3]
-    assert not stats[0.59][2] and len(stats) == 5
+    assert not stats[0.59][2] and len(stats) == 6
+    assert f.phim_of(stats) is None            # 5 rigid-rough phi: fewer than stage 1's 6
+    write(tmp_path, [f.point(0.3, 0.55, 1e7, SEEDS[0])])
+    stats = f.sweep_stats(tmp_path)[0.3]
     assert f.phim_of(stats) == pytest.approx(0.60, abs=1e-6)
 
 
@@ -236,7 +239,7 @@ def test_phim_and_collapse_at_the_solid_phi_of_each_packing(tmp_path):
     # packings' solid/nominal ratios differ by 2 %, as in.shear's do at N = 1000
     ratio = dict(zip(SEEDS, (1.006, 1.016, 1.002)))
     _ratios(tmp_path, ratio)
-    phis = (0.40, 0.45, 0.50, 0.53, 0.55)
+    phis = (0.35, 0.40, 0.45, 0.50, 0.53, 0.55)
     rows = []
     for mu, pm in ((0.3, 0.62), (0.5, 0.60)):
         for phi in phis:
@@ -280,3 +283,20 @@ def test_the_collapse_takes_rigid_rough_points_only():
     curves = f._curves(st, phims)
     assert len(curves[0.3][1]) == 5 and soft not in curves[0.3][1]
     assert f.collapse_rms(curves, 0.5, "eta22", reduced=True) == pytest.approx(0.0, abs=2e-2)
+
+
+def test_the_collapse_rms_error_follows_the_means_errors():
+    # mu 0.1 is e^0.2 times the reference law everywhere, each mean with a relative error of 10 %,
+    # the reference exact: every ln ratio is 0.2 +- 0.1, so the RMS is 0.2 with an error 0.1/sqrt(n)
+    curves = _curves({0.1: 0.62, 0.5: 0.58})
+    x, ph, ys, pm = curves[0.1]
+    ys = {"eta22": ys["eta22"] * np.exp(0.2), "eta22_err": 0.1 * ys["eta22"] * np.exp(0.2)}
+    curves[0.1] = (x, ph, ys, pm)
+    n = len(f._collapse_logs(curves, 0.5, "eta22", True))
+    assert n > 10
+    assert f.collapse_rms(curves, 0.5, "eta22", True) == pytest.approx(0.2, abs=5e-3)
+    assert f.collapse_rms_err(curves, 0.5, "eta22", True) == pytest.approx(0.1 / np.sqrt(n), rel=0.03)
+    # the reference's own errors add in quadrature
+    xr, pr, yr, pmr = curves[0.5]
+    curves[0.5] = (xr, pr, dict(yr, eta22_err=0.1 * yr["eta22"]), pmr)
+    assert f.collapse_rms_err(curves, 0.5, "eta22", True) == pytest.approx(0.1 * np.sqrt(2.0 / n), rel=0.03)

@@ -125,10 +125,13 @@ def friction_rows(fr, fn):
 def collapse_row(summary):
     if summary is None:
         return None
-    red, raw, ref, n = summary
+    red, raw, ref, n, err = summary
     ok = red <= math.log(1.0 + TOL_VISC) and red < raw
-    return (f"{n} mu, RMS of ln(eta_ii / eta_ii(mu {ref:g})) over 0.6 < phi/phi_m < 0.95: {red:.3f} at the "
-            f"same phi/phi_m, {raw:.3f} at the same phi", "agree" if ok else "disagree")
+    near = abs(red - math.log(1.0 + TOL_VISC)) <= 2.0 * err
+    return (f"{n} mu, RMS of ln(eta_ii / eta_ii(mu {ref:g})) over 0.6 < phi/phi_m < 0.95: {red:.3f} ± {err:.3f} "
+            f"(from the packings' errors) at the same phi/phi_m, {raw:.3f} at the same phi"
+            + (f"; within 2 errors of the criterion {math.log(1.0 + TOL_VISC):.3f}: the verdict is not "
+               "decided by these data" if near else ""), "agree" if ok else "disagree")
 
 
 def phim_mu_row(fr):

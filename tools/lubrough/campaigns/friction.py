@@ -234,32 +234,56 @@ def phim_of(stats):
     contacts collapse flows as a softer suspension, so its eta_r would push phi_m up), each packing
     at its own solid phi (sweep_stats' rows; the nominal phi where a packing is not measured), since
     near phi_m a mean over packings of different solid phi is not eta_r at their mean phi; None
-    with fewer than two rigid-rough phi."""
+    with fewer rigid-rough phi than stage 1 has (a mu whose first stage is still running has no
+    phi_m yet, as for the sweep's own first_phim)."""
     ph = sorted(p for p, (_s, _k, rigid, _rows) in stats.items() if rigid)
-    if len(ph) < 2:
+    if len(ph) < len(PHIS_FIRST):
         return None
     rows = [(p, r) for p in ph for r in stats[p][3]]
     return phim_fit([p if r.get("phi_solid") is None else r["phi_solid"] for p, r in rows],
                     [float(r["etar"]) for _p, r in rows])
 
 
-def collapse_rms(curves, ref_mu, name, reduced):
-    """RMS over the other mu of ln(eta_mu / eta_ref), eta_ref interpolated (log-linear) at the same
-    x = phi/phi_m (reduced) or phi, over the issue's window of phi/phi_m; None without overlap."""
+def _collapse_logs(curves, ref_mu, name, reduced):
+    """[(ln(eta_mu / eta_ref), its variance)] over the other mu, eta_ref interpolated (log-linear)
+    at the same x = phi/phi_m (reduced) or phi, over the issue's window of phi/phi_m; the variance
+    from the means' standard errors (curves' "<name>_err", 0 where absent), the reference's
+    interpolated alike."""
     if ref_mu not in curves:
-        return None
+        return []
     xr, yr = curves[ref_mu][0 if reduced else 1], curves[ref_mu][2][name]
-    logs = []
+    er = curves[ref_mu][2].get(name + "_err", np.zeros_like(yr))
+    pos = yr > 0
+    rel_r = np.where(np.isfinite(er[pos]), er[pos], 0.0) / yr[pos]
+    out = []
     for mu, (xs, ps, ys, pm) in curves.items():
         if mu == ref_mu:
             continue
         x = xs if reduced else ps
-        for xi, yi, ri in zip(x, ys[name], xs):
-            ok = WINDOW[0] < ri < WINDOW[1] and xr.min() <= xi <= xr.max() and yi > 0
-            if ok:
-                pos = yr > 0
-                logs.append(math.log(yi) - float(np.interp(xi, xr[pos], np.log(yr[pos]))))
+        es = ys.get(name + "_err", np.zeros_like(ys[name]))
+        for xi, yi, ei, ri in zip(x, ys[name], es, xs):
+            if WINDOW[0] < ri < WINDOW[1] and xr.min() <= xi <= xr.max() and yi > 0:
+                rel = (ei if math.isfinite(ei) else 0.0) / yi
+                out.append((math.log(yi) - float(np.interp(xi, xr[pos], np.log(yr[pos]))),
+                            rel ** 2 + float(np.interp(xi, xr[pos], rel_r)) ** 2))
+    return out
+
+
+def collapse_rms(curves, ref_mu, name, reduced):
+    """RMS over the other mu of ln(eta_mu / eta_ref) (_collapse_logs); None without overlap."""
+    logs = [v for v, _ in _collapse_logs(curves, ref_mu, name, reduced)]
     return float(np.sqrt(np.mean(np.square(logs)))) if logs else None
+
+
+def collapse_rms_err(curves, ref_mu, name, reduced):
+    """The standard error of collapse_rms from the means' errors (first order: d RMS / d l_i =
+    l_i / (n RMS)); None without overlap."""
+    pairs = _collapse_logs(curves, ref_mu, name, reduced)
+    rms = collapse_rms(curves, ref_mu, name, reduced)
+    if not pairs or not rms:
+        return None
+    n = len(pairs)
+    return float(math.sqrt(sum((v / (n * rms)) ** 2 * var for v, var in pairs)))
 
 
 def vanishing_phi(stats, name):
@@ -430,6 +454,7 @@ def _curves(allstats, phims):
         keys = sorted(st, key=lambda p: solid_of(p, st[p]))
         ph = np.array([solid_of(p, st[p]) for p in keys])
         ys = {q: np.array([st[p][0][q][0] for p in keys]) for q in ("eta11", "eta22", "eta33")}
+        ys.update({q + "_err": np.array([st[p][0][q][1] for p in keys]) for q in ("eta11", "eta22", "eta33")})
         out[mu] = (ph / pm, ph, ys, pm)
     return out
 
@@ -515,8 +540,9 @@ def means(allstats):
 
 
 def collapse_summary(allstats):
-    """(RMS at the same phi/phi_m, RMS at the same phi, reference mu, number of mu) of eta_22 and
-    eta_33 together, from sweep_stats; None with fewer than two mu."""
+    """(RMS at the same phi/phi_m, RMS at the same phi, reference mu, number of mu, standard error
+    of the first) of eta_22 and eta_33 together, from sweep_stats; None with fewer than two mu.
+    The error takes the two components' errors as fully correlated (eta_33 follows eta_22)."""
     phims = {mu: phim_of(st) for mu, st in allstats.items()}
     curves = _curves(allstats, phims)
     if len(curves) < 2:
@@ -526,4 +552,7 @@ def collapse_summary(allstats):
     raw = [collapse_rms(curves, ref, q, False) for q in ("eta22", "eta33")]
     if None in red or None in raw:
         return None
-    return float(np.sqrt(np.mean(np.square(red)))), float(np.sqrt(np.mean(np.square(raw)))), ref, len(curves)
+    both = float(np.sqrt(np.mean(np.square(red))))
+    errs = [collapse_rms_err(curves, ref, q, True) or 0.0 for q in ("eta22", "eta33")]
+    err = sum(r * e for r, e in zip(red, errs)) / (2.0 * both) if both > 0 else float("nan")
+    return both, float(np.sqrt(np.mean(np.square(raw)))), ref, len(curves), err
