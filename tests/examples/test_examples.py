@@ -209,3 +209,25 @@ def test_an_unknown_phidef_is_refused(tmp_path):
         res = subprocess.run([lmp, "-in", str(REPO / "examples" / example), "-log", "none", "-nocite",
                               "-var", "phidef", "mean"], cwd=tmp_path, capture_output=True, text=True, timeout=120)
         assert res.returncode != 0 and "phidef mean is not solid" in res.stdout
+
+
+@pytest.mark.parametrize("scene", ["gradient", "vorticity"])
+def test_resuspension_h0_of_the_drawn_radii(scene, tmp_path, monkeypatch):
+    """The examples' h0drawn is the height of a bed at phi0 0.50 holding their mobile spheres: the
+    radii of type 1, summed here, over 0.50 Lxz^2; h0 is that of N spheres of the mean radius."""
+    from lammps import lammps
+    monkeypatch.chdir(tmp_path)
+    N, Lxz = 200, 14.0
+    lmp = lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+    for k, v in (("N", N), ("Lxz", Lxz), ("strain", 1e-4)):
+        lmp.command(f"variable {k} index {v}")
+    lmp.file(str(REPO / "examples" / f"in.resusp.{scene}"))
+    n = lmp.get_natoms()
+    r = np.array(lmp.numpy.extract_atom("radius")[:n], dtype=float)
+    t = np.array(lmp.numpy.extract_atom("type")[:n])
+    drawn = float(np.sum(4.0 / 3.0 * np.pi * r[t == 1] ** 3)) / (0.5 * Lxz * Lxz)
+    assert np.count_nonzero(t == 1) == N
+    assert lmp.extract_variable("h0drawn") == pytest.approx(drawn, rel=1e-12)
+    assert lmp.extract_variable("h0") == pytest.approx(N * 4.0 / 3.0 * np.pi / (0.5 * Lxz * Lxz), rel=1e-12)
+    assert abs(drawn / lmp.extract_variable("h0") - 1.0) > 1e-4      # the draws are not the mean radius
+    lmp.close()

@@ -96,3 +96,23 @@ def test_each_packing_meets_the_fit_at_its_own_solid_phi():
     # without the ratios: no per-packing comparison, the mean at the nominal phi
     s = convention.point_stats(rows, {})
     assert s["vs_paper"] is None and convention.to_paper(0.55, s, "eta22") > 1.1
+
+
+def test_a_resuspension_run_takes_the_h0_of_its_drawn_bed(tmp_path):
+    import numpy as np
+    from lubrough.campaigns import common, resusp
+    row = {"input": "examples/in.resusp.vorticity", "N": "1000", "Lxz": "25.560386", "h0": "12.8228",
+           "Sh": "0.5"}
+    key = common.bed_key(row)
+    assert key == ("vorticity", 1000, 25.560386, 1, "bed", 0.2)
+    assert common.bed_key(dict(row, N="10000"))[3] == 2          # N = 10^4 ran on 2 ranks
+    assert common.bed_key(dict(row, input="examples/in.resusp.gradient", start="suspension"))[4] == "suspension"
+    assert common.bed_key({k: v for k, v in row.items() if k != "Lxz"}) is None
+    assert packing.parse_bed("  h0 of the drawn radii = 12.99991 (a bed at phi0 0.50 ...)") == 12.99991
+    # a profile uniform at 0.5 up to 13 above the floor top (y = 2): h = 13
+    y = np.linspace(2.05, 29.95, 280)
+    entry = {"row": row, "y": y, "phi": np.where(y - 2.0 < 13.0, 0.5, 0.0)}
+    h, hh, h0 = resusp._height(entry)
+    assert h0 == 12.8228 and hh == pytest.approx(h / 12.8228)
+    h, hh, h0 = resusp._height(entry, {key: 13.1})
+    assert h0 == 13.1 and hh == pytest.approx(h / 13.1)

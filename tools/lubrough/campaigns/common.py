@@ -44,6 +44,37 @@ SHEAR_UNKEYED = {"Rep": 3e-3, "dtfactor": 0.8, "dtbound": 0.0, "dtfrac": 0.0, "t
 #: and A = (9/2) a Sh / h0 with it
 BED_PHI0 = 0.5
 
+
+def resusp_ranks(N):
+    """The MPI ranks a resuspension point of N spheres runs on (part resusp-large: N = 10^4 on 2)."""
+    return 2 if N >= 10000 else 1
+
+
+def bed_file(outdir):
+    """h0 of the drawn radii of each resuspension bed (part packing-phi)."""
+    return Path(outdir) / "bed_h0.csv"
+
+
+def bed_key(row):
+    """What makes a resuspension run's bed: (scene, N, Lxz, MPI ranks, start, phis), from its result
+    row (the example it ran, its keyed settings and the examples' defaults); None for a row without
+    its box width."""
+    if not row.get("Lxz"):
+        return None
+    N = int(float(row["N"]))
+    return (Path(str(row["input"])).name.rsplit(".", 1)[-1], N, round(float(row["Lxz"]), 6), resusp_ranks(N),
+            row.get("start") or "bed", round(float(row.get("phis") or 0.2), 6))
+
+
+def read_beds(outdir):
+    """{bed_key: h0 of the drawn radii} of the measured beds ({} if none)."""
+    path = bed_file(outdir)
+    if not path.exists():
+        return {}
+    with open(path, newline="") as fh:
+        return {(r["scene"], int(r["N"]), round(float(r["Lxz"]), 6), int(r["nprocs"]), r["start"],
+                 round(float(r["phis"]), 6)): float(r["h0_drawn"]) for r in csv.DictReader(fh)}
+
 #: strain units of the vorticity scene (the gradient scene: --resusp-strain, 16)
 VORTICITY_STRAIN = 32.0
 #: Re_p of the inertia study (part inertia): the viscous 3e-3 first, the reference of the others

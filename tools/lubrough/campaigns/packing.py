@@ -18,7 +18,7 @@ from .. import correlations as corr
 from .. import sweep
 from ..sweep import runners
 from . import convention
-from .common import PHIM, REPO, SEEDS, packing_file, read_ratios
+from .common import PHIM, REPO, SEEDS, bed_file, bed_key, packing_file, read_beds, read_ratios
 
 #: (N, MPI ranks, seeds) of the campaigns' packings: the sweeps at N = 1000 run one rank; the
 #: paper-scale shear at N = 4000 and 10^4 ran on 2 ranks (paper_shear.ranks), the convention
@@ -66,7 +66,7 @@ def measure(seed, N, nprocs, phi=0.5):
 
 def run_packing(outdir, quick=False):
     """Measure every packing of the plan that the table does not hold yet (the table is rewritten
-    after each, so the part resumes)."""
+    after each, so the part resumes), then the resuspension beds (run_beds)."""
     plan = ((150, 1, SEEDS[:1]),) if quick else PACKINGS
     path = packing_file(outdir)
     rows = []
@@ -86,6 +86,84 @@ def run_packing(outdir, quick=False):
                 w = csv.DictWriter(fh, FIELDS)
                 w.writeheader()
                 w.writerows(rows)
+    run_beds(outdir)
+
+
+#: the resuspension examples print the height of a bed at phi0 0.50 holding their drawn spheres
+BED_MARK = "h0 of the drawn radii ="
+BED_FIELDS = ("scene", "N", "Lxz", "nprocs", "start", "phis", "h0", "h0_drawn")
+#: the resuspension tables (their rows' beds are measured)
+BED_TABLES = ("resusp_*.csv", "inertia_*.csv")
+
+
+def parse_bed(text):
+    for line in text.splitlines():
+        if BED_MARK in line:
+            return float(line.split(BED_MARK)[1].split()[0])
+    return None
+
+
+def measure_bed(key):
+    """h0 of the drawn radii of one resuspension bed (bed_key), from a 1e-4-strain run."""
+    scene, N, Lxz, nprocs, start, phis = key
+    cmd = [str(runners.lmp_binary()), "-in", str(REPO / "examples" / f"in.resusp.{scene}"), "-log", "none",
+           "-nocite", "-var", "N", str(N), "-var", "Lxz", repr(Lxz), "-var", "strain", "1e-4"]
+    if scene == "gradient":
+        cmd += ["-var", "start", start, "-var", "phis", repr(phis)]
+    with tempfile.TemporaryDirectory() as d:
+        res = subprocess.run(runners.mpi_command(cmd, nprocs), cwd=d, capture_output=True, text=True,
+                             timeout=3600, env=runners.launch_env())
+    val = parse_bed(res.stdout)
+    if res.returncode != 0 or val is None:
+        raise sweep.SweepError(f"in.resusp.{scene} {key} printed no drawn h0: {res.stdout[-2000:]}{res.stderr[-2000:]}")
+    return val
+
+
+def bed_keys(outdir):
+    """The beds of every row of the resuspension tables (BED_TABLES), sorted."""
+    keys = set()
+    for pattern in BED_TABLES:
+        for path in outdir.glob(pattern):
+            keys.update(k for k in (bed_key(r) for r in sweep.read_results(path)) if k is not None)
+    return sorted(keys)
+
+
+def run_beds(outdir):
+    """Measure every bed of the resuspension tables that bed_h0.csv does not hold (resumes)."""
+    path = bed_file(outdir)
+    have = read_beds(outdir)
+    rows = []
+    if path.exists():
+        with open(path, newline="") as fh:
+            rows = list(csv.DictReader(fh))
+    for key in bed_keys(outdir):
+        if key in have:
+            continue
+        scene, N, Lxz, nprocs, start, phis = key
+        rows.append(dict(zip(BED_FIELDS, (scene, N, Lxz, nprocs, start, phis,
+                                          N * 4.0 / 3.0 * math.pi / (0.5 * Lxz * Lxz), measure_bed(key)))))
+        with open(path, "w", newline="") as fh:
+            w = csv.DictWriter(fh, BED_FIELDS)
+            w.writeheader()
+            w.writerows(rows)
+
+
+def beds_lines(outdir):
+    beds = read_beds(outdir)
+    if not beds:
+        return []
+    lines = ["### The resuspension beds", "",
+             "The resuspension examples size their scene with h0 = N 4/3 pi a^3 / (0.50 Lxz^2), a bed at phi0 "
+             "0.50 of N spheres of the mean radius; their drawn spheres (5 % spread, cut at 10 %) fill a bed of "
+             "height 'h0 of the drawn radii' (part packing-phi, from the examples' own line). The "
+             "resuspension tables' h0, h/h0 and A are taken with it.", "",
+             "| scene | N | Lxz | MPI ranks | start | h0 | h0 of the drawn radii | ratio |",
+             "|---|---|---|---|---|---|---|---|"]
+    for (scene, N, Lxz, nprocs, start, phis), h in sorted(beds.items()):
+        h0 = N * 4.0 / 3.0 * math.pi / (0.5 * Lxz * Lxz)
+        lines.append(f"| {scene} | {N} | {Lxz:g} | {nprocs} | {start}{'' if start == 'bed' else f' (phis {phis:g})'} | "
+                     f"{h0:.4f} | {h:.4f} | {h / h0:.5f} |")
+    return lines + [""]
 
 
 def packing_section(outdir):
@@ -116,7 +194,7 @@ def packing_section(outdir):
                   "separates a packing that flows rigid-rough from one that jams (section 'The rigid-rough "
                   "search')."]
     lines.append("")
-    return lines + solid_lines(outdir)
+    return lines + solid_lines(outdir) + beds_lines(outdir)
 
 
 def at_solid(rows_by_phi, ratio):

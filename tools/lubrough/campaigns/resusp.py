@@ -11,8 +11,8 @@ import numpy as np
 
 from .. import correlations as corr
 from .. import dumps, plots, sbm, sweep
-from .common import (BED_PHI0, KAPPA, PHIM, REPO, RESUSP_SERIES, _profile_steady, agreement,
-                     finite_number, setting_tag)
+from .common import (BED_PHI0, KAPPA, PHIM, REPO, RESUSP_SERIES, _profile_steady, agreement, bed_key,
+                     finite_number, read_beds, setting_tag)
 
 RESUSP_OUTPUTS = {"ytop_end": "v_ytop", "h0": "v_h0", "Sh_used": "v_Sh"}
 
@@ -161,9 +161,12 @@ def _mean_height(row):
     return (y, max(errs)) if y is not None and errs else (None, None)
 
 
-def _height(entry):
-    """h (interface of the time-averaged profile above the floor top y = 2 a) and h/h0."""
-    h0 = float(entry["row"]["h0"])
+def _height(entry, beds=None):
+    """h (interface of the time-averaged profile above the floor top y = 2 a), h/h0 and h0: the
+    height of a bed at phi0 0.50 holding the run's drawn spheres where it has been measured
+    (``beds``: common.read_beds), else the example's h0 of N spheres of the mean radius."""
+    drawn = (beds or {}).get(bed_key(entry["row"]))
+    h0 = float(entry["row"]["h0"]) if drawn is None else drawn
     h = sbm.interface_height(entry["y"], entry["phi"]) - 2.0
     return h, h / h0, h0
 
@@ -238,6 +241,7 @@ def _steady(entry, h0):
 
 def resusp_section(outdir, c, shear_campaign):
     figs = outdir / "validation"
+    beds = read_beds(figs)
     lines = ["## Viscous resuspension", "",
              f"examples/in.resusp.gradient and in.resusp.vorticity: N = {c.resusp_N} mobile spheres on a "
              f"floor, box {c.lxz(c.resusp_N):.1f} a wide (h0 = 12.8 a as for N = 300 in 14 a), "
@@ -245,7 +249,9 @@ def resusp_section(outdir, c, shear_campaign):
              f"{c.strain_of['vorticity']:g} (vorticity; where those have not run yet, the "
              f"{c.resusp_strain:g} of the earlier runs); phi(y) of compute lubrough/phi "
              "averaged over the second half; h is where that profile falls to 1e-3 (sbm.interface_"
-             "height) above the floor top; eta_ii = (1/Sh) int_y^inf phi dy' with the top 6 a "
+             "height) above the floor top; h0 the height of a bed at phi0 0.50 holding the run's drawn "
+             "spheres (section 'The resuspension beds'; the example's own h0 where a bed is not measured), "
+             "A = (9/2) a Sh / h0 with it; eta_ii = (1/Sh) int_y^inf phi dy' with the top 6 a "
              "removed. Steady state: the slope of the mean height of the mobile spheres over the "
              "averaging window (a line fitted to 10 block means; 'steady' when it is within two "
              "standard errors of zero or below 1 % of h0 per 10 strain units). Steady profile: the "
@@ -294,7 +300,7 @@ def resusp_section(outdir, c, shear_campaign):
                    f"N = {rp['N']}; {setting.replace(', ', '; ')}", True, f"vorticity ({setting})"))
     for name, comp, N, strain, res, source, main, shown in tables:
         for key, entry in sorted(res.items()):
-            h, hh, h0 = _height(entry)
+            h, hh, h0 = _height(entry, beds)
             sh = entry["Sh"]
             A = float(sbm.acrivos(sh, 1.0, h0))
             rep = float(entry["row"].get("Rep", 3e-3) or 3e-3)

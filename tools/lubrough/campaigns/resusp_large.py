@@ -12,7 +12,7 @@ import csv
 
 from .. import dumps, sbm, sweep
 from . import resusp_setting
-from .common import REPO, RESUSP_SERIES, Campaign, _profile_steady
+from .common import REPO, RESUSP_SERIES, Campaign, _profile_steady, read_beds, resusp_ranks
 from .resusp import (RESUSP_OUTPUTS, _against_paper, _against_shear, _height, _shear_ratio, _steady, resusp_file,
                      resusp_results)
 
@@ -44,7 +44,7 @@ def run_large(outdir, quick=False):
         sweep.run_points(REPO / "examples" / f"in.resusp.{scene}",
                          points(scene, quick), large_file(outdir, scene), outputs=RESUSP_OUTPUTS,
                          series=RESUSP_SERIES, series_every="${every}", checkpoint=0.01 if quick else CHECKPOINT,
-                         nprocs=1 if quick else 2, runner="subprocess", progress=False)
+                         nprocs=resusp_ranks(points(scene, quick)[0]["N"]), runner="subprocess", progress=False)
 
 
 def _progress(outdir, scene, p):
@@ -75,6 +75,7 @@ def large_results(outdir):
     started'), and for a finished one h/h0, the two steady-state tests, eta_ii from the profile
     against the paper's fit and against the shear at the same setting."""
     shear_rows = shear_at_setting(outdir)
+    beds = read_beds(outdir)
     out = []
     for scene, comp in COMPONENT.items():
         res = resusp_results(outdir, scene, N, STRAIN[scene], SHIELDS, comp, out=large_file(outdir, scene),
@@ -87,7 +88,7 @@ def large_results(outdir):
                 item["state"] = "not started" if s is None else f"running: {s:.1f} of {p['strain']:g} strain units"
                 out.append(item)
                 continue
-            _, hh0, h0 = _height(entry)
+            _, hh0, h0 = _height(entry, beds)
             rng, ratio, ph, eta = _against_paper(entry)
             vs = _shear_ratio(ph, eta, shear_rows, comp)
             item.update(state=f"finished ({float(entry['row']['wall_s']) / 3600:.1f} h)", hh0=hh0,
