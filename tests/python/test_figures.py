@@ -141,3 +141,11 @@ def test_collapse_row_says_when_the_error_straddles_the_criterion():
     text, verdict = figures.collapse_row((0.23, 1.4, 0.5, 4, 0.02))
     assert verdict == "disagree" and "not decided" in text
     assert figures.collapse_row((0.20, 0.19, 0.5, 4, 0.01))[1] == "disagree"  # no better than at the same phi
+
+
+def test_mu_outside_the_papers_range_is_shown_not_judged():
+    fr = {0.0: (0.66, {}), 0.1: (0.65, {}), 0.5: (0.58, {})}
+    paper, ext = figures.split_by_paper_mu(fr)
+    assert sorted(paper) == [0.1, 0.5] and sorted(ext) == [0.0]
+    (text, verdict), none = figures.extension([("mu 0 (N 1000): lambda_3 - fit +0.11", "disagree"), None])
+    assert verdict == figures.NOT_JUDGED and text.endswith("[extension]") and none is None

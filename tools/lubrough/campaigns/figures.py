@@ -122,6 +122,21 @@ def friction_rows(fr, fn):
     return [fn(rows, f"mu {mu:g} (N 1000)", pm) for mu, (pm, rows) in sorted(fr.items())]
 
 
+#: the verdict of a row for a friction coefficient outside the paper's range
+NOT_JUDGED = "not judged (mu outside the paper's 0.1 ... 0.5)"
+
+
+def extension(results):
+    """Rows for the friction coefficients the paper did not run (mu 0): shown, not judged."""
+    return [None if r is None else (r[0] + " [extension]", NOT_JUDGED) for r in results]
+
+
+def split_by_paper_mu(fr):
+    """({mu: ...} of the paper's friction coefficients (friction.MUS), {mu: ...} of the others)."""
+    return ({mu: v for mu, v in fr.items() if mu in friction.MUS},
+            {mu: v for mu, v in fr.items() if mu not in friction.MUS})
+
+
 def collapse_row(summary):
     if summary is None:
         return None
@@ -333,7 +348,9 @@ def figure_table(outdir, predicted_results=(), resusp10k=None, friction_stats=No
                 {q: s[q][0] for q in ("etar", "eta11", "eta22", "eta33")}, vs_paper=s["vs_paper"],
                 rigid=all(collapsed_fraction(r) < convention.RIGID_MAX_COLLAPSED for r in rows))
     friction_stats = friction.sweep_stats(outdir) if friction_stats is None else friction_stats
-    fr = friction.means(friction_stats)
+    # the paper varies mu from 0.1 to 0.5: its claims are judged there, mu 0 is shown beside them
+    fr, ext = split_by_paper_mu(friction.means(friction_stats))
+    paper_stats = {mu: st for mu, st in friction_stats.items() if mu in friction.MUS}
     resusp10k = resusp_large.large_results(outdir) if resusp10k is None else resusp10k
     dlabel = _label("default c2_on, N 10^4", large)
     plabel = f"paper convention {convention.PAPER}, N 1000"
@@ -352,11 +369,12 @@ def figure_table(outdir, predicted_results=(), resusp10k=None, friction_stats=No
     add("normal viscosities vs phi/phi_m", "eta_22, eta_33 follow the new expressions (fits) at mu 0.5",
         "validation/paper_viscosities_rolling_yes.png, validation/convention_ratios.png",
         [viscosity_row(large, dlabel), viscosity_row(paper_means, plabel)] + friction_rows(fr, viscosity_row)
+        + extension(friction_rows(ext, viscosity_row))
         + [viscosity_row(paper_large, _label(f"{sets['paper'][0]}, N 10^4", paper_large))],
         "25 % in 0.6 < phi/phi_m < 0.95 (each mu at its own phi_m)",
         "" if fr else "other mu: the friction sweep has not run")
     add("normal viscosities vs phi/phi_m", "the normal viscosities of every mu collapse on phi/phi_m, not on phi",
-        "validation/friction_viscosities.png", [collapse_row(friction.collapse_summary(friction_stats))],
+        "validation/friction_viscosities.png", [collapse_row(friction.collapse_summary(paper_stats))],
         "RMS of ln ratios <= ln 1.25 at the same phi/phi_m, and below the one at the same phi",
         "" if fr else "the friction sweep has not run")
     add("normal viscosities vs phi/phi_m", "eta_11 > eta_22 > eta_33 for phi/phi_m > 0.5",
@@ -364,20 +382,25 @@ def figure_table(outdir, predicted_results=(), resusp10k=None, friction_stats=No
         "ordering at every phi with 0.5 < phi/phi_m < 0.95")
     add("inset: phi_m(mu)", "phi_m = 0.58 at mu 0.5; phi_m(mu) follows Chevremont et al. 2019",
         "validation/friction_phim.png" if fr else "—",
-        [phim_row(large, dlabel), phim_row(paper_means, plabel), phim_mu_row(fr)], "0.01 on phi_m at mu 0.5",
+        [phim_row(large, dlabel), phim_row(paper_means, plabel), phim_mu_row(fr)]
+        + extension([(f"phi_m {pm:.3f} at mu {mu:g}", "") for mu, (pm, _) in sorted(ext.items())]),
+        "0.01 on phi_m at mu 0.5",
         "the 2019 expression is not available here" + ("" if fr else "; other mu not run"))
     add("lambda_1 vs phi", "lambda_1 depends on mu", "validation/friction_lambdas.png", [lambda1_row(fr)],
         "spread of lambda_1 over mu > 0.05 (Zarraga's value: stated only)", "" if fr else "one mu so far (lambda_1 of mu 0.5 in the convention table)")
     add("lambda_3 vs phi", "lambda_3 = 2.1 (phi - 0.64) + 1, whatever mu",
         "validation/ratios_rolling_yes.png, validation/friction_lambdas.png",
         [lambda3_row(large, dlabel), lambda3_row(paper_means, plabel)]
-        + [lambda3_row(rows, f"mu {mu:g} (N 1000)") for mu, (_, rows) in sorted(fr.items())], "0.05 on lambda_3")
+        + [lambda3_row(rows, f"mu {mu:g} (N 1000)") for mu, (_, rows) in sorted(fr.items())]
+        + extension([lambda3_row(rows, f"mu {mu:g} (N 1000)") for mu, (_, rows) in sorted(ext.items())]),
+        "0.05 on lambda_3")
     add("contact / lubrication parts", "contacts dominate every normal stress down to phi/phi_m ~ 0.5; "
         "lambda_1^L > 0, lambda_2^L and lambda_3^L < 0", "validation/split_rolling_yes.png, validation/friction_split.png",
-        [split_row(large, dlabel)] + friction_rows(fr, split_row), "signs and dominance at every phi")
+        [split_row(large, dlabel)] + friction_rows(fr, split_row) + extension(friction_rows(ext, split_row)),
+        "signs and dominance at every phi")
     add("where eta_22, eta_33 vanish", "in the dilute end of the range (from phi 0.35) eta_22 and eta_33 drop to "
         "zero, at different phi (shown by their std)", "validation/friction_viscosities.png" if fr else "—",
-        [vanish_row(fr)],
+        [vanish_row(fr)] + extension([vanish_row(ext)]),
         f"some mean within {friction.NONZERO_SIGMAS:g} standard errors of zero at a phi >= {PAPER_LOWEST_PHI:g}",
         "" if fr else "the friction sweep has not run")
     add("profiles predicted from the fits", "integrating the balance with the fits gives the profiles",

@@ -460,7 +460,7 @@ def _curves(allstats, phims):
 
 
 def collapse_lines(allstats, phims):
-    curves = _curves(allstats, phims)
+    curves = _curves({mu: st for mu, st in allstats.items() if mu in MUS}, phims)
     ref = reference_mu(curves)
     if len(curves) < 2:
         return []
@@ -471,8 +471,8 @@ def collapse_lines(allstats, phims):
     return (["### Does it collapse on phi/phi_m?", "",
              f"RMS over the other mu of ln(eta_ii(mu) / eta_ii(mu {ref:g})), the reference interpolated "
              "(linear in ln eta) at the same phi/phi_m, or at the same phi, over 0.6 < phi/phi_m < 0.95, "
-             "rigid-rough points only, at their solid phi (the paper: a collapse on phi/phi_m, none on "
-             "phi).", "",
+             "rigid-rough points only, at their solid phi, over the paper's mu 0.1 ... 0.5 (the paper: a "
+             "collapse on phi/phi_m, none on phi).", "",
              "| component | at the same phi/phi_m | at the same phi |", "|---|---|---|"] + cells + [""])
 
 
