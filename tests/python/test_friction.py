@@ -189,10 +189,11 @@ def test_within_one_stiffness_the_least_collapsed_climb_first(tmp_path):
     assert [(p["mu"], p["seed"]) for p in batch if p["kappa"] == 1e9] == [(0.3, SEEDS[0]), (0.1, SEEDS[0])]
     assert [p["kappa"] for p in batch] == sorted(p["kappa"] for p in batch)
     # at 1e9 mu 0.3's is rigid-rough, mu 0.1's is not (the top of the ladder): the other packings
-    # of both run there, mu 0.3's first (by the first packing's fraction at that k~)
+    # of mu 0.3's run there; mu 0.1's jammed point runs none (it is beyond the rigid-rough phi_m),
+    # and its bracket (0.98 to 0.995 phi_m, 0.009 wide) is already narrower than BRACKET
     write(tmp_path, batch, collapsed=lambda p: (0.003 if p["mu"] == 0.3 else 0.5) if p["kappa"] == 1e9 else 0.0)
     top = [(p["mu"], p["seed"]) for p in f.next_batch(tmp_path, (0.1, 0.3)) if p["kappa"] == 1e9]
-    assert top == [(0.3, SEEDS[1]), (0.3, SEEDS[2]), (0.1, SEEDS[1]), (0.1, SEEDS[2])]
+    assert top == [(0.3, SEEDS[1]), (0.3, SEEDS[2])]
 
 
 def test_the_search_table_shows_each_climb():
@@ -300,3 +301,29 @@ def test_the_collapse_rms_error_follows_the_means_errors():
     xr, pr, yr, pmr = curves[0.5]
     curves[0.5] = (xr, pr, dict(yr, eta22_err=0.1 * yr["eta22"]), pmr)
     assert f.collapse_rms_err(curves, 0.5, "eta22", True) == pytest.approx(0.1 * np.sqrt(2.0 / n), rel=0.03)
+
+
+def test_the_rigid_rough_limit_is_bracketed_and_bisected(tmp_path):
+    # stage 1 rigid-rough (Maron-Pierce at phi_m 0.60); of the three points near phi_m only the
+    # least dense climbs; it stays collapsed up to the ladder's top, so the denser two stop and
+    # the sweep bisects between phi 0.55 (rigid-rough) and it
+    mu = 0.3
+    write(tmp_path, f.next_batch(tmp_path, (mu,)))
+    near = f.next_batch(tmp_path, (mu,))
+    low = min(p["phi"] for p in near)                      # 0.95 phi_m = 0.57
+    write(tmp_path, near, collapsed=lambda p: 0.4)
+    climbing = [p for p in f.next_batch(tmp_path, (mu,)) if p["seed"] == SEEDS[0]]
+    assert [p["phi"] for p in climbing] == [low]           # the denser ones wait
+    for k in [k for k in f.LADDER if k > climbing[0]["kappa"]] + [climbing[0]["kappa"]]:
+        write(tmp_path, [f.point(mu, low, k, SEEDS[0])], collapsed=lambda p: 0.4)
+    batch = f.next_batch(tmp_path, (mu,))
+    mid = round(0.5 * (0.55 + low), 4)
+    assert [(p["phi"], p["seed"]) for p in batch if p["seed"] == SEEDS[0]] == [(mid, SEEDS[0])]
+    assert not [p for p in batch if p["phi"] >= low]        # nothing at or beyond the jammed phi
+    # the midpoint rigid-rough: the bracket [mid, low] is 0.01 wide, no further bisection; its
+    # other packings run
+    write(tmp_path, [p for p in batch if p["phi"] == mid])
+    after = f.next_batch(tmp_path, (mu,))
+    assert {(p["phi"], p["seed"]) for p in after if p["phi"] == mid} == {(mid, SEEDS[1]), (mid, SEEDS[2])}
+    limit = f.rigid_limit(f.collect(tmp_path), mu, f.phis_of(f.collect(tmp_path), mu)[0])
+    assert limit["jammed"] == low and limit["next"] is None

@@ -13,10 +13,15 @@ Each mu runs in stages, each decided from the finished points (so the sweep resu
 1. phi 0.35, 0.40, 0.45, 0.50, 0.53, 0.55 on the first packing;
 2. phi = 0.95, 0.98, 0.995 x phi_m, phi_m the Maron-Pierce fit of stage 1's eta_r;
 3. the rigid-rough search: a first-packing point with 1 % or more of its contacts collapsed runs
-   again one step up the stiffness ladder (3e7, 1e8, 3e8, 1e9), until it is rigid-rough;
-4. the other two packings, starting at the first packing's rigid-rough k~ of each phi (alongside
-   stage 3 of the other phi); a packing with 1 % or more collapsed there climbs the ladder on
-   its own, so that every packing of a point ends at its own rigid-rough k~ (the regime's
+   again one step up the stiffness ladder (3e7, 1e8, 3e8, 1e9), until it is rigid-rough, the
+   least dense such phi of a mu first (rigid_limit). A phi still collapsed at 1e9 lies beyond
+   the rigid-rough phi_m: it and the denser phi stop, and the sweep bisects between it and the
+   densest rigid-rough phi below it until that bracket is BRACKET wide, each new phi up its own
+   ladder (near phi_m the Maron-Pierce phi_m of stage 1 can lie beyond where the contacts stay
+   rigid: at mu 0.1 the first packing stays 62 % collapsed at phi 0.6225 and k~ 1e9);
+4. the other two packings of every rigid-rough phi, starting at the first packing's rigid-rough
+   k~ of each phi (alongside stage 3 of the other phi); a packing with 1 % or more collapsed
+   there climbs the ladder on its own, so that every packing of a point ends at its own rigid-rough k~ (the regime's
    viscosities do not depend on k~; a point is rigid-rough when all its packings are).
 The starting k~ of a point comes from phi/phi_m by the ladder the convention grid's rigid-rough
 search measured at mu 0.5 (k~ 1e7 rigid at phi/phi_m 0.91, 3e7 at 0.95, 3e8 at 0.98), with the
@@ -109,6 +114,43 @@ def first_phim(found, mu):
     return phim_fit(PHIS_FIRST, eta)
 
 
+#: the bracket of the rigid-rough limit is narrowed until it is this narrow (nominal phi)
+BRACKET = 0.01
+
+
+def rigid_limit(found, mu, phis):
+    """Where the first packing of one mu stops being rigid-rough, from its runs at ``phis``:
+
+    - "jammed": the least dense phi still collapsed (1 % or more) at the ladder's top: the denser
+      phi lie beyond the rigid-rough phi_m too, so they neither climb nor run other packings, and
+      neither does it;
+    - "climbing": the least dense phi not rigid-rough yet below the top: the denser ones wait
+      for it (near phi_m most ladders end collapsed, and each rung above 1e8 costs 10-20 min);
+    - "next": the midpoint of the bracket between the densest rigid-rough phi below "jammed" and
+      "jammed", while it is wider than BRACKET and that midpoint has not run (None otherwise): the
+      sweep narrows the rigid-rough limit by bisection, each new phi up its own ladder."""
+    rigid, jammed, climbing = [], [], []
+    for phi in phis:
+        bykappa = found.get((mu, phi), {})
+        ran = [k for k, s in bykappa.items() if SEEDS[0] in s]
+        if not ran:
+            continue
+        if rigid_kappa(bykappa) is not None:
+            rigid.append(phi)
+        elif max(ran) >= LADDER[-1]:
+            jammed.append(phi)
+        else:
+            climbing.append(phi)
+    hi = min(jammed) if jammed else None
+    out = {"jammed": hi, "climbing": min(climbing) if climbing else None, "next": None}
+    below = [p for p in rigid if hi is not None and p < hi]
+    if below and hi - max(below) > BRACKET and not [p for p in climbing if max(below) < p < hi]:
+        mid = round(0.5 * (max(below) + hi), 4)
+        if mid not in phis:
+            out["next"] = mid
+    return out
+
+
 def near_of(pm):
     return [] if pm is None else [round(f * pm, 4) for f in NEAR]
 
@@ -140,7 +182,12 @@ def next_batch(outdir, mus, quick=False):
     for mu in mus:
         phis, pm = phis_of(found, mu)
         planned = set(PHIS_FIRST) | set(near_of(pm))
+        limit = rigid_limit(found, mu, phis)
         for phi in phis:
+            if limit["jammed"] is not None and phi >= limit["jammed"]:
+                continue         # at or beyond a phi that stays collapsed at the ladder's top
+            if limit["climbing"] is not None and phi > limit["climbing"]:
+                continue         # waits for the less dense ladder below it
             bykappa = found.get((mu, phi), {})
             first = phi in PHIS_FIRST
             k0 = start_kappa(phi / (convention.PHIM if first else pm))
@@ -156,8 +203,7 @@ def next_batch(outdir, mus, quick=False):
                 up = [k for k in LADDER if k > top]
                 if up:
                     stage[3].append(point(mu, phi, up[0], SEEDS[0]))
-                    continue
-                rigid = top      # the ladder's top: the report says it is not rigid-rough
+                continue
             for s in SEEDS[1:]:
                 pk = packing_kappa(bykappa, s)
                 if pk is None:
@@ -167,6 +213,9 @@ def next_batch(outdir, mus, quick=False):
                     up = [k for k in LADDER if k > pk[0] and k >= rigid]
                     if up:
                         stage[4].append(point(mu, phi, up[0], s))
+        mid = limit["next"]
+        if mid is not None and pm is not None:
+            stage[3].append(point(mu, mid, start_kappa(mid / pm), SEEDS[0]))
 
     def below(p):    # how far from rigid-rough the point is likely to be (0: no run to tell)
         runs = found.get((p["mu"], p["phi"]), {})
