@@ -327,3 +327,14 @@ def test_the_rigid_rough_limit_is_bracketed_and_bisected(tmp_path):
     assert {(p["phi"], p["seed"]) for p in after if p["phi"] == mid} == {(mid, SEEDS[1]), (mid, SEEDS[2])}
     limit = f.rigid_limit(f.collect(tmp_path), mu, f.phis_of(f.collect(tmp_path), mu)[0])
     assert limit["jammed"] == low and limit["next"] is None
+
+
+def test_the_densest_rigid_rough_point_gives_its_own_phi_m():
+    # Maron-Pierce at 0.60 through a rigid-rough point; a denser collapsed one is not the densest
+    def entry(phi, pm, rigid):
+        s = {"etar": ((1.0 - phi / pm) ** -2, 0.1, 3), "phi_solid": phi}
+        return (s, 1e7, rigid, [])
+    stats = {0.50: entry(0.50, 0.62, True), 0.57: entry(0.57, 0.60, True), 0.59: entry(0.59, 0.66, False)}
+    x, eta, pm = f.densest_phim(stats)
+    assert (x, pm) == (0.57, pytest.approx(0.60, abs=1e-12))
+    assert f.densest_phim({0.59: entry(0.59, 0.66, False)}) is None

@@ -474,9 +474,25 @@ def ladder_lines(found, ratios=None):
              "|---|---|---|---|" + "---|" * len(cols) + "---|"] + rows + [""])
 
 
+def densest_phim(stats):
+    """(solid phi, eta_r, phi_m) of one mu's densest rigid-rough point, phi_m the Maron-Pierce law
+    through that point alone, phi / (1 - eta_r^-1/2): how far the fit over every rigid-rough phi
+    (phim_of, weighted by the dilute points' number) is from the divergence the densest one
+    implies; None without a rigid-rough point."""
+    rigid = [p for p, e in stats.items() if e[2]]
+    if not rigid:
+        return None
+    p = max(rigid)
+    x, eta = solid_of(p, stats[p]), stats[p][0]["etar"][0]
+    return (x, eta, x / (1.0 - eta ** -0.5)) if eta > 1.0 else None
+
+
 def phim_lines(allstats, phims):
-    rows = [f"| {mu:g} | {len(allstats[mu])} | {'—' if phims[mu] is None else f'{phims[mu]:.3f}'} |"
-            for mu in sorted(allstats)]
+    rows = []
+    for mu in sorted(allstats):
+        d = densest_phim(allstats[mu])
+        rows.append(f"| {mu:g} | {len(allstats[mu])} | {'—' if phims[mu] is None else f'{phims[mu]:.3f}'} | "
+                    + ("— | — | —" if d is None else f"{d[0]:.4f} | {d[1]:.4g} | {d[2]:.3f}") + " |")
     known = sorted((mu, pm) for mu, pm in phims.items() if pm is not None)
     order = ""
     if len(known) >= 2:
@@ -486,8 +502,11 @@ def phim_lines(allstats, phims):
     at05 = phims.get(0.5)
     cmp = ("" if at05 is None else f" At mu 0.5 ours is {at05:.3f} against the paper's {anchor:g} "
            f"({'within' if abs(at05 - anchor) <= 0.01 else 'beyond'} 0.01).")
-    return (["### phi_m(mu) (the paper's inset)", "", "| mu | phi | phi_m |", "|---|---|---|"] + rows
-            + ["", "The expression of Chevremont et al. 2019 that the paper's inset draws is not available "
+    return (["### phi_m(mu) (the paper's inset)", "",
+             "phi_m: the Maron-Pierce fit over the rigid-rough points; beside it the densest rigid-rough "
+             "point (solid phi, eta_r) and the phi_m of the Maron-Pierce law through it alone.", "",
+             "| mu | phi | phi_m | densest rigid-rough phi | its eta_r | its phi_m |", "|---|---|---|---|---|---|"]
+            + rows + ["", "The expression of Chevremont et al. 2019 that the paper's inset draws is not available "
                "here (lubrough.correlations.chevremont2019_phim holds the one value the 2021 paper states, "
                f"phi_m {anchor:g} at mu 0.5)." + cmp + order, ""])
 
