@@ -116,3 +116,8 @@ def test_a_resuspension_run_takes_the_h0_of_its_drawn_bed(tmp_path):
     assert h0 == 12.8228 and hh == pytest.approx(h / 12.8228)
     h, hh, h0 = resusp._height(entry, {key: 13.1})
     assert h0 == 13.1 and hh == pytest.approx(h / 13.1)
+
+
+def test_a_row_without_its_seed_has_no_solid_phi():
+    from lubrough.campaigns import common
+    assert common.row_solid_phi({"phi": 0.5, "N": 1000}, {(4928, 1000, 1): 1.006}) is None

@@ -178,7 +178,10 @@ def read_ratios(outdir):
 
 def row_ratio(row, ratios, nprocs=1):
     """The solid/nominal ratio of the packing one result row ran on (its seed and N, ``nprocs``
-    MPI ranks) from ``ratios`` (read_ratios); None if that packing has not been measured."""
+    MPI ranks) from ``ratios`` (read_ratios); None if that packing has not been measured (or the
+    row does not name its seed)."""
+    if row.get("seed") in (None, ""):
+        return None
     return ratios.get((int(float(row["seed"])), int(float(row["N"])), nprocs))
 
 
