@@ -149,3 +149,17 @@ def test_mu_outside_the_papers_range_is_shown_not_judged():
     assert sorted(paper) == [0.1, 0.5] and sorted(ext) == [0.0]
     (text, verdict), none = figures.extension([("mu 0 (N 1000): lambda_3 - fit +0.11", "disagree"), None])
     assert verdict == figures.NOT_JUDGED and text.endswith("[extension]") and none is None
+
+
+def test_split_row_judges_the_rigid_rough_points():
+    # lambda_i = sigma_ii / sigma_22 (sigma_22 = -3 < 0): lambda_1^L > 0, lambda_2^L, lambda_3^L < 0
+    good = {"sxxC": -3.0, "sxxL": -0.5, "syyC": -4.0, "syyL": 1.0, "szzC": -3.0, "szzL": 0.5,
+            "ncontact": 100.0, "ncollapsed": 0.0}
+    rows = {0.40: dict(good), 0.50: dict(good)}
+    assert figures.split_row(rows, "set")[1] == "agree"
+    rows[0.56] = dict(good, sxxL=0.5, ncollapsed=30.0)         # collapsed: left out, named
+    text, verdict = figures.split_row(rows, "set")
+    assert verdict == "agree" and "left out: phi 0.56 (30%)" in text
+    rows[0.55] = dict(good, sxxL=0.5)                           # rigid-rough with lambda_1^L < 0
+    text, verdict = figures.split_row(rows, "set")
+    assert verdict == "disagree" and "except at phi 0.55" in text

@@ -97,7 +97,11 @@ def phim_row(rows, label):
 
 
 def split_row(rows, label, phim=PHIM):
-    """Signs of lambda_i^L (1: +, 2 and 3: -) and contacts above lubrication in every component."""
+    """Signs of lambda_i^L (1: +, 2 and 3: -) and contacts above lubrication in every component,
+    over the rigid-rough points (as viscosity_row; the others are named)."""
+    soft = [f"{_phi(p)} ({collapsed_fraction(r):.0%})" for p, r in sorted(rows.items())
+            if not rigid_rough(r) and "ncontact" in r]
+    rows = {p: r for p, r in rows.items() if rigid_rough(r)}
     if not rows:
         return None
     signs, dominate = [], []
@@ -108,12 +112,12 @@ def split_row(rows, label, phim=PHIM):
         dominate.append(all(abs(lam[c + "C"]) > abs(lam[c + "L"]) for c in ("sxx", "syy", "szz")))
     ph = sorted(rows)
     wrong = [_phi(p) for p, ok in zip(ph, signs) if not ok]
-    soft = [f"{_phi(p)} ({collapsed_fraction(rows[p]):.0%})" for p in ph if collapsed_fraction(rows[p]) > 0.01]
     return (f"{label}: contacts above lubrication in every normal component at "
             f"{sum(dominate)} of {len(ph)} phi ({_phi(ph[0])} ... {_phi(ph[-1])}, the lowest phi/phi_m "
             f"{ph[0] / phim:.2f}); signs +, -, - of lambda^L " +
             ("at every phi" if not wrong else f"except at phi {', '.join(wrong)}") +
-            (f" (not rigid-rough, contacts collapsed, at phi {', '.join(soft)})" if soft else ""),
+            (f" (not rigid-rough, left out: phi {', '.join(soft)}, the mean fraction of contacts collapsed)"
+             if soft else ""),
             "agree" if all(dominate) and not wrong else "disagree")
 
 
