@@ -163,3 +163,10 @@ def test_split_row_judges_the_rigid_rough_points():
     rows[0.55] = dict(good, sxxL=0.5)                           # rigid-rough with lambda_1^L < 0
     text, verdict = figures.split_row(rows, "set")
     assert verdict == "disagree" and "except at phi 0.55" in text
+
+
+def test_viscosity_row_takes_the_per_packing_ratios_at_their_phi_m():
+    ones = {"eta22": (1.0, 0.0), "eta33": (1.0, 0.0)}
+    rows = {phi: {"eta22": 1e4, "eta33": 1e4, "vs_paper": ones, "vs_paper_phim": 0.60} for phi in (0.40, 0.45, 0.50)}
+    assert figures.viscosity_row(rows, "set", phim=0.60)[1] == "agree"       # per packing on the fit
+    assert figures.viscosity_row(rows, "set", phim=0.58)[1] == "disagree"    # another phi_m: the means

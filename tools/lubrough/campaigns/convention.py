@@ -179,7 +179,11 @@ def vs_paper(rows, ratios, nprocs=1, phim=PHIM):
     fit (phi_m ``phim``), each packing at its own solid phi: the packings of one nominal phi fill
     different solid fractions, and eta_ii follows its packing's (at phi 0.50 of c2_off the three
     packings' eta_22 rank as their solid phi). None unless every packing has been measured."""
-    xs = [row_solid_phi(r, ratios, nprocs) for r in rows]
+    return vs_fit(rows, [row_solid_phi(r, ratios, nprocs) for r in rows], phim)
+
+
+def vs_fit(rows, xs, phim=PHIM):
+    """vs_paper of the packings ``rows`` at their solid phi ``xs`` (None if one is unknown)."""
     if not xs or None in xs:
         return None
     out = {}

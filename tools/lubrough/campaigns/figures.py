@@ -43,13 +43,13 @@ def rigid_rough(row):
 def viscosity_row(rows, label, phim=PHIM):
     """Largest |ours/paper - 1| of eta_22 and eta_33 over the window (the paper's fits at phi_m),
     over the rigid-rough points (one whose contacts collapse is not at the paper's setting). A row
-    with "vs_paper" (convention.vs_paper: each packing over the fit at its own solid phi, phi_m
-    0.58) gives its ratios where phi_m is the paper's."""
+    with "vs_paper" (convention.vs_paper: each packing over the fit at its own solid phi, at phi_m
+    "vs_paper_phim", 0.58 where absent) gives its ratios where that phi_m is ``phim``."""
     dev, soft = [], sorted(p for p, r in rows.items() if _in_window(p, phim) and not rigid_rough(r))
     rows = {p: r for p, r in rows.items() if p not in soft}
     for phi, r in rows.items():
         if _in_window(phi, phim):
-            vs = r.get("vs_paper") if phim == PHIM else None
+            vs = r.get("vs_paper") if r.get("vs_paper_phim", PHIM) == phim else None
             dev += [abs((vs[q][0] if vs else float(r[q]) / float(fit(phi, phim=phim))) - 1.0)
                     for q, fit in (("eta22", corr.chevremont_eta22), ("eta33", corr.chevremont_eta33))]
     if not dev:

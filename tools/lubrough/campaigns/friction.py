@@ -600,6 +600,8 @@ def means(allstats):
         for phi, (s, _k, rigid, raw) in st.items():
             r = {q: s[q][0] for q in ("etar", "eta11", "eta22", "eta33")}
             r["phi_nominal"], r["rigid"] = phi, rigid
+            # each packing over the paper's fits at its own solid phi, phi_m this mu's
+            r["vs_paper"], r["vs_paper_phim"] = convention.vs_fit(raw, [x.get("phi_solid") for x in raw], pm), pm
             r.update({q + "_err": s[q][1] for q in ("eta22", "eta33")})
             r.update(mean_parts(raw))
             r["ncollapsed"] = float(np.mean([float(x["ncollapsed"]) for x in raw]))
