@@ -230,10 +230,14 @@ def next_batch(outdir, mus, quick=False):
 
 def run_sweep(outdir, quick=False, jobs=1):
     done = {r.get("key") for r in sweep.read_results(convention.grid_file(outdir), numeric=False)}
-    for _ in range(30):        # the stages follow from the last batch's results
+    for _ in range(60):        # the stages follow from the last batch's results
         batch = [p for p in next_batch(outdir, ALL_MUS, quick) if sweep.point_key(p) not in done]
         if not batch:
             break
+        # the cheapest k~ only (at least ``jobs`` points): the next batch is decided sooner, and a
+        # stiff point does not keep a core idle at the end of a batch of cheap ones
+        n = max(sum(1 for p in batch if p["kappa"] == batch[0]["kappa"]), jobs)
+        batch = batch[:n]
         res = sweep.run_points(sweep.SHEAR_INPUT, batch, sweep_file(outdir), outputs=sweep.SHEAR_OUTPUTS,
                                series=SERIES, series_every=sweep.SHEAR_SERIES_EVERY,
                                derive=sweep.shear_derive, steady=STEADY,
