@@ -534,20 +534,29 @@ def _curves(allstats, phims):
 
 
 def collapse_lines(allstats, phims):
-    curves = _curves({mu: st for mu, st in allstats.items() if mu in MUS}, phims)
+    paper = {mu: st for mu, st in allstats.items() if mu in MUS}
+    curves = _curves(paper, phims)
     ref = reference_mu(curves)
     if len(curves) < 2:
         return []
+    # the same with each mu's phi_m from its densest rigid-rough point (densest_phim)
+    dense = {mu: d[2] for mu, d in ((mu, densest_phim(st)) for mu, st in paper.items()) if d is not None}
+    alt = _curves({mu: st for mu, st in paper.items() if mu in dense and phims.get(mu) is not None}, dense)
     cells = []
     for q in ("eta11", "eta22", "eta33"):
         a, b = collapse_rms(curves, ref, q, True), collapse_rms(curves, ref, q, False)
-        cells.append(f"| {q} | {'—' if a is None else f'{a:.3f}'} | {'—' if b is None else f'{b:.3f}'} |")
+        c = collapse_rms(alt, ref, q, True) if ref in alt else None
+        cells.append(f"| {q} | {'—' if a is None else f'{a:.3f}'} | {'—' if b is None else f'{b:.3f}'} | "
+                     f"{'—' if c is None else f'{c:.3f}'} |")
     return (["### Does it collapse on phi/phi_m?", "",
              f"RMS over the other mu of ln(eta_ii(mu) / eta_ii(mu {ref:g})), the reference interpolated "
              "(linear in ln eta) at the same phi/phi_m, or at the same phi, over 0.6 < phi/phi_m < 0.95, "
              "rigid-rough points only, at their solid phi, over the paper's mu 0.1 ... 0.5 (the paper: a "
-             "collapse on phi/phi_m, none on phi).", "",
-             "| component | at the same phi/phi_m | at the same phi |", "|---|---|---|"] + cells + [""])
+             "collapse on phi/phi_m, none on phi). The last column takes each mu's phi_m from its densest "
+             "rigid-rough point instead (section above): the collapse depends on where phi_m is put.", "",
+             "| component | at the same phi/phi_m | at the same phi | at the same phi/phi_m, phi_m of the "
+             "densest point |",
+             "|---|---|---|---|"] + cells + [""])
 
 
 def vanish_lines(allstats, phims):
