@@ -45,6 +45,11 @@ SHEAR_UNKEYED = {"Rep": 3e-3, "dtfactor": 0.8, "dtbound": 0.0, "dtfrac": 0.0, "t
 BED_PHI0 = 0.5
 
 
+def nominal_h0(N, Lxz):
+    """The resuspension examples' h0: a bed at BED_PHI0 of N spheres of the mean radius a = 1."""
+    return N * 4.0 / 3.0 * math.pi / (BED_PHI0 * Lxz * Lxz)
+
+
 def resusp_ranks(N):
     """The MPI ranks a resuspension point of N spheres runs on (part resusp-large: N = 10^4 on 2)."""
     return 2 if N >= 10000 else 1

@@ -18,7 +18,7 @@ from .. import correlations as corr
 from .. import sweep
 from ..sweep import runners
 from . import convention
-from .common import PHIM, REPO, SEEDS, bed_file, bed_key, packing_file, read_beds, read_ratios
+from .common import PHIM, REPO, SEEDS, bed_file, bed_key, nominal_h0, packing_file, read_beds, read_ratios
 
 #: (N, MPI ranks, seeds) of the campaigns' packings: the sweeps at N = 1000 run one rank; the
 #: paper-scale shear at N = 4000 and 10^4 ran on 2 ranks (paper_shear.ranks), the convention
@@ -41,51 +41,75 @@ def ratio_scatter(N, spread=SPREAD):
     return math.sqrt(var / N)
 
 
+def printed(text, mark):
+    """The number an example prints after ``mark``, None if it printed none."""
+    for line in text.splitlines():
+        if mark in line:
+            return float(line.split(mark)[1].split()[0])
+    return None
+
+
 def parse(text):
     """The solid volume fraction that in.shear prints, None if the run printed none."""
-    for line in text.splitlines():
-        if MARK in line:
-            return float(line.split(MARK)[1].split()[0])
-    return None
+    return printed(text, MARK)
+
+
+def parse_bed(text):
+    """The h0 of the drawn radii that the resuspension examples print, None if none."""
+    return printed(text, BED_MARK)
+
+
+def run_example(example, variables, nprocs, mark):
+    """Run examples/<example> with ``variables`` (-var) in a scratch directory and return the
+    number it prints after ``mark``."""
+    cmd = [str(runners.lmp_binary()), "-in", str(REPO / "examples" / example), "-log", "none", "-nocite"]
+    for k, v in variables.items():
+        cmd += ["-var", k, str(v)]
+    with tempfile.TemporaryDirectory() as d:
+        res = subprocess.run(runners.mpi_command(cmd, nprocs), cwd=d, capture_output=True, text=True,
+                             timeout=3600, env=runners.launch_env())
+    val = printed(res.stdout, mark)
+    if res.returncode != 0 or val is None:
+        raise sweep.SweepError(f"{example} {variables} ({nprocs} ranks) printed no '{mark}': "
+                               f"{res.stdout[-2000:]}{res.stderr[-2000:]}")
+    return val
 
 
 def measure(seed, N, nprocs, phi=0.5):
     """The solid volume fraction of one packing at the nominal ``phi`` (a 0.01-strain shear)."""
-    cmd = [str(runners.lmp_binary()), "-in", str(REPO / "examples" / "in.shear"), "-log", "none",
-           "-nocite", "-var", "N", str(N), "-var", "seed", str(seed), "-var", "phi", str(phi),
-           "-var", "strain", "0.01", "-var", "phidef", "nominal"]
-    with tempfile.TemporaryDirectory() as d:
-        res = subprocess.run(runners.mpi_command(cmd, nprocs), cwd=d, capture_output=True, text=True,
-                             timeout=3600, env=runners.launch_env())
-    val = parse(res.stdout)
-    if res.returncode != 0 or val is None:
-        raise sweep.SweepError(f"in.shear (seed {seed}, N {N}, {nprocs} ranks) printed no solid volume "
-                               f"fraction: {res.stdout[-2000:]}{res.stderr[-2000:]}")
-    return val
+    return run_example("in.shear", {"N": N, "seed": seed, "phi": phi, "strain": 0.01, "phidef": "nominal"},
+                       nprocs, MARK)
 
 
-def run_packing(outdir, quick=False):
-    """Measure every packing of the plan that the table does not hold yet (the table is rewritten
-    after each, so the part resumes), then the resuspension beds (run_beds)."""
-    plan = ((150, 1, SEEDS[:1]),) if quick else PACKINGS
-    path = packing_file(outdir)
+def measure_missing(path, fields, todo, have, row_of):
+    """Append row_of(key) to the table ``path`` for every key of ``todo`` not in ``have``, the table
+    rewritten after each (so a cut part resumes)."""
     rows = []
     if path.exists():
         with open(path, newline="") as fh:
             rows = list(csv.DictReader(fh))
-    have = {(int(r["seed"]), int(r["N"]), int(r["nprocs"])) for r in rows}
-    for N, nprocs, seeds in plan:
-        for seed in seeds:
-            if (seed, N, nprocs) in have:
-                continue
-            phi = 0.5
-            solid = measure(seed, N, nprocs, phi)
-            rows.append({"seed": seed, "N": N, "nprocs": nprocs, "phi": phi, "phi_solid": solid,
-                         "ratio": solid / phi})
-            with open(path, "w", newline="") as fh:
-                w = csv.DictWriter(fh, FIELDS)
-                w.writeheader()
-                w.writerows(rows)
+    for key in todo:
+        if key in have:
+            continue
+        rows.append(row_of(key))
+        with open(path, "w", newline="") as fh:
+            w = csv.DictWriter(fh, fields)
+            w.writeheader()
+            w.writerows(rows)
+
+
+def packing_row(key, phi=0.5):
+    seed, N, nprocs = key
+    solid = measure(seed, N, nprocs, phi)
+    return {"seed": seed, "N": N, "nprocs": nprocs, "phi": phi, "phi_solid": solid, "ratio": solid / phi}
+
+
+def run_packing(outdir, quick=False):
+    """Measure every packing of the plan that the table does not hold yet, then the resuspension
+    beds (run_beds); both resume."""
+    plan = ((150, 1, SEEDS[:1]),) if quick else PACKINGS
+    todo = [(seed, N, nprocs) for N, nprocs, seeds in plan for seed in seeds]
+    measure_missing(packing_file(outdir), FIELDS, todo, read_ratios(outdir), packing_row)
     run_beds(outdir)
 
 
@@ -96,27 +120,13 @@ BED_FIELDS = ("scene", "N", "Lxz", "nprocs", "start", "phis", "h0", "h0_drawn")
 BED_TABLES = ("resusp_*.csv", "inertia_*.csv")
 
 
-def parse_bed(text):
-    for line in text.splitlines():
-        if BED_MARK in line:
-            return float(line.split(BED_MARK)[1].split()[0])
-    return None
-
-
 def measure_bed(key):
     """h0 of the drawn radii of one resuspension bed (bed_key), from a 1e-4-strain run."""
     scene, N, Lxz, nprocs, start, phis = key
-    cmd = [str(runners.lmp_binary()), "-in", str(REPO / "examples" / f"in.resusp.{scene}"), "-log", "none",
-           "-nocite", "-var", "N", str(N), "-var", "Lxz", repr(Lxz), "-var", "strain", "1e-4"]
+    variables = {"N": N, "Lxz": repr(Lxz), "strain": "1e-4"}
     if scene == "gradient":
-        cmd += ["-var", "start", start, "-var", "phis", repr(phis)]
-    with tempfile.TemporaryDirectory() as d:
-        res = subprocess.run(runners.mpi_command(cmd, nprocs), cwd=d, capture_output=True, text=True,
-                             timeout=3600, env=runners.launch_env())
-    val = parse_bed(res.stdout)
-    if res.returncode != 0 or val is None:
-        raise sweep.SweepError(f"in.resusp.{scene} {key} printed no drawn h0: {res.stdout[-2000:]}{res.stderr[-2000:]}")
-    return val
+        variables.update(start=start, phis=repr(phis))
+    return run_example(f"in.resusp.{scene}", variables, nprocs, BED_MARK)
 
 
 def bed_keys(outdir):
@@ -130,22 +140,9 @@ def bed_keys(outdir):
 
 def run_beds(outdir):
     """Measure every bed of the resuspension tables that bed_h0.csv does not hold (resumes)."""
-    path = bed_file(outdir)
-    have = read_beds(outdir)
-    rows = []
-    if path.exists():
-        with open(path, newline="") as fh:
-            rows = list(csv.DictReader(fh))
-    for key in bed_keys(outdir):
-        if key in have:
-            continue
-        scene, N, Lxz, nprocs, start, phis = key
-        rows.append(dict(zip(BED_FIELDS, (scene, N, Lxz, nprocs, start, phis,
-                                          N * 4.0 / 3.0 * math.pi / (0.5 * Lxz * Lxz), measure_bed(key)))))
-        with open(path, "w", newline="") as fh:
-            w = csv.DictWriter(fh, BED_FIELDS)
-            w.writeheader()
-            w.writerows(rows)
+    def row_of(key):
+        return dict(zip(BED_FIELDS, key + (nominal_h0(key[1], key[2]), measure_bed(key))))
+    measure_missing(bed_file(outdir), BED_FIELDS, bed_keys(outdir), read_beds(outdir), row_of)
 
 
 def beds_lines(outdir):
@@ -160,7 +157,7 @@ def beds_lines(outdir):
              "| scene | N | Lxz | MPI ranks | start | h0 | h0 of the drawn radii | ratio |",
              "|---|---|---|---|---|---|---|---|"]
     for (scene, N, Lxz, nprocs, start, phis), h in sorted(beds.items()):
-        h0 = N * 4.0 / 3.0 * math.pi / (0.5 * Lxz * Lxz)
+        h0 = nominal_h0(N, Lxz)
         lines.append(f"| {scene} | {N} | {Lxz:g} | {nprocs} | {start}{'' if start == 'bed' else f' (phis {phis:g})'} | "
                      f"{h0:.4f} | {h:.4f} | {h / h0:.5f} |")
     return lines + [""]

@@ -11,8 +11,8 @@ import numpy as np
 
 from .. import correlations as corr
 from .. import dumps, plots, sbm, sweep
-from .common import (BED_PHI0, KAPPA, PHIM, REPO, RESUSP_SERIES, _profile_steady, agreement, bed_key,
-                     finite_number, read_beds, setting_tag)
+from .common import (KAPPA, PHIM, REPO, RESUSP_SERIES, _profile_steady, agreement, bed_key,
+                     finite_number, nominal_h0, read_beds, setting_tag)
 
 RESUSP_OUTPUTS = {"ytop_end": "v_ytop", "h0": "v_h0", "Sh_used": "v_Sh"}
 
@@ -68,7 +68,7 @@ def inertia_file(outdir, c):
 
 
 def inertia_points(c):
-    h0 = c.inertia_N * 4.0 / 3.0 * math.pi / (BED_PHI0 * c.lxz(c.inertia_N) ** 2)
+    h0 = nominal_h0(c.inertia_N, c.lxz(c.inertia_N))
     A = sbm.acrivos(0.5, 1.0, h0)
     return [{"A": round(A, 6), "Rep": rep, "N": c.inertia_N, "strain": c.inertia_strain,
              "kappa": 1e6, "Lxz": round(c.lxz(c.inertia_N), 6)} for rep in c.inertia_rep]
