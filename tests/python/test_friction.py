@@ -338,3 +338,69 @@ def test_the_densest_rigid_rough_point_gives_its_own_phi_m():
     x, eta, pm = f.densest_phim(stats)
     assert (x, pm) == (0.57, pytest.approx(0.60, abs=1e-12))
     assert f.densest_phim({0.59: entry(0.59, 0.66, False)}) is None
+
+
+def _scheduled(tmp_path, monkeypatch, offered, runner, jobs):
+    """run_sweep with next_batch replaced by ``offered(finished keys)`` and a fake runner, in a
+    thread that must end within 30 s (a scheduler that hangs fails instead of blocking the suite);
+    returns the keys of the rows written, in the order they were written."""
+    import threading
+
+    def next_batch(outdir, mus, quick=False):
+        finished = {r["key"] for r in sweep.read_results(f.sweep_file(outdir), numeric=False)}
+        return [p for p in offered(finished) if sweep.point_key(p) not in finished]
+
+    monkeypatch.setattr(f, "next_batch", next_batch)
+    t = threading.Thread(target=f.run_sweep, args=(tmp_path,), kwargs={"jobs": jobs, "runner": runner})
+    t.start()
+    t.join(30)
+    assert not t.is_alive(), "run_sweep did not end"
+    return [r["key"] for r in sweep.read_results(f.sweep_file(tmp_path), numeric=False)]
+
+
+def test_a_free_worker_takes_the_next_point_while_another_still_runs(tmp_path, monkeypatch):
+    # A (stiff) and B (cheap) are offered; C only once B has finished. With two workers C must
+    # start while A still runs: A's run waits for C's start (it would wait its whole 10 s, and
+    # record that C never came, if the next point were decided only after the batch {A, B} ended)
+    import threading
+    A, B, C = (f.point(0.1, 0.60, 1e9, SEEDS[0]), f.point(0.2, 0.40, 1e7, SEEDS[0]),
+               f.point(0.2, 0.40, 1e7, SEEDS[1]))
+    kA, kB, kC = (sweep.point_key(p) for p in (A, B, C))
+    c_started, seen = threading.Event(), {}
+
+    def runner(point, workdir):
+        k = sweep.point_key({n: point[n] for n in A})
+        seen.setdefault(k, 0)
+        seen[k] += 1
+        if k == kC:
+            c_started.set()
+        if k == kA:
+            seen["C during A"] = c_started.wait(10)
+        return {"etar": 10.0, "ncontact": 1000.0, "ncollapsed": 0.0}
+
+    keys = _scheduled(tmp_path, monkeypatch, lambda done: [B, A] + ([C] if kB in done else []), runner, 2)
+    assert seen["C during A"]
+    assert sorted(keys) == sorted([kA, kB, kC]) and keys[-1] == kA       # each once, A last
+    assert all(seen[k] == 1 for k in (kA, kB, kC))
+
+
+def test_the_sweep_ends_when_nothing_runs_and_nothing_is_left(tmp_path, monkeypatch):
+    # one point in all, two workers: the idle one waits for it, then both end
+    A = f.point(0.3, 0.45, 1e7, SEEDS[0])
+    keys = _scheduled(tmp_path, monkeypatch, lambda done: [A], lambda p, wd: {"etar": 5.0}, 2)
+    assert keys == [sweep.point_key(A)]
+
+
+def test_a_failed_point_stops_the_sweep_without_running_it_again(tmp_path, monkeypatch):
+    from lubrough.sweep.common import PointError
+    A, B = f.point(0.3, 0.45, 1e7, SEEDS[0]), f.point(0.3, 0.50, 1e7, SEEDS[0])
+    calls = []
+
+    def runner(point, workdir):
+        calls.append(point["phi"])
+        raise PointError("LAMMPS stopped")
+
+    assert _scheduled(tmp_path, monkeypatch, lambda done: [A, B], runner, 1) == []
+    assert calls == [0.45]          # not again, and B not started after the failure
+    errors = f.sweep_file(tmp_path).with_name(f.sweep_file(tmp_path).name + ".errors.jsonl")
+    assert "LAMMPS stopped" in errors.read_text()

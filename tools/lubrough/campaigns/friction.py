@@ -28,7 +28,9 @@ search measured at mu 0.5 (k~ 1e7 rigid at phi/phi_m 0.91, 3e7 at 0.95, 3e8 at 0
 paper's phi_m 0.58 in stage 1 (a lower bound of phi_m for mu <= 0.5: the stiffer choice).
 """
 
+import concurrent.futures
 import math
+import threading
 
 import numpy as np
 
@@ -228,24 +230,58 @@ def next_batch(outdir, mus, quick=False):
     return sorted(stage[1] or stage[2] or stage[3] + stage[4], key=lambda p: (p["kappa"], below(p)))
 
 
-def run_sweep(outdir, quick=False, jobs=1):
+def run_sweep(outdir, quick=False, jobs=1, runner="subprocess"):
+    """Run the sweep to its end (or to a failed point) with ``jobs`` points at a time.
+
+    Each worker takes, as soon as it is free, the first point of :func:`next_batch` that has not
+    run and that no other worker is running; a worker with nothing to take waits until a running
+    point ends (its result may open the next rung, packing or stage), and the sweep ends when no
+    point runs and none is left. So a core never idles while a point is waiting, as it did when a
+    whole batch had to end before the next one was decided (its last stiff point ran alone).
+    A point runs once per call: a failed one is not taken again, and after a failure no new point
+    starts (the running ones end). ``runner`` is run_points' runner (a callable in the tests)."""
     done = {r.get("key") for r in sweep.read_results(convention.grid_file(outdir), numeric=False)}
-    for _ in range(60):        # the stages follow from the last batch's results
-        batch = [p for p in next_batch(outdir, ALL_MUS, quick) if sweep.point_key(p) not in done]
-        if not batch:
-            break
-        # the cheapest k~ only (at least ``jobs`` points): the next batch is decided sooner, and a
-        # stiff point does not keep a core idle at the end of a batch of cheap ones
-        n = max(sum(1 for p in batch if p["kappa"] == batch[0]["kappa"]), jobs)
-        batch = batch[:n]
-        res = sweep.run_points(sweep.SHEAR_INPUT, batch, sweep_file(outdir), outputs=sweep.SHEAR_OUTPUTS,
-                               series=SERIES, series_every=sweep.SHEAR_SERIES_EVERY,
-                               derive=sweep.shear_derive, steady=STEADY,
-                               checkpoint=0.02 if quick else CHECKPOINT, truncation=TRUNCATION,
-                               nprocs=1, jobs=jobs, runner="subprocess", progress=False,
-                               unkeyed=convention.UNKEYED)
-        if quick or not res.ok:
-            break
+    running, stop = set(), []      # stop: a point failed (or the quick check's one point ran)
+    cond = threading.Condition()
+
+    def take():            # under cond: the next point to run, None when there is none (yet)
+        for p in next_batch(outdir, ALL_MUS, quick):
+            k = sweep.point_key(p)
+            if k not in done and k not in running:
+                return p, k
+        return None
+
+    def worker():
+        while True:
+            with cond:
+                got = None if stop else take()
+                while got is None and running and not stop:
+                    cond.wait()
+                    got = take()
+                if got is None or stop:
+                    return
+                p, k = got
+                running.add(k)
+            ended = False
+            try:
+                res = sweep.run_points(sweep.SHEAR_INPUT, [p], sweep_file(outdir), outputs=sweep.SHEAR_OUTPUTS,
+                                       series=SERIES, series_every=sweep.SHEAR_SERIES_EVERY,
+                                       derive=sweep.shear_derive, steady=STEADY,
+                                       checkpoint=0.02 if quick else CHECKPOINT, truncation=TRUNCATION,
+                                       nprocs=1, jobs=1, runner=runner, progress=False,
+                                       unkeyed=convention.UNKEYED)
+                ended = res.ok and not quick
+            finally:
+                with cond:
+                    running.discard(k)
+                    done.add(k)
+                    if not ended:
+                        stop.append(k)
+                    cond.notify_all()
+
+    with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, int(jobs))) as pool:
+        for fut in [pool.submit(worker) for _ in range(max(1, int(jobs)))]:
+            fut.result()         # a worker's exception (a SweepError) is raised here
 
 
 # ------------------------------------------------------------------------------------------------
