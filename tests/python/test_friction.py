@@ -404,3 +404,17 @@ def test_a_failed_point_stops_the_sweep_without_running_it_again(tmp_path, monke
     assert calls == [0.45]          # not again, and B not started after the failure
     errors = f.sweep_file(tmp_path).with_name(f.sweep_file(tmp_path).name + ".errors.jsonl")
     assert "LAMMPS stopped" in errors.read_text()
+
+
+def test_where_contacts_dominate_counts_rigid_rough_points_only():
+    # lubrication above contacts in syy at phi 0.40 (rigid-rough) and at 0.60, whose gaps collapse:
+    # the limit is 0.40's phi/phi_m; the collapsed point, where the regularised lubrication of the
+    # collapsed gaps carries the stress, does not move it
+    def entry(phi, lub_wins, rigid):
+        parts = {"sxxC": 2.0, "sxxL": 1.0, "syyC": -2.0, "syyL": -3.0 if lub_wins else -1.0,
+                 "szzC": -2.0, "szzL": -1.0}
+        return ({"phi_solid": phi}, 1e7, rigid, [parts])
+    stats = {0.40: entry(0.40, True, True), 0.50: entry(0.50, False, True), 0.60: entry(0.60, True, False)}
+    assert f.contact_dominance_limit(stats, 0.64) == pytest.approx(0.40 / 0.64)
+    del stats[0.40]
+    assert f.contact_dominance_limit(stats, 0.64) is None

@@ -390,11 +390,15 @@ def vanishing_phi(stats, name):
 
 
 def contact_dominance_limit(stats, pm):
-    """The largest phi/phi_m at which lubrication is at least as large as contacts in some normal
-    component (below it contacts no longer dominate every one); None if contacts dominate at
-    every phi run."""
+    """The largest phi/phi_m of a rigid-rough point at which lubrication is at least as large as
+    contacts in some normal component (below it contacts no longer dominate every one); None if
+    contacts dominate at every rigid-rough phi run. A point whose gaps collapse is left out, as in
+    the figure table's split row: there the regularised lubrication of the collapsed gaps, not
+    the rigid-rough contacts, carries the stress."""
     lost = []
     for phi, entry in stats.items():
+        if not entry[2]:
+            continue
         m = mean_parts(entry[3])
         if any(abs(m[c + "C"]) <= abs(m[c + "L"]) for c in ("sxx", "syy", "szz")):
             lost.append(solid_of(phi, entry) / pm)
@@ -531,7 +535,8 @@ def phim_lines(allstats, phims):
     rows = []
     for mu in sorted(allstats):
         d = densest_phim(allstats[mu])
-        rows.append(f"| {mu:g} | {len(allstats[mu])} | {'—' if phims[mu] is None else f'{phims[mu]:.3f}'} | "
+        fitted = sum(1 for e in allstats[mu].values() if e[2])
+        rows.append(f"| {mu:g} | {fitted} | {'—' if phims[mu] is None else f'{phims[mu]:.3f}'} | "
                     + ("— | — | —" if d is None else f"{d[0]:.4f} | {d[1]:.4g} | {d[2]:.3f}") + " |")
     known = sorted((mu, pm) for mu, pm in phims.items() if pm is not None)
     order = ""
@@ -545,7 +550,8 @@ def phim_lines(allstats, phims):
     return (["### phi_m(mu) (the paper's inset)", "",
              "phi_m: the Maron-Pierce fit over the rigid-rough points; beside it the densest rigid-rough "
              "point (solid phi, eta_r) and the phi_m of the Maron-Pierce law through it alone.", "",
-             "| mu | phi | phi_m | densest rigid-rough phi | its eta_r | its phi_m |", "|---|---|---|---|---|---|"]
+             "| mu | rigid-rough phi fitted | phi_m | densest rigid-rough phi | its eta_r | its phi_m |",
+             "|---|---|---|---|---|---|"]
             + rows + ["", "The expression of Chevremont et al. 2019 that the paper's inset draws is not available "
                "here (lubrough.correlations.chevremont2019_phim holds the one value the 2021 paper states, "
                f"phi_m {anchor:g} at mu 0.5)." + cmp + order, ""])
@@ -606,13 +612,14 @@ def vanish_lines(allstats, phims):
             cells.append("distinguishable at every phi run" if v is None else
                          f"solid phi {v:.3g}" + ("" if pm is None else f" (phi/phi_m {v / pm:.2f})"))
         lim = None if pm is None else contact_dominance_limit(st, pm)
-        cells.append("every phi run" if lim is None else f"above phi/phi_m {lim:.2f}")
+        cells.append("every rigid-rough phi run" if lim is None else f"above phi/phi_m {lim:.2f}")
         rows.append(f"| {mu:g} | " + " | ".join(cells) + " |")
     return (["### Where eta_22 and eta_33 vanish, and where contacts dominate", "",
              "The largest phi up to which every mean, from the most dilute phi run, is within "
              f"{NONZERO_SIGMAS:g} standard errors of zero (the paper draws those points by their standard "
              "deviation), and the phi/phi_m above which "
-             "the contact part exceeds the lubrication part in every normal component.", "",
+             "the contact part exceeds the lubrication part in every normal component (rigid-rough points "
+             "only, as in the figure table).", "",
              "| mu | eta_22 indistinguishable from 0 up to | eta_33 indistinguishable from 0 up to | "
              "contacts dominate |", "|---|---|---|---|"] + rows + [""])
 
