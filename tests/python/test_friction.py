@@ -327,6 +327,20 @@ def test_the_rigid_rough_limit_is_bracketed_and_bisected(tmp_path):
     assert {(p["phi"], p["seed"]) for p in after if p["phi"] == mid} == {(mid, SEEDS[1]), (mid, SEEDS[2])}
     limit = f.rigid_limit(f.collect(tmp_path), mu, f.phis_of(f.collect(tmp_path), mu)[0])
     assert limit["jammed"] == low and limit["next"] is None
+    # the coverage table: while packings are left it names the next one; once they have run, 7
+    # phi are rigid-rough with every packing (stage 1 and the midpoint) and the sweep is complete
+    stats = f.sweep_stats(tmp_path)
+    row = [ln for ln in f.coverage_lines(tmp_path, stats, {mu: f.phim_of(stats[mu])}) if ln.startswith("| 0.3")]
+    assert row[0].endswith(f"| {mid:g} to {low:g} (0.0100 wide) | {len(after)} points, first phi "
+                           f"{after[0]['phi']:g} at k~ {after[0]['kappa']:g} (packing {after[0]['seed']}) |")
+    while f.next_batch(tmp_path, (mu,)):
+        write(tmp_path, f.next_batch(tmp_path, (mu,)))
+    stats = f.sweep_stats(tmp_path)
+    lines = f.coverage_lines(tmp_path, stats, {mu: f.phim_of(stats[mu])})
+    row = [ln for ln in lines if ln.startswith("| 0.3")]
+    assert row == [f"| 0.3 | 7 | {mid:.4f} ({mid / f.phim_of(stats[mu]):.3f}) | {mid:g} to {low:g} (0.0100 wide) "
+                   "| none: complete |"]
+    assert any("Every mu has at least 7 rigid-rough phi" in ln for ln in lines)
 
 
 def test_the_densest_rigid_rough_point_gives_its_own_phi_m():

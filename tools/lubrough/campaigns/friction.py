@@ -473,12 +473,58 @@ def friction_section(outdir, allstats=None):
                          f"{s['lambda3'] - float(corr.chevremont_lambda3(xs)):+.3f} | {s['collapsed']:.2g} | "
                          f"{s['steady']:.2f} |")
     lines += ["", f"Cost: {walls / 3600:.2f} h of wall time summed over the points shown (one core each).", ""]
+    lines += coverage_lines(outdir, allstats, phims)
     lines += ladder_lines(collect(outdir), packing.read_ratios(outdir))
     lines += phim_lines(allstats, phims)
     lines += collapse_lines(allstats, phims)
     lines += vanish_lines(allstats, phims)
     lines += plot_lines(outdir, allstats, phims)
     return lines
+
+
+#: what issue 30 asks of each mu: this many phi rigid-rough with every packing
+MIN_RIGID_PHI = 7
+
+
+def coverage_lines(outdir, allstats, phims):
+    """Per mu: its rigid-rough phi with every packing, the bracket of the first packing's
+    rigid-rough limit (rigid_limit) and what the sweep still has to run (next_batch of that mu
+    alone)."""
+    found = collect(outdir)
+    rows, short = [], []
+    for mu in sorted(allstats):
+        st, pm = allstats[mu], phims[mu]
+        full = sorted(p for p, e in st.items() if e[2] and e[0]["n"] == len(SEEDS))
+        if len(full) < MIN_RIGID_PHI:
+            short.append(f"{mu:g}")
+        top = "—"
+        if full:
+            xs = solid_of(full[-1], st[full[-1]])
+            top = f"{xs:.4f}" + ("" if pm is None else f" ({xs / pm:.3f})")
+        phis, _pm = phis_of(found, mu)
+        lim = rigid_limit(found, mu, phis)
+        if lim["jammed"] is None:
+            bracket = "no phi collapsed at 1e9 yet"
+        else:
+            below = [p for p in phis if p < lim["jammed"] and rigid_kappa(found.get((mu, p), {})) is not None]
+            lo = max(below) if below else None
+            bracket = (f"below {lim['jammed']:g}" if lo is None else
+                       f"{lo:g} to {lim['jammed']:g} ({lim['jammed'] - lo:.4f} wide)")
+        todo = next_batch(outdir, (mu,))
+        left = ("none: complete" if not todo else f"{len(todo)} point{'s' if len(todo) > 1 else ''}, first phi "
+                f"{todo[0]['phi']:g} at k~ {todo[0]['kappa']:g} (packing {todo[0]['seed']})")
+        rows.append(f"| {mu:g} | {len(full)} | {top} | {bracket} | {left} |")
+    verdict = (f"Every mu has at least {MIN_RIGID_PHI} rigid-rough phi with its {len(SEEDS)} packings."
+               if not short else f"Fewer than {MIN_RIGID_PHI} rigid-rough phi with every packing: mu "
+               + ", ".join(short) + ".")
+    return (["### What the sweep covers", "",
+             f"Issue 30 asks for at least {MIN_RIGID_PHI} phi per mu, rigid-rough with {len(SEEDS)} packings, up "
+             "to 0.995 phi_m. Per mu: how many phi are rigid-rough with every packing, the densest of them "
+             "(solid phi, and phi/phi_m), the bracket of nominal phi in which the first packing stops being "
+             f"rigid-rough at the ladder's top (narrowed to {BRACKET:g}), and what the sweep still runs "
+             "(tools/lubrough-validate --parts friction-sweep resumes it). " + verdict, "",
+             "| mu | rigid-rough phi, every packing | densest: solid phi (phi/phi_m) | rigid-rough limit, first packing | "
+             "still to run |", "|---|---|---|---|---|"] + rows + [""])
 
 
 def ladder_lines(found, ratios=None):
