@@ -98,3 +98,49 @@ def test_restart_at_the_end_is_an_error(tmp_path):
     rc, log, out = run_lmp(REPO / "examples" / "in.resusp.vorticity", 1, dict(point, resume=final),
                            cwd=d, check=False)
     assert rc != 0 and "at or beyond the end" in log + out
+
+
+def test_a_finished_point_continued_to_a_longer_strain_is_the_longer_run(tmp_path):
+    # the campaign's continuation (resusp_large.CONTINUE, sweep.seed_continuation): a point
+    # finished at strain 0.3, continued from its final restart file to 0.6, must be the uncut 0.6
+    # run: every window once, bit for bit up to the restart's step, to round-off after it
+    from lubrough.sweep import SweepError
+    scene = "vorticity"
+    short = dict(POINTS[scene], strain=0.3)
+    res = sweep.run_points(REPO / "examples" / f"in.resusp.{scene}", [short], tmp_path / "short.csv",
+                           outputs=resusp.RESUSP_OUTPUTS, series=resusp.RESUSP_SERIES, series_every="${every}",
+                           checkpoint=CKPT, runner="subprocess", workdir=tmp_path / "short", progress=False)
+    assert res.ok, res.failed
+    done = Path(res.rows[-1]["workdir"])
+    uncut = _run(scene, tmp_path / "uncut.csv", tmp_path / "uncut")
+    wd = tmp_path / "long" / sweep._slug(POINTS[scene])
+    files = ("series.txt", f"phi.{scene}.windows.txt")
+    step = sweep.seed_continuation(done, wd, files)
+    # the step LAMMPS reads from the file is the last multiple of the restart interval the short
+    # run reached (its log's restart command, its results' last step)
+    every = int(next(ln.split()[1] for ln in (done / "log.lammps").read_text().splitlines()
+                     if ln.startswith("restart ") and "ckpt" in ln and ln.split()[1].isdigit()))
+    last = int(next(ln.split()[1] for ln in (done / "results.txt").read_text().splitlines() if ln.startswith("step")))
+    assert step == (last // every) * every and step > 0
+    assert [s for s, _ in sweep.checkpoints(wd)] == [step]
+    with pytest.raises(SweepError, match="has started already"):
+        sweep.seed_continuation(done, wd, files)
+    with pytest.raises(SweepError, match="not a finished checkpointed point"):
+        sweep.seed_continuation(tmp_path / "uncut", tmp_path / "other", files)
+    row = _run(scene, tmp_path / "long.csv", tmp_path / "long")
+    assert row["resumes"] == 1 and float(row["strain"]) == POINTS[scene]["strain"]
+    a = dict(dumps.read_ave_time_vector(Path(uncut["workdir"]) / f"phi.{scene}.windows.txt"))
+    b = dict(dumps.read_ave_time_vector(wd / f"phi.{scene}.windows.txt"))
+    assert sorted(a) == sorted(b)
+    scale = max(float(np.abs(v).max()) for v in a.values())
+    for s in sorted(a):
+        if s < step:
+            np.testing.assert_array_equal(a[s], b[s])
+        else:
+            np.testing.assert_allclose(a[s], b[s], rtol=0, atol=1e-5 * scale)
+    s0 = np.loadtxt(Path(uncut["workdir"]) / "series.txt", comments="#", ndmin=2)
+    s1 = np.loadtxt(wd / "series.txt", comments="#", ndmin=2)
+    np.testing.assert_array_equal(s0[:, 0], s1[:, 0])
+    np.testing.assert_allclose(s0[:, 1:], s1[:, 1:], rtol=0, atol=1e-8 * float(np.abs(s0[:, 1:]).max()))
+    # the finished point is left as it was
+    assert (done / "final.restart").is_file() and not sweep.checkpoints(done)

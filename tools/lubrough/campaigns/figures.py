@@ -189,7 +189,8 @@ def profiles_row(done):
         return None
     steady = [r["profile"].startswith("steady") for r in done]
     return ("N 10^4: " + "; ".join(f"{r['scene']} Sh {r['Sh']:g} after {r['strain']:g} strain units: {r['profile']}"
-                                   for r in done), "agree" if all(steady) else "disagree")
+                                   + (f" ({r['continuing']})" if r.get("continuing") else "") for r in done),
+            "agree" if all(steady) else "disagree")
 
 
 def profile_vs_shear_row(done):

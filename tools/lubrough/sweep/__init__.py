@@ -108,10 +108,12 @@ One job a module; ``A <- B``: B imports A (every module imports ``common``; no c
 
     common <- inputs, store, statistics;   inputs, store <- runners;
     inputs, store, statistics, runners <- driver <- presets <- cli   (cli, presets: also inputs)
+    store, runners <- continuation
 
 ``common`` (repository root, exceptions), ``inputs`` (keys, grids, the wrapper input),
 ``store`` (results file, locks, checkpoints), ``statistics`` (series statistics), ``runners``
-(python and subprocess), ``driver`` (:func:`run_point`, :func:`run_points`), ``presets``
+(python and subprocess), ``driver`` (:func:`run_point`, :func:`run_points`), ``continuation``
+(a longer run of a finished point, :func:`seed_continuation`), ``presets``
 (in.shear, :func:`phi_sweep`), ``cli`` (:func:`main`). This package re-exports their names, so
 ``from lubrough import sweep; sweep.run_points(...)`` reads as before the split.
 """
@@ -128,6 +130,7 @@ from .statistics import (inefficiency_stats, mser_truncation, read_ave_time,  # 
 from .runners import (DEFAULT_LMP, LMP_ENV, MPIEXEC_ENV, extract_output, lmp_binary,  # noqa: F401
                       run_python, run_subprocess, subprocess_command, _prepare_point)
 from .driver import SweepResult, make_job, recompute_statistics, run_point, run_points  # noqa: F401
+from .continuation import restart_step, seed_continuation  # noqa: F401
 from .presets import (SHEAR_INPUT, SHEAR_OUTPUTS, SHEAR_SERIES, SHEAR_SERIES_EVERY,  # noqa: F401
                       phi_sweep, shear_derive)
 from .cli import build_parser, main, _parse_assign, _parse_outputs  # noqa: F401
