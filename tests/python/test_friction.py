@@ -5,6 +5,7 @@ another phi); and the analysis helpers (collapse on phi/phi_m, where a mean vani
 data with a known answer."""
 
 import csv
+import math
 
 import numpy as np
 import pytest
@@ -204,8 +205,9 @@ def test_the_search_table_shows_each_climb():
              (0.2, 0.40): {1e7: {SEEDS[0]: row(1e7, 0.0, 11.0)}}}
     lines = f.ladder_lines(found, {(SEEDS[0], 1000, 1): 1.01})
     body = [ln for ln in lines if ln.startswith("| 0.2")]
-    # only the packing that ran at two k~; its solid phi, fractions, eta_r, the last step's ratio 0.01
-    assert body == [f"| 0.2 | 0.59 | {SEEDS[0]} | 0.5959 | 0.3 (900) | 0.003 (1.2e+03) | 0.01 |"]
+    # only the packing that ran at two k~; its solid phi, fractions, eta_r, and over the last step
+    # d ln f / d ln k~ = ln 0.01 / ln(10/3) = -3.82, d ln eta_r / d ln k~ = ln(4/3) / ln(10/3) = +0.24
+    assert body == [f"| 0.2 | 0.59 | {SEEDS[0]} | 0.5959 | 0.3 (900) | 0.003 (1.2e+03) | -3.82, +0.24 |"]
     assert f"| {SEEDS[0]} | — |" in f.ladder_lines(found)[-2]     # no measured ratio
     assert f.ladder_lines({(0.2, 0.40): found[(0.2, 0.40)]}) == []
 
@@ -432,3 +434,73 @@ def test_where_contacts_dominate_counts_rigid_rough_points_only():
     assert f.contact_dominance_limit(stats, 0.64) == pytest.approx(0.40 / 0.64)
     del stats[0.40]
     assert f.contact_dominance_limit(stats, 0.64) is None
+
+
+def _runs(seed, steps):
+    """{k~: {seed: row}} of one packing with (k~, collapsed fraction, eta_r) runs."""
+    return {k: {seed: {"ncollapsed": 1000.0 * frac, "ncontact": 1000.0, "etar": eta, "kappa": k}}
+            for k, frac, eta in steps}
+
+
+def test_a_packing_whose_collapse_stays_while_eta_grows_as_k_is_stiffness_bound():
+    s = SEEDS[0]
+    # mu 0's phi 0.6607 (first packing): 0.957 -> 0.950 collapsed and eta_r x2.6 from 1e8 to 3e8
+    assert f.stiffness_bound(_runs(s, [(1e8, 0.957, 6.11e4), (3e8, 0.950, 1.59e5)]))
+    # mu 0.5's phi 0.57 from 1e6 to 1e7: the fraction fell by a third (it went on to rigid-rough)
+    assert not f.stiffness_bound(_runs(s, [(1e6, 0.823, 479.0), (1e7, 0.551, 2.1e3)]))
+    # a fraction that stays but an eta_r that settles (d ln eta / d ln k~ 0.09): not bound
+    assert not f.stiffness_bound(_runs(s, [(1e8, 0.50, 1e4), (3e8, 0.49, 1.1e4)]))
+    # below 1 % collapsed, one run only, or another packing's runs: not bound
+    assert not f.stiffness_bound(_runs(s, [(1e8, 0.0099, 1e4), (3e8, 0.0098, 3e4)]))
+    assert not f.stiffness_bound(_runs(s, [(3e8, 0.9, 3e4)]))
+    assert not f.stiffness_bound(_runs(SEEDS[1], [(1e8, 0.957, 6.11e4), (3e8, 0.950, 1.59e5)]))
+    # d ln f / d ln k~ and d ln eta_r / d ln k~ over the last step, by hand
+    fe, ee = f.last_step({1e8: _runs(s, [(1e8, 0.4, 100.0)])[1e8][s], 1e9: _runs(s, [(1e9, 0.2, 1000.0)])[1e9][s]})
+    assert (fe, ee) == (pytest.approx(math.log(0.5) / math.log(10.0)), pytest.approx(1.0))
+
+
+def test_a_stiffness_bound_phi_stops_climbing_and_the_bisection_starts(tmp_path):
+    # as test_the_rigid_rough_limit_is_bracketed_and_bisected, but the least dense phi near phi_m
+    # stalls on its first step up (collapsed 40 % then 39 %, eta_r 400 then 3.1e3 from 3e7 to 1e8):
+    # it is jammed there, below the ladder's top, and the sweep bisects at once
+    mu = 0.3
+    write(tmp_path, f.next_batch(tmp_path, (mu,)))
+    near = f.next_batch(tmp_path, (mu,))
+    low = min(p["phi"] for p in near)
+    write(tmp_path, near, collapsed=lambda p: 0.4)
+    (climb,) = [p for p in f.next_batch(tmp_path, (mu,)) if p["seed"] == SEEDS[0]]
+    assert climb["phi"] == low and climb["kappa"] < f.LADDER[-1]
+    write(tmp_path, [climb], phim=0.5805, collapsed=lambda p: 0.39)
+    found = f.collect(tmp_path)
+    assert f.stiffness_bound(found[(mu, low)])
+    limit = f.rigid_limit(found, mu, f.phis_of(found, mu)[0])
+    assert limit["jammed"] == low and limit["next"] == round(0.5 * (0.55 + low), 4)
+    batch = f.next_batch(tmp_path, (mu,))
+    assert not [p for p in batch if p["phi"] >= low]
+    assert [p["phi"] for p in batch if p["seed"] == SEEDS[0]] == [limit["next"]]
+
+
+def test_a_stiffness_bound_packing_of_a_rigid_rough_phi_climbs_no_further(tmp_path):
+    # stage 1 and 2 rigid-rough on the first packing (rigid at 3e8 at 0.98 phi_m). There, a second
+    # packing 40 % collapsed at 3e8, its only run, climbs to 1e9; one that ran at 1e8 and 3e8 and
+    # stalled (41 % then 40 % collapsed, eta_r 1.4e6 then 8.6e6) climbs no further
+    mu, phi = 0.2, round(0.98 * 0.60, 4)
+    write(tmp_path, f.next_batch(tmp_path, (mu,)))
+    write(tmp_path, f.next_batch(tmp_path, (mu,)))
+    write(tmp_path, f.next_batch(tmp_path, (mu,)),
+          collapsed=lambda p: 0.4 if (p["phi"], p["seed"]) == (phi, SEEDS[1]) else 0.0)
+    (up,) = [p for p in f.next_batch(tmp_path, (mu,)) if p["phi"] == phi]
+    assert (up["seed"], up["kappa"]) == (SEEDS[1], 1e9)
+    # a stiffness-bound first step of that packing (its runs at 1e8 and 3e8 instead): no 1e9 run
+    tmp2 = tmp_path / "bound"
+    tmp2.mkdir()
+    write(tmp2, f.next_batch(tmp2, (mu,)))
+    write(tmp2, f.next_batch(tmp2, (mu,)))
+    first = f.next_batch(tmp2, (mu,))
+    write(tmp2, [p for p in first if (p["phi"], p["seed"]) != (phi, SEEDS[1])])
+    write(tmp2, [f.point(mu, phi, 1e8, SEEDS[1])], phim=0.5885, collapsed=lambda p: 0.41)
+    write(tmp2, [f.point(mu, phi, 3e8, SEEDS[1])], phim=0.5882, collapsed=lambda p: 0.40)
+    runs = f.collect(tmp2)[(mu, phi)]
+    assert f.stiffness_bound(runs, SEEDS[1])
+    assert not [p for p in f.next_batch(tmp2, (mu,)) if p["phi"] == phi]
+    assert not f.sweep_stats(tmp2)[mu][phi][2]        # the point stays not rigid-rough

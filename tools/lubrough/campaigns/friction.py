@@ -14,15 +14,18 @@ Each mu runs in stages, each decided from the finished points (so the sweep resu
 2. phi = 0.95, 0.98, 0.995 x phi_m, phi_m the Maron-Pierce fit of stage 1's eta_r;
 3. the rigid-rough search: a first-packing point with 1 % or more of its contacts collapsed runs
    again one step up the stiffness ladder (3e7, 1e8, 3e8, 1e9), until it is rigid-rough, the
-   least dense such phi of a mu first (rigid_limit). A phi still collapsed at 1e9 lies beyond
-   the rigid-rough phi_m: it and the denser phi stop, and the sweep bisects between it and the
+   least dense such phi of a mu first (rigid_limit). A phi still collapsed at 1e9, or whose last
+   step up was stiffness-bound (its collapsed fraction stays while eta_r grows as k~: it would
+   stay collapsed at 1e9; stiffness_bound), lies beyond the rigid-rough phi_m: it and the denser
+   phi stop, and the sweep bisects between it and the
    densest rigid-rough phi below it until that bracket is BRACKET wide, each new phi up its own
    ladder (near phi_m the Maron-Pierce phi_m of stage 1 can lie beyond where the contacts stay
    rigid: at mu 0.1 the first packing stays 62 % collapsed at phi 0.6225 and k~ 1e9);
 4. the other two packings of every rigid-rough phi, starting at the first packing's rigid-rough
    k~ of each phi (alongside stage 3 of the other phi); a packing with 1 % or more collapsed
-   there climbs the ladder on its own, so that every packing of a point ends at its own rigid-rough k~ (the regime's
-   viscosities do not depend on k~; a point is rigid-rough when all its packings are).
+   there climbs the ladder on its own (not beyond a stiffness-bound step), so that every packing
+   of a point ends at its own rigid-rough k~ (the regime's viscosities do not depend on k~; a
+   point is rigid-rough when all its packings are).
 The starting k~ of a point comes from phi/phi_m by the ladder the convention grid's rigid-rough
 search measured at mu 0.5 (k~ 1e7 rigid at phi/phi_m 0.91, 3e7 at 0.95, 3e8 at 0.98), with the
 paper's phi_m 0.58 in stage 1 (a lower bound of phi_m for mu <= 0.5: the stiffer choice).
@@ -118,14 +121,56 @@ def first_phim(found, mu):
 
 #: the bracket of the rigid-rough limit is narrowed until it is this narrow (nominal phi)
 BRACKET = 0.01
+#: a packing's step up the ladder is stiffness-bound when over it the collapsed fraction f and
+#: eta_r follow d ln f / d ln k~ > -STALL_FRACTION and d ln eta_r / d ln k~ > STALL_ETA
+STALL_FRACTION = 0.1
+STALL_ETA = 0.8
+
+
+def last_step(runs):
+    """(d ln f / d ln k~, d ln eta_r / d ln k~) over the last step up of one packing's runs
+    ``runs`` {k~: row} (its two stiffest), f its fraction of collapsed contacts; each None where
+    a value is not positive (no collapsed contact left), both None with fewer than two runs."""
+    if len(runs) < 2:
+        return None, None
+    (k0, r0), (k1, r1) = sorted(runs.items())[-2:]
+    dk = math.log(k1 / k0)
+    f0, f1 = collapsed_fraction(r0), collapsed_fraction(r1)
+    e0, e1 = float(r0["etar"]), float(r1["etar"])
+    return (math.log(f1 / f0) / dk if f0 > 0.0 and f1 > 0.0 else None,
+            math.log(e1 / e0) / dk if e0 > 0.0 and e1 > 0.0 else None)
+
+
+def stiffness_bound(bykappa, seed=SEEDS[0]):
+    """Whether the last step up the ladder of packing ``seed`` shows the contacts' stiffness
+    carrying the stress: 1 % or more of its contacts still collapsed, a fraction that hardly falls
+    (d ln f / d ln k~ > -STALL_FRACTION: less than 10 % over a 3x stiffer k~) and an eta_r that
+    grows nearly as k~ does (d ln eta_r / d ln k~ > STALL_ETA). Such a phi does not reach
+    rigid-rough higher up the ladder. In the rigid-rough regime the forces are set by the flow,
+    so a stiffer contact deflects less and fewer gaps collapse (the fraction falls, eta_r
+    settles); beyond the rigid-rough phi_m the packing is held by its contacts, whose forces grow
+    with k~, so their deflection and the collapsed fraction stay whatever k~.
+
+    The thresholds lie between what the sweep's ladders showed before the rule existed (the
+    section's ladder table): every step of a packing that went on to rigid-rough had
+    d ln f / d ln k~ <= -0.17 and d ln eta_r / d ln k~ <= 0.64; the steps of the four first
+    packings that stayed 34 to 97 % collapsed up to 3e8 or 1e9 had -0.09 to -0.01 and 0.82 to
+    0.99. A packing collapsed at 1e9 whose fraction still fell (mu 0.2, phi 0.5989: -0.38) is
+    not stiffness-bound: it climbs the whole ladder as before."""
+    runs = {k: s[seed] for k, s in bykappa.items() if seed in s}
+    if not runs or collapsed_fraction(runs[max(runs)]) < MAX_COLLAPSED:
+        return False
+    fe, ee = last_step(runs)
+    return fe is not None and ee is not None and fe > -STALL_FRACTION and ee > STALL_ETA
 
 
 def rigid_limit(found, mu, phis):
     """Where the first packing of one mu stops being rigid-rough, from its runs at ``phis``:
 
-    - "jammed": the least dense phi still collapsed (1 % or more) at the ladder's top: the denser
-      phi lie beyond the rigid-rough phi_m too, so they neither climb nor run other packings, and
-      neither does it;
+    - "jammed": the least dense phi still collapsed (1 % or more) at the ladder's top, or whose
+      last step up was stiffness-bound (it would stay collapsed at the top): the denser phi lie
+      beyond the rigid-rough phi_m too, so they neither climb nor run other packings, and neither
+      does it;
     - "climbing": the least dense phi not rigid-rough yet below the top: the denser ones wait
       for it (near phi_m most ladders end collapsed, and each rung above 1e8 costs 10-20 min);
     - "next": the midpoint of the bracket between the densest rigid-rough phi below "jammed" and
@@ -139,7 +184,7 @@ def rigid_limit(found, mu, phis):
             continue
         if rigid_kappa(bykappa) is not None:
             rigid.append(phi)
-        elif max(ran) >= LADDER[-1]:
+        elif max(ran) >= LADDER[-1] or stiffness_bound(bykappa):
             jammed.append(phi)
         else:
             climbing.append(phi)
@@ -210,7 +255,8 @@ def next_batch(outdir, mus, quick=False):
                 pk = packing_kappa(bykappa, s)
                 if pk is None:
                     stage[4].append(point(mu, phi, rigid, s))
-                elif not pk[1]:  # collapsed where the first packing was not: up its own ladder,
+                elif not pk[1] and not stiffness_bound(bykappa, s):
+                    # collapsed where the first packing was not: up its own ladder,
                     # not below the first packing's rigid-rough k~
                     up = [k for k in LADDER if k > pk[0] and k >= rigid]
                     if up:
@@ -441,7 +487,8 @@ def friction_section(outdir, allstats=None):
              "0.995 phi_m(mu), each packing at its rigid-rough k~ (the smallest of the ladder 1e7, "
              "3e7, 1e8, 3e8, 1e9 with fewer than 1 % of its contacts collapsed; k~ lists the "
              "packings' values, 'rigid' says whether every packing reached one; a phi whose first "
-             "packing stays collapsed at 1e9 lies beyond the rigid-rough phi_m: the denser phi stop "
+             "packing stays collapsed at 1e9 (or climbs a stiffness-bound step: section 'The rigid-rough "
+             "search') lies beyond the rigid-rough phi_m: the denser phi stop "
              "there and the sweep bisects between it and the densest rigid-rough phi, to 0.01), errors the spread "
              "of the packings (part friction-sweep, lubrough.campaigns.friction). 'phi' is in.shear's "
              "nominal phi, under which the points ran; 'solid phi' is the mean solid volume fraction "
@@ -523,8 +570,8 @@ def coverage_lines(outdir, allstats, phims):
              "(solid phi, and phi/phi_m), the bracket of nominal phi in which the first packing stops being "
              f"rigid-rough at the ladder's top (narrowed to {BRACKET:g}), and what the sweep still runs "
              "(tools/lubrough-validate --parts friction-sweep resumes it). " + verdict, "",
-             "| mu | rigid-rough phi, every packing | densest: solid phi (phi/phi_m) | rigid-rough limit, first packing | "
-             "still to run |", "|---|---|---|---|---|"] + rows + [""])
+             "| mu | rigid-rough phi, every packing | densest: solid phi (phi/phi_m) | "
+             "rigid-rough limit, first packing | still to run |", "|---|---|---|---|---|"] + rows + [""])
 
 
 def ladder_lines(found, ratios=None):
@@ -545,22 +592,27 @@ def ladder_lines(found, ratios=None):
     for mu, phi, seed, runs in climbed:
         frac = {k: collapsed_fraction(r) for k, r in runs.items()}
         cells = [f"{frac[k]:.2g} ({float(runs[k]['etar']):.3g})" if k in runs else "—" for k in cols]
-        a, b = (frac[k] for k in sorted(runs)[-2:])
-        last = f"{b / a:.2g}" if a > 0 else "—"
+        fe, ee = last_step(runs)
+        last = ("—" if fe is None else f"{fe:+.2f}") + ", " + ("—" if ee is None else f"{ee:+.2f}")
+        if stiffness_bound({k: {seed: r} for k, r in runs.items()}, seed):
+            last += " (stiffness-bound)"
         ratio = ratios.get((int(seed), 1000, 1))
         solid = "—" if ratio is None else f"{phi * ratio:.4f}"
         rows.append(f"| {mu:g} | {phi:.4g} | {seed} | {solid} | " + " | ".join(cells) + f" | {last} |")
     head = " | ".join(f"k~ {k:g}" for k in cols)
     return (["### The rigid-rough search", "",
-             "Each packing that ran at more than one k~: the fraction of its contacts collapsed (eta_r in "
-             "brackets) at each k~ it ran, and that fraction's ratio over its last step up; 'solid phi' "
+             "Each packing that ran at more than one k~: the fraction f of its contacts collapsed (eta_r in "
+             "brackets) at each k~ it ran, and over its last step up d ln f / d ln k~ and "
+             "d ln eta_r / d ln k~ (stiffness-bound: 1 % or more collapsed, the first above "
+             f"-{STALL_FRACTION:g} and the second above {STALL_ETA:g}; such a packing climbs no further, "
+             "and a first packing so is beyond the rigid-rough limit as one collapsed at 1e9 is); 'solid phi' "
              "is the packing's solid volume fraction at that phi (section 'The volume fraction of the "
              "shear packings'). Where a "
              "soft k~ is what lets the gaps collapse, the fraction falls with k~ and eta_r settles (the "
              "rigid-rough regime); where the fraction stays and eta_r grows with k~, the contacts' "
              "stiffness carries the stress: that phi does not flow without collapsed contacts at that "
              "mu (it lies beyond the rigid-rough phi_m), whatever k~.", "",
-             f"| mu | phi | packing | solid phi | {head} | last step |",
+             f"| mu | phi | packing | solid phi | {head} | last step: f, eta_r |",
              "|---|---|---|---|" + "---|" * len(cols) + "---|"] + rows + [""])
 
 
