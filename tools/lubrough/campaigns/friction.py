@@ -551,7 +551,9 @@ def coverage_lines(outdir, allstats, phims):
         phis, _pm = phis_of(found, mu)
         lim = rigid_limit(found, mu, phis)
         if lim["jammed"] is None:
-            bracket = "no phi collapsed at 1e9 yet"
+            ran = [p for p in phis if any(SEEDS[0] in r for r in found.get((mu, p), {}).values())]
+            bracket = ("no phi run yet" if not ran else
+                       f"none found: rigid-rough or still climbing up to phi {max(ran):g}")
         else:
             below = [p for p in phis if p < lim["jammed"] and rigid_kappa(found.get((mu, p), {})) is not None]
             lo = max(below) if below else None
@@ -568,7 +570,8 @@ def coverage_lines(outdir, allstats, phims):
              f"Issue 30 asks for at least {MIN_RIGID_PHI} phi per mu, rigid-rough with {len(SEEDS)} packings, up "
              "to 0.995 phi_m. Per mu: how many phi are rigid-rough with every packing, the densest of them "
              "(solid phi, and phi/phi_m), the bracket of nominal phi in which the first packing stops being "
-             f"rigid-rough at the ladder's top (narrowed to {BRACKET:g}), and what the sweep still runs "
+             "rigid-rough (still collapsed at the ladder's top, or stiffness-bound; narrowed to "
+             f"{BRACKET:g}), and what the sweep still runs "
              "(tools/lubrough-validate --parts friction-sweep resumes it). " + verdict, "",
              "| mu | rigid-rough phi, every packing | densest: solid phi (phi/phi_m) | "
              "rigid-rough limit, first packing | still to run |", "|---|---|---|---|---|"] + rows + [""])
