@@ -36,6 +36,28 @@ def _run(scene, out, workdir):
     return res.rows[-1]
 
 
+def _same_run(uncut, other, scene, resumed_at):
+    """Assert that the run of work directory ``other``, resumed from a restart file of step
+    ``resumed_at``, is the uncut run of ``uncut``: every window once (none lost), bit for bit
+    before that step (the files the first run wrote), to round-off after it (the files hold 6
+    digits: a last digit may differ where the sums did by round-off), and the same mean-height
+    series. Returns the last window's step."""
+    a = dict(dumps.read_ave_time_vector(uncut / f"phi.{scene}.windows.txt"))
+    b = dict(dumps.read_ave_time_vector(other / f"phi.{scene}.windows.txt"))
+    assert sorted(a) == sorted(b)
+    scale = max(float(np.abs(v).max()) for v in a.values())
+    for step in sorted(a):
+        if step < resumed_at:
+            np.testing.assert_array_equal(a[step], b[step])
+        else:
+            np.testing.assert_allclose(a[step], b[step], rtol=0, atol=1e-5 * scale)
+    s0 = np.loadtxt(uncut / "series.txt", comments="#", ndmin=2)
+    s1 = np.loadtxt(other / "series.txt", comments="#", ndmin=2)
+    np.testing.assert_array_equal(s0[:, 0], s1[:, 0])
+    np.testing.assert_allclose(s0[:, 1:], s1[:, 1:], rtol=0, atol=1e-8 * float(np.abs(s0[:, 1:]).max()))
+    return max(a)
+
+
 @pytest.mark.parametrize("scene", ["vorticity", "gradient"])
 def test_resumed_resuspension_equals_uncut_run(scene, tmp_path):
     uncut = _run(scene, tmp_path / "uncut.csv", tmp_path / "uncut")
@@ -44,27 +66,12 @@ def test_resumed_resuspension_equals_uncut_run(scene, tmp_path):
     resumed_at = sweep.checkpoints(wd)[-1][0]
     row = _run(scene, tmp_path / "cut.csv", tmp_path / "cut")
     assert row["resumes"] == 1
-    a = dict(dumps.read_ave_time_vector(Path(uncut["workdir"]) / f"phi.{scene}.windows.txt"))
-    b = dict(dumps.read_ave_time_vector(Path(row["workdir"]) / f"phi.{scene}.windows.txt"))
-    assert sorted(a) == sorted(b)          # every window once, none lost
-    scale = max(float(np.abs(v).max()) for v in a.values())
-    for step in sorted(a):
-        if step < resumed_at:
-            np.testing.assert_array_equal(a[step], b[step])
-        else:
-            # (the files hold 6 digits: a last digit may differ where the sums did by round-off)
-            np.testing.assert_allclose(a[step], b[step], rtol=0, atol=1e-5 * scale)
+    last = _same_run(Path(uncut["workdir"]), Path(row["workdir"]), scene, resumed_at)
     # the time-averaged profile a campaign takes: the second-half windows of the resumed point
     y0, p0 = dumps.profile_from_ave_time(Path(uncut["workdir"]) / f"phi.{scene}.txt")
-    y1, p1 = dumps.profile_from_windows(Path(row["workdir"]) / f"phi.{scene}.windows.txt",
-                                        after=max(a) // 2)
+    y1, p1 = dumps.profile_from_windows(Path(row["workdir"]) / f"phi.{scene}.windows.txt", after=last // 2)
     np.testing.assert_allclose(y0, y1, rtol=0, atol=1e-12)
     np.testing.assert_allclose(p0, p1, rtol=0, atol=1e-5)
-    # the mean-height series across the cut
-    s0 = np.loadtxt(Path(uncut["workdir"]) / "series.txt", comments="#", ndmin=2)
-    s1 = np.loadtxt(Path(row["workdir"]) / "series.txt", comments="#", ndmin=2)
-    np.testing.assert_array_equal(s0[:, 0], s1[:, 0])
-    np.testing.assert_allclose(s0[:, 1:], s1[:, 1:], rtol=0, atol=1e-8 * float(np.abs(s0[:, 1:]).max()))
 
 
 def test_every_checkpoint_across_flips_reads(tmp_path):
@@ -129,18 +136,6 @@ def test_a_finished_point_continued_to_a_longer_strain_is_the_longer_run(tmp_pat
         sweep.seed_continuation(tmp_path / "uncut", tmp_path / "other", files)
     row = _run(scene, tmp_path / "long.csv", tmp_path / "long")
     assert row["resumes"] == 1 and float(row["strain"]) == POINTS[scene]["strain"]
-    a = dict(dumps.read_ave_time_vector(Path(uncut["workdir"]) / f"phi.{scene}.windows.txt"))
-    b = dict(dumps.read_ave_time_vector(wd / f"phi.{scene}.windows.txt"))
-    assert sorted(a) == sorted(b)
-    scale = max(float(np.abs(v).max()) for v in a.values())
-    for s in sorted(a):
-        if s < step:
-            np.testing.assert_array_equal(a[s], b[s])
-        else:
-            np.testing.assert_allclose(a[s], b[s], rtol=0, atol=1e-5 * scale)
-    s0 = np.loadtxt(Path(uncut["workdir"]) / "series.txt", comments="#", ndmin=2)
-    s1 = np.loadtxt(wd / "series.txt", comments="#", ndmin=2)
-    np.testing.assert_array_equal(s0[:, 0], s1[:, 0])
-    np.testing.assert_allclose(s0[:, 1:], s1[:, 1:], rtol=0, atol=1e-8 * float(np.abs(s0[:, 1:]).max()))
+    _same_run(Path(uncut["workdir"]), wd, scene, step)
     # the finished point is left as it was
     assert (done / "final.restart").is_file() and not sweep.checkpoints(done)
