@@ -160,9 +160,9 @@ def test_split_row_judges_the_rigid_rough_points():
     rows[0.56] = dict(good, sxxL=0.5, ncollapsed=30.0)         # collapsed: left out, named
     text, verdict = figures.split_row(rows, "set")
     assert verdict == "agree" and "left out: phi 0.56 (30%)" in text
-    rows[0.55] = dict(good, sxxL=0.5)                           # rigid-rough with lambda_1^L < 0
+    rows[0.55] = dict(good, sxxL=0.5, ncollapsed=0.4)           # rigid-rough with lambda_1^L < 0
     text, verdict = figures.split_row(rows, "set")
-    assert verdict == "disagree" and "except at phi 0.55" in text
+    assert verdict == "disagree" and "except at phi 0.55 (0.40% collapsed)" in text
 
 
 def test_viscosity_row_takes_the_per_packing_ratios_at_their_phi_m():

@@ -111,7 +111,11 @@ def split_row(rows, label, phim=PHIM):
         signs.append(lam["sxxL"] > 0 and lam["syyL"] < 0 and lam["szzL"] < 0)
         dominate.append(all(abs(lam[c + "C"]) > abs(lam[c + "L"]) for c in ("sxx", "syy", "szz")))
     ph = sorted(rows)
-    wrong = [_phi(p) for p, ok in zip(ph, signs) if not ok]
+    # each point where the signs differ with its fraction of contacts collapsed: below the 1 % of
+    # rigid-rough, the regularised lubrication of a few collapsed gaps (compressive in every
+    # direction) can outweigh the small lubrication part of the others
+    wrong = [_phi(p) + (f" ({collapsed_fraction(rows[p]):.2%} collapsed)" if "ncontact" in rows[p] else "")
+             for p, ok in zip(ph, signs) if not ok]
     return (f"{label}: contacts above lubrication in every normal component at "
             f"{sum(dominate)} of {len(ph)} phi ({_phi(ph[0])} ... {_phi(ph[-1])}, the lowest phi/phi_m "
             f"{ph[0] / phim:.2f}); signs +, -, - of lambda^L " +
