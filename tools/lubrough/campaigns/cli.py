@@ -37,7 +37,7 @@
    mu, the contact/lubrication split and where eta_22 and eta_33 vanish.
 9. Resuspension at the paper's N = 10^4 (part resusp-large, opt-in: hours per point on 2 ranks,
    resumable): both scenes at Sh 0.5 and 1, and a vorticity point still developing after 32 strain
-   units continued from its last restart file to 64, on one rank (lubrough.campaigns.resusp_large).
+   units continued from its last restart file to 64 (lubrough.campaigns.resusp_large).
 10. The solid volume fraction of the shear packings (part packing-phi): the campaigns run in.shear
    with phidef nominal, whose phi sizes the box with the mean radius; the ratio of each campaign
    packing's solid fraction to it (lubrough.campaigns.packing).

@@ -24,10 +24,6 @@ STRAIN = {"vorticity": 32.0, "gradient": 20.0}
 #: (the report's steady-profile test), each continued from its last restart file: the vorticity
 #: points were developing after 32 strain units
 CONTINUE = {"vorticity": (64.0,), "gradient": ()}
-#: the ranks of a continuation: the restart file holds the drawn radii (which depend on the ranks
-#: of the first run, whose bed defines h0), so the ranks only change round-off; on one rank a
-#: continuation runs beside a campaign that holds the other core (run it at a low priority)
-CONTINUE_RANKS = 1
 CHECKPOINT = 1.0
 #: the gradient scene's forcing that shears the bed (the forcing study's choice)
 GRADIENT_FORCING = dict(start="suspension", dragfrac=1.0, dragdims="x")
@@ -92,17 +88,16 @@ def continuations(outdir, scene):
     return out
 
 
-def _run(outdir, scene, pts, strain, quick=False, nprocs=None):
+def _run(outdir, scene, pts, strain, quick=False):
     sweep.run_points(REPO / "examples" / f"in.resusp.{scene}", pts, level_file(outdir, scene, strain),
                      outputs=RESUSP_OUTPUTS, series=RESUSP_SERIES, series_every="${every}",
-                     checkpoint=0.01 if quick else CHECKPOINT,
-                     nprocs=resusp_ranks(pts[0]["N"]) if nprocs is None else nprocs, runner="subprocess",
-                     progress=False)
+                     checkpoint=0.01 if quick else CHECKPOINT, nprocs=resusp_ranks(pts[0]["N"]),
+                     runner="subprocess", progress=False)
 
 
 def run_large(outdir, quick=False):
     """Both scenes' points (resusp_ranks: 2 ranks at N = 10^4), then the continuation of each
-    developing one (not in the quick check) on CONTINUE_RANKS. A continuation starts in a work
+    developing one (not in the quick check), on as many ranks. A continuation starts in a work
     directory of its own from a copy of the finished point's last restart file, series and windows
     (sweep.continuation); a cut one resumes from its own checkpoints."""
     for scene in ("vorticity", "gradient"):
@@ -114,7 +109,7 @@ def run_large(outdir, quick=False):
             if not sweep.checkpoints(wd):
                 sweep.seed_continuation(_workdir(outdir, scene, shorter), wd,
                                         ("series.txt", f"phi.{scene}.windows.txt"))
-            _run(outdir, scene, [longer], longer["strain"], nprocs=CONTINUE_RANKS)
+            _run(outdir, scene, [longer], longer["strain"])
 
 
 def _progress(outdir, scene, p):
@@ -187,8 +182,7 @@ def large_section(outdir, results=None):
              "setting (cutoff 1, k~ 1e6), the gradient scene with the forcing that shears its bed, "
              f"{STRAIN['vorticity']:g} (vorticity) and {STRAIN['gradient']:g} (gradient) strain units, 2 "
              "ranks, a restart file every strain unit (part resusp-large, opt-in). A point whose profile "
-             "is still developing then continues from its last restart file, on "
-             f"{CONTINUE_RANKS} rank{'s' if CONTINUE_RANKS > 1 else ''}, to "
+             "is still developing then continues from its last restart file to "
              + "; ".join(f"{', '.join(f'{x:g}' for x in c)} ({sc})" for sc, c in CONTINUE.items() if c)
              + " strain units; its row is then that of its longest finished run, whose profile is the mean of "
              "the second half of the whole run. The columns as in "
