@@ -5,6 +5,9 @@ the gradient scene with the forcing that shears its bed (part gradient-forcing: 
 the drag eta on the flow component). The box is as wide as the campaign's (h0 = 12.8 a whatever N).
 A restart file every strain unit; a cut point continues from its newest one when the part runs
 again, and its profile is then the mean of its second-half windows (the examples' windows file).
+A point whose profile is still developing at its end continues, as a longer point of its own,
+from its last restart file (CONTINUE: the vorticity points from 32 to 64 strain units), and the
+report shows the longest run that has finished.
 The section gives each point's state: finished (h/h0, the steady-profile test, eta_ii from the
 profile over the paper's fit) or how far it has run."""
 
