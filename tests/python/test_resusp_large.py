@@ -22,3 +22,16 @@ def test_only_a_developing_finished_point_is_continued(tmp_path, monkeypatch):
     with open(rl.level_file(tmp_path, "vorticity", 64.0), "w") as fh:
         fh.write("key,strain\n" + f"{sweep.point_key(pairs[0][1])},64.0\n")
     assert rl.continuations(tmp_path, "vorticity") == []
+
+
+def test_the_progress_of_a_point_counts_its_windows(tmp_path):
+    # a window file as the examples write it (fix ave/time mode vector, one block per strain
+    # unit, written at its end): two blocks, two strain units run
+    p = rl.points("vorticity", strain=64.0)[0]
+    wd = rl._workdir(tmp_path, "vorticity", p)
+    wd.mkdir(parents=True)
+    assert rl._progress(tmp_path, "vorticity", p) is None
+    (wd / "phi.vorticity.windows.txt").write_text(
+        "# Time-averaged data for fix phiw\n# TimeStep Number-of-rows\n# Row c_phi[1] c_phi[2]\n"
+        "61620 2\n1 2.5 0.1\n2 3.5 0.2\n123240 2\n1 2.5 0.1\n2 3.5 0.2\n")
+    assert rl._progress(tmp_path, "vorticity", p) == 2.0

@@ -117,7 +117,8 @@ def run_large(outdir, quick=False):
 
 def _progress(outdir, scene, p):
     """Strain run so far by an unfinished point: its windows (one per strain unit, the examples'
-    default window; the first at step 0), None if it has not started."""
+    default window, each written when it ends: the first after one strain unit), None if it has
+    not started."""
     f = _workdir(outdir, scene, p) / f"phi.{scene}.windows.txt"
     if not f.exists():
         return None
@@ -125,7 +126,7 @@ def _progress(outdir, scene, p):
         steps = {s for s, _ in dumps.read_ave_time_vector(f)}
     except ValueError:          # a block being written
         return None
-    return float(len(steps) - 1) if steps else None
+    return float(len(steps)) if steps else None
 
 
 def shear_at_setting(outdir):
