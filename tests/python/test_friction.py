@@ -396,7 +396,7 @@ def test_a_free_worker_takes_the_next_point_while_another_still_runs(tmp_path, m
 
     keys = _scheduled(tmp_path, monkeypatch, lambda done: [B, A] + ([C] if kB in done else []), runner, 2)
     assert seen["C during A"]
-    assert sorted(keys) == sorted([kA, kB, kC]) and keys[-1] == kA       # each once, A last
+    assert sorted(keys) == sorted([kA, kB, kC])       # each once (A and C end in either order)
     assert all(seen[k] == 1 for k in (kA, kB, kC))
 
 
