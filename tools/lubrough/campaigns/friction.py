@@ -175,7 +175,8 @@ def rigid_limit(found, mu, phis):
       for it (near phi_m most ladders end collapsed, and each rung above 1e8 costs 10-20 min);
     - "next": the midpoint of the bracket between the densest rigid-rough phi below "jammed" and
       "jammed", while it is wider than BRACKET and that midpoint has not run (None otherwise): the
-      sweep narrows the rigid-rough limit by bisection, each new phi up its own ladder."""
+      sweep narrows the rigid-rough limit by bisection, each new phi up its own ladder;
+    - "below": the densest rigid-rough phi below "jammed" (None without both)."""
     rigid, jammed, climbing = [], [], []
     for phi in phis:
         bykappa = found.get((mu, phi), {})
@@ -189,8 +190,9 @@ def rigid_limit(found, mu, phis):
         else:
             climbing.append(phi)
     hi = min(jammed) if jammed else None
-    out = {"jammed": hi, "climbing": min(climbing) if climbing else None, "next": None}
     below = [p for p in rigid if hi is not None and p < hi]
+    out = {"jammed": hi, "climbing": min(climbing) if climbing else None, "next": None,
+           "below": max(below) if below else None}
     if below and hi - max(below) > BRACKET and not [p for p in climbing if max(below) < p < hi]:
         mid = round(0.5 * (max(below) + hi), 4)
         if mid not in phis:
@@ -520,8 +522,9 @@ def friction_section(outdir, allstats=None):
                          f"{s['lambda3'] - float(corr.chevremont_lambda3(xs)):+.3f} | {s['collapsed']:.2g} | "
                          f"{s['steady']:.2f} |")
     lines += ["", f"Cost: {walls / 3600:.2f} h of wall time summed over the points shown (one core each).", ""]
-    lines += coverage_lines(outdir, allstats, phims)
-    lines += ladder_lines(collect(outdir), packing.read_ratios(outdir))
+    found = collect(outdir)
+    lines += coverage_lines(outdir, allstats, phims, found)
+    lines += ladder_lines(found, packing.read_ratios(outdir))
     lines += phim_lines(allstats, phims)
     lines += collapse_lines(allstats, phims)
     lines += vanish_lines(allstats, phims)
@@ -533,11 +536,11 @@ def friction_section(outdir, allstats=None):
 MIN_RIGID_PHI = 7
 
 
-def coverage_lines(outdir, allstats, phims):
+def coverage_lines(outdir, allstats, phims, found=None):
     """Per mu: its rigid-rough phi with every packing, the bracket of the first packing's
     rigid-rough limit (rigid_limit) and what the sweep still has to run (next_batch of that mu
-    alone)."""
-    found = collect(outdir)
+    alone); ``found``: collect(outdir), if the caller has it."""
+    found = collect(outdir) if found is None else found
     rows, short = [], []
     for mu in sorted(allstats):
         st, pm = allstats[mu], phims[mu]
@@ -555,8 +558,7 @@ def coverage_lines(outdir, allstats, phims):
             bracket = ("no phi run yet" if not ran else
                        f"none found: rigid-rough or still climbing up to phi {max(ran):g}")
         else:
-            below = [p for p in phis if p < lim["jammed"] and rigid_kappa(found.get((mu, p), {})) is not None]
-            lo = max(below) if below else None
+            lo = lim["below"]
             bracket = (f"below {lim['jammed']:g}" if lo is None else
                        f"{lo:g} to {lim['jammed']:g} ({lim['jammed'] - lo:.4f} wide)")
         todo = next_batch(outdir, (mu,))
