@@ -504,3 +504,39 @@ def test_a_stiffness_bound_packing_of_a_rigid_rough_phi_climbs_no_further(tmp_pa
     assert f.stiffness_bound(runs, SEEDS[1])
     assert not [p for p in f.next_batch(tmp2, (mu,)) if p["phi"] == phi]
     assert not f.sweep_stats(tmp2)[mu][phi][2]        # the point stays not rigid-rough
+
+
+def test_a_core_that_would_wait_for_a_climbing_midpoint_runs_the_next_one_below_it(tmp_path):
+    # stage 1 Maron-Pierce at phi_m 0.66: the least dense phi near it (0.627) stays collapsed up to
+    # the ladder's top and the sweep bisects [0.55, 0.627]. The midpoint, 0.5885, is collapsed at
+    # its start: while it climbs, the batch ends with the midpoint of [0.55, 0.5885], the next
+    # bisection should the climb end collapsed
+    mu = 0.3
+    write(tmp_path, f.next_batch(tmp_path, (mu,)), phim=0.66)
+    near = f.next_batch(tmp_path, (mu,))
+    low = float(min(p["phi"] for p in near))        # as the table gives it back (numpy rounds half to even)
+    write(tmp_path, near, phim=0.66, collapsed=lambda p: 0.4)
+    for k in [k for k in f.LADDER if k > near[0]["kappa"]]:
+        write(tmp_path, [f.point(mu, low, k, SEEDS[0])], phim=0.66, collapsed=lambda p: 0.4)
+    mid = round(0.5 * (0.55 + low), 4)
+    (start,) = [p for p in f.next_batch(tmp_path, (mu,)) if p["seed"] == SEEDS[0]]
+    assert start["phi"] == mid                               # no point ahead before the midpoint runs
+    write(tmp_path, [start], phim=0.66, collapsed=lambda p: 0.2)
+    found = f.collect(tmp_path)
+    limit = f.rigid_limit(found, mu, f.phis_of(found, mu)[0])
+    ahead = round(0.5 * (0.55 + mid), 4)
+    assert (limit["jammed"], limit["climbing"], limit["below"], limit["ahead"]) == (low, mid, 0.55, ahead)
+    batch = f.next_batch(tmp_path, (mu,))
+    pm = f.first_phim(found, mu)
+    assert [(p["phi"], p["seed"]) for p in batch if p["seed"] == SEEDS[0]] == [(mid, SEEDS[0]), (ahead, SEEDS[0])]
+    assert batch[-1] == f.point(mu, ahead, f.start_kappa(ahead / pm), SEEDS[0])   # after every other point
+    # the point ahead rigid-rough: the climb's bracket is now [ahead, mid], still wider than 0.01,
+    # so the next point ahead is its midpoint; the climb goes on, not gated by the denser phi
+    write(tmp_path, [batch[-1]], phim=0.66)
+    found = f.collect(tmp_path)
+    limit = f.rigid_limit(found, mu, f.phis_of(found, mu)[0])
+    assert (limit["below"], limit["climbing"], limit["ahead"]) == (ahead, mid, round(0.5 * (ahead + mid), 4))
+    firsts = [p["phi"] for p in f.next_batch(tmp_path, (mu,)) if p["seed"] == SEEDS[0]]
+    assert firsts == [mid, limit["ahead"]]
+    # a bracket no wider than 0.01 below the climb: nothing ahead
+    assert f.rigid_limit(found, mu, [0.55, round(0.55 + 0.01, 4), low])["ahead"] is None

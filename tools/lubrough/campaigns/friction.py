@@ -19,7 +19,8 @@ Each mu runs in stages, each decided from the finished points (so the sweep resu
    stay collapsed at 1e9; stiffness_bound), lies beyond the rigid-rough phi_m: it and the denser
    phi stop, and the sweep bisects between it and the
    densest rigid-rough phi below it until that bracket is BRACKET wide, each new phi up its own
-   ladder (near phi_m the Maron-Pierce phi_m of stage 1 can lie beyond where the contacts stay
+   ladder (while a midpoint climbs, a core that would wait runs the next midpoint below it,
+   rigid_limit's "ahead"; near phi_m the Maron-Pierce phi_m of stage 1 can lie beyond where the contacts stay
    rigid: at mu 0.1 the first packing stays 62 % collapsed at phi 0.6225 and k~ 1e9);
 4. the other two packings of every rigid-rough phi, starting at the first packing's rigid-rough
    k~ of each phi (alongside stage 3 of the other phi); a packing with 1 % or more collapsed
@@ -176,7 +177,13 @@ def rigid_limit(found, mu, phis):
     - "next": the midpoint of the bracket between the densest rigid-rough phi below "jammed" and
       "jammed", while it is wider than BRACKET and that midpoint has not run (None otherwise): the
       sweep narrows the rigid-rough limit by bisection, each new phi up its own ladder;
-    - "below": the densest rigid-rough phi below "jammed" (None without both)."""
+    - "below": the densest rigid-rough phi below "jammed" (None without both);
+    - "ahead": while "climbing" lies inside that bracket, the midpoint between "below" and it,
+      where it is wider than BRACKET and that midpoint has not run (None otherwise): the bisection's
+      next phi should the climb end collapsed. next_batch offers it after every other point, so it
+      only takes a core that would otherwise wait for the climb (one rung near phi_m costs
+      10-45 min); should the climb end rigid-rough instead, the point is one more rigid-rough phi
+      of that mu, not a wasted one."""
     rigid, jammed, climbing = [], [], []
     for phi in phis:
         bykappa = found.get((mu, phi), {})
@@ -192,11 +199,18 @@ def rigid_limit(found, mu, phis):
     hi = min(jammed) if jammed else None
     below = [p for p in rigid if hi is not None and p < hi]
     out = {"jammed": hi, "climbing": min(climbing) if climbing else None, "next": None,
-           "below": max(below) if below else None}
-    if below and hi - max(below) > BRACKET and not [p for p in climbing if max(below) < p < hi]:
-        mid = round(0.5 * (max(below) + hi), 4)
+           "below": max(below) if below else None, "ahead": None}
+    if not below:
+        return out
+    lo, c = max(below), out["climbing"]
+    if hi - lo > BRACKET and not [p for p in climbing if lo < p < hi]:
+        mid = round(0.5 * (lo + hi), 4)
         if mid not in phis:
             out["next"] = mid
+    if c is not None and lo < c < hi and c - lo > BRACKET:
+        mid = round(0.5 * (lo + c), 4)
+        if mid not in phis:
+            out["ahead"] = mid
     return out
 
 
@@ -223,11 +237,11 @@ def next_batch(outdir, mus, quick=False):
     packing at the same k~, then mu order); [] when the sweep of those mu is
     complete. Stages 3 and 4 run together: a phi whose rigid-rough k~ is known runs its other
     packings while the ladder of another phi climbs, so cheap packings do not wait behind the
-    stiffest ladder points."""
+    stiffest ladder points. A bisection's "ahead" point (rigid_limit) comes after all of them."""
     if quick:
         return [point(mus[0], 0.45, 1e7, SEEDS[0], quick=True)]
     found = collect(outdir)
-    stage = {1: [], 2: [], 3: [], 4: []}
+    stage, ahead = {1: [], 2: [], 3: [], 4: []}, []
     for mu in mus:
         phis, pm = phis_of(found, mu)
         planned = set(PHIS_FIRST) | set(near_of(pm))
@@ -266,6 +280,8 @@ def next_batch(outdir, mus, quick=False):
         mid = limit["next"]
         if mid is not None and pm is not None:
             stage[3].append(point(mu, mid, start_kappa(mid / pm), SEEDS[0]))
+        if limit["ahead"] is not None and pm is not None:
+            ahead.append(point(mu, limit["ahead"], start_kappa(limit["ahead"] / pm), SEEDS[0]))
 
     def below(p):    # how far from rigid-rough the point is likely to be (0: no run to tell)
         runs = found.get((p["mu"], p["phi"]), {})
@@ -275,7 +291,9 @@ def next_batch(outdir, mus, quick=False):
         first = runs.get(p["kappa"], {}).get(SEEDS[0])
         return collapsed_fraction(first) if first is not None else 0.0
 
-    return sorted(stage[1] or stage[2] or stage[3] + stage[4], key=lambda p: (p["kappa"], below(p)))
+    if stage[1] or stage[2]:
+        return sorted(stage[1] or stage[2], key=lambda p: (p["kappa"], below(p)))
+    return sorted(stage[3] + stage[4], key=lambda p: (p["kappa"], below(p))) + ahead
 
 
 def run_sweep(outdir, quick=False, jobs=1, runner="subprocess"):
