@@ -333,8 +333,9 @@ def test_the_rigid_rough_limit_is_bracketed_and_bisected(tmp_path):
     # phi are rigid-rough with every packing (stage 1 and the midpoint) and the sweep is complete
     stats = f.sweep_stats(tmp_path)
     row = [ln for ln in f.coverage_lines(tmp_path, stats, {mu: f.phim_of(stats[mu])}) if ln.startswith("| 0.3")]
+    k = f"{after[0]['kappa']:.0e}".replace("e+0", "e")         # 1e9, not 1e+09
     assert row[0].endswith(f"| {mid:g} to {low:g} (0.0100 wide) | {len(after)} points, first phi "
-                           f"{after[0]['phi']:g} at k~ {after[0]['kappa']:g} (packing {after[0]['seed']}) |")
+                           f"{after[0]['phi']:g} at k~ {k} (packing {after[0]['seed']}) |")
     while f.next_batch(tmp_path, (mu,)):
         write(tmp_path, f.next_batch(tmp_path, (mu,)))
     stats = f.sweep_stats(tmp_path)

@@ -41,8 +41,8 @@ import numpy as np
 from .. import correlations as corr
 from .. import plots, sweep
 from . import convention, packing
-from .common import (CHECKPOINT, SEEDS, SERIES, STEADY, STRAIN, TRUNCATION, WINDOW, _fmt, collapsed_fraction,
-                     phim_fit, read_ratios, row_solid_phi)
+from .common import (CHECKPOINT, SEEDS, SERIES, STEADY, STRAIN, TRUNCATION, WINDOW, _fmt, _sci,
+                     collapsed_fraction, phim_fit, read_ratios, row_solid_phi)
 
 MUS = (0.1, 0.2, 0.3, 0.5)
 #: frictionless: it jams densest, so its points near phi_m are the slowest; it runs in the same
@@ -531,7 +531,7 @@ def friction_section(outdir, allstats=None):
             walls += s["wall_s"]
             xs = convention.phi_of(phi, s)
             x = "—" if pm is None else f"{xs / pm:.3f}"
-            kk = ", ".join(f"{k:g}" for k in sorted({float(r["kappa"]) for r in rows}))
+            kk = ", ".join(_sci(k) for k in sorted({float(r["kappa"]) for r in rows}))
             lines.append(f"| {mu:g} | {phi:.4g} | {convention.solid_cell(s)} | {x} | {kk} | "
                          f"{'yes' if rigid else 'no'} | "
                          f"{s['n']} | "
@@ -581,7 +581,7 @@ def coverage_lines(outdir, allstats, phims, found=None):
                        f"{lo:g} to {lim['jammed']:g} ({lim['jammed'] - lo:.4f} wide)")
         todo = next_batch(outdir, (mu,))
         left = ("none: complete" if not todo else f"{len(todo)} point{'s' if len(todo) > 1 else ''}, first phi "
-                f"{todo[0]['phi']:g} at k~ {todo[0]['kappa']:g} (packing {todo[0]['seed']})")
+                f"{todo[0]['phi']:g} at k~ {_sci(todo[0]['kappa'])} (packing {todo[0]['seed']})")
         rows.append(f"| {mu:g} | {len(full)} | {top} | {bracket} | {left} |")
     verdict = (f"Every mu has at least {MIN_RIGID_PHI} rigid-rough phi with its {len(SEEDS)} packings."
                if not short else f"Fewer than {MIN_RIGID_PHI} rigid-rough phi with every packing: mu "
@@ -622,7 +622,7 @@ def ladder_lines(found, ratios=None):
         ratio = ratios.get((int(seed), 1000, 1))
         solid = "—" if ratio is None else f"{phi * ratio:.4f}"
         rows.append(f"| {mu:g} | {phi:.4g} | {seed} | {solid} | " + " | ".join(cells) + f" | {last} |")
-    head = " | ".join(f"k~ {k:g}" for k in cols)
+    head = " | ".join(f"k~ {_sci(k)}" for k in cols)
     return (["### The rigid-rough search", "",
              "Each packing that ran at more than one k~: the fraction f of its contacts collapsed (eta_r in "
              "brackets) at each k~ it ran, and over its last step up d ln f / d ln k~ and "
