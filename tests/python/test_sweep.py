@@ -433,3 +433,32 @@ def test_wall_time_of_a_checkpointed_point_sums_the_work_its_segments_kept(tmp_p
     assert store.finish_segments(tmp_path, 999.0) == pytest.approx(110.0)    # closed: unchanged
     store.start_segment(tmp_path, 1000.0)                # a fresh start forgets them
     assert store.finish_segments(tmp_path, 1010.0) == pytest.approx(10.0)
+
+
+def test_a_rewrite_of_the_results_waits_for_an_append_and_keeps_its_row(tmp_path):
+    """rewrite_results (the report's relative paths) takes the lock ResultsWriter.append takes:
+    while a sweep holds it, the rewrite waits, and the row appended meanwhile is in the rewritten
+    file (read before the append and written after it, as a rewrite without the lock does, the row
+    is lost)."""
+    import fcntl
+    import threading
+    out = tmp_path / "res.csv"
+    w = sweep.ResultsWriter(out)
+    w.append({"key": "a", "input": "/repo/in.fake", "phi": 0.4})
+    with open(out, "a+") as held:
+        fcntl.flock(held, fcntl.LOCK_EX)
+        t = threading.Thread(target=sweep.rewrite_results, args=(out, lambda s: s.replace("/repo/", "")))
+        t.start()
+        t.join(0.3)
+        assert t.is_alive()              # waits for the lock
+        held.write("b,/repo/in.fake,0.45\n")
+        held.flush()
+        fcntl.flock(held, fcntl.LOCK_UN)
+    t.join(5.0)
+    assert not t.is_alive()
+    rows = sweep.read_results(out, numeric=False)
+    assert [(r["key"], r["input"]) for r in rows] == [("a", "in.fake"), ("b", "in.fake")]
+    # an unchanged text is not written again
+    before = out.stat().st_mtime_ns
+    sweep.rewrite_results(out, lambda s: s)
+    assert out.stat().st_mtime_ns == before

@@ -11,9 +11,9 @@ from .common import HEADLINE_TOL, PHIM, REPO, agreement
 
 
 def _relativize(path):
-    """Tables committed with the report name files relative to the repository."""
-    text = Path(path).read_text()
-    Path(path).write_text(text.replace(str(REPO) + "/", ""))
+    """Tables committed with the report name files relative to the repository (under the
+    results file's lock: a campaign may be appending to it while the report runs)."""
+    sweep.rewrite_results(path, lambda text: text.replace(str(REPO) + "/", ""))
 
 
 def headline_section(outdir, profiles):

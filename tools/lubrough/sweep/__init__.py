@@ -124,7 +124,7 @@ from .inputs import (grid_points, inject_before_last_run, parse_results_file,  #
                      point_key, write_inputs, _slug)
 from .store import (CHECKPOINT_GLOB, FINAL_RESTART, META_COLUMNS, ResultsWriter,  # noqa: F401
                     checkpoints, drop_repeated_samples, plain_outputs, read_results,
-                    truncate_series, _csv_text, _default_workdir, _PointLock)
+                    rewrite_results, truncate_series, _csv_text, _default_workdir, _PointLock)
 from .statistics import (inefficiency_stats, mser_truncation, read_ave_time,  # noqa: F401
                          series_statistics, _block_stats, _timeseries)
 from .runners import (DEFAULT_LMP, LMP_ENV, MPIEXEC_ENV, extract_output, lmp_binary,  # noqa: F401

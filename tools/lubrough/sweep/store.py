@@ -151,6 +151,22 @@ class ResultsWriter:
             fh.flush()
 
 
+def rewrite_results(path, edit):
+    """Replace the text of the results file ``path`` by ``edit(text)`` under the lock that
+    ResultsWriter.append takes: a row that a running sweep appends meanwhile waits for the rewrite
+    and lands after it, instead of being read before the rewrite and written over by it. The
+    file is written only where the text changes (lines end in a newline, as read_text gives them)."""
+    with open(path, "r+") as fh:
+        fcntl.flock(fh, fcntl.LOCK_EX)
+        text = fh.read()
+        new = edit(text)
+        if new != text:
+            fh.seek(0)
+            fh.write(new)
+            fh.truncate()
+            fh.flush()
+
+
 def _csv_text(v):
     if isinstance(v, float):
         return repr(v)
