@@ -13,6 +13,8 @@ import pytest
 from lubrough import sweep
 from lubrough.campaigns import convention
 from lubrough.campaigns import friction as f
+from lubrough.campaigns import friction_report as fr
+from lubrough.campaigns import friction_stats as fs
 from lubrough.campaigns.common import SEEDS
 
 COLS = ("key", "phi", "mu", "N", "strain", "kappa", "seed", "Rep", "cutlub", "rolling", "twisting",
@@ -69,7 +71,7 @@ def test_stages_follow_the_finished_points(tmp_path):
     assert {p["seed"] for p in rest} == set(SEEDS[1:])
     write(tmp_path, rest)
     assert f.next_batch(tmp_path, (mu,)) == []
-    stats = f.sweep_stats(tmp_path)[mu]
+    stats = fs.sweep_stats(tmp_path)[mu]
     assert all(rigid for _, _, rigid, _ in stats.values())
     assert stats[dense][1] == 1e9 and stats[dense][0]["n"] == 3
 
@@ -79,7 +81,7 @@ def test_the_top_of_the_ladder_ends_the_search(tmp_path):
     write(tmp_path, [p], collapsed=lambda p: 0.2)
     found = f.collect(tmp_path)
     assert f.rigid_kappa(found[(0.3, 0.55)]) is None
-    assert not f.sweep_stats(tmp_path)[0.3][0.55][2]
+    assert not fs.sweep_stats(tmp_path)[0.3][0.55][2]
 
 
 def test_other_conventions_and_sizes_are_not_the_sweeps(tmp_path):
@@ -103,24 +105,24 @@ def _curves(phims, shift=0.0):
 
 def test_collapse_measures_zero_for_one_law_in_phi_over_phim():
     curves = _curves({0.1: 0.62, 0.3: 0.60, 0.5: 0.58})
-    assert f.collapse_rms(curves, 0.5, "eta22", reduced=True) == pytest.approx(0.0, abs=5e-3)
+    assert fs.collapse_rms(curves, 0.5, "eta22", reduced=True) == pytest.approx(0.0, abs=5e-3)
     # the same data against phi itself do not collapse (the reference is another law of phi)
-    assert f.collapse_rms(curves, 0.5, "eta22", reduced=False) > 0.2
+    assert fs.collapse_rms(curves, 0.5, "eta22", reduced=False) > 0.2
     # a factor e^{0.1 - 0.5} between mu 0.1 and 0.5 shows as its RMS of logs, 0.4
     shifted = _curves({0.1: 0.62, 0.5: 0.58}, shift=1.0)
-    assert f.collapse_rms(shifted, 0.5, "eta22", reduced=True) == pytest.approx(0.4, abs=5e-3)
+    assert fs.collapse_rms(shifted, 0.5, "eta22", reduced=True) == pytest.approx(0.4, abs=5e-3)
 
 
 def test_vanishing_phi_is_the_largest_indistinguishable_from_zero():
     def s(m, e):
         return ({"eta22": (m, e, 3)},)
     stats = {0.35: s(0.1, 0.2), 0.40: s(-0.3, 0.2), 0.45: s(1.0, 0.1), 0.50: s(5.0, 0.2)}
-    assert f.vanishing_phi(stats, "eta22") == 0.40
-    assert f.vanishing_phi({0.5: s(5.0, 0.2)}, "eta22") is None
+    assert fs.vanishing_phi(stats, "eta22") == 0.40
+    assert fs.vanishing_phi({0.5: s(5.0, 0.2)}, "eta22") is None
     # a dense mean whose packings scatter widely (within 2 errors of 0) is not a vanishing one
     stats[0.58] = s(9.9e4, 7.8e4)
-    assert f.vanishing_phi(stats, "eta22") == 0.40
-    assert f.vanishing_phi({0.35: s(1.0, 0.1), 0.58: s(9.9e4, 7.8e4)}, "eta22") is None
+    assert fs.vanishing_phi(stats, "eta22") == 0.40
+    assert fs.vanishing_phi({0.35: s(1.0, 0.1), 0.58: s(9.9e4, 7.8e4)}, "eta22") is None
 
 
 def test_lambda1_row_spread_over_mu_and_zarragas_value():
@@ -144,12 +146,12 @@ def test_phim_from_the_rigid_rough_points_only(tmp_path):
     write(tmp_path, pts)
     dense = f.point(0.3, 0.59, f.LADDER[-1], SEEDS[0])
     write(tmp_path, [dense], phim=0.62, collapsed=lambda p: 0.3)
-    stats = f.sweep_stats(tmp_path)[0.3]
+    stats = fs.sweep_stats(tmp_path)[0.3]
     assert not stats[0.59][2] and len(stats) == 6
-    assert f.phim_of(stats) is None            # 5 rigid-rough phi: fewer than stage 1's 6
+    assert fs.phim_of(stats) is None            # 5 rigid-rough phi: fewer than stage 1's 6
     write(tmp_path, [f.point(0.3, 0.55, 1e7, SEEDS[0])])
-    stats = f.sweep_stats(tmp_path)[0.3]
-    assert f.phim_of(stats) == pytest.approx(0.60, abs=1e-6)
+    stats = fs.sweep_stats(tmp_path)[0.3]
+    assert fs.phim_of(stats) == pytest.approx(0.60, abs=1e-6)
 
 
 def test_a_packing_that_collapses_climbs_its_own_ladder(tmp_path):
@@ -165,12 +167,12 @@ def test_a_packing_that_collapses_climbs_its_own_ladder(tmp_path):
     assert f.packing_kappa(found, SEEDS[0]) == (3e8, True)
     assert f.packing_kappa(found, SEEDS[1]) == (3e8, False)
     assert f.packing_kappa(found, 12345) is None
-    st = f.sweep_stats(tmp_path)[mu][phi]
+    st = fs.sweep_stats(tmp_path)[mu][phi]
     assert not st[2] and st[0]["n"] == 3          # not rigid-rough while one packing collapses
     batch = f.next_batch(tmp_path, (mu,))
     assert [(p["phi"], p["kappa"], p["seed"]) for p in batch] == [(phi, 1e9, SEEDS[1])]
     write(tmp_path, batch, phim=0.61)             # rigid at 1e9, another eta_r
-    st = f.sweep_stats(tmp_path)[mu][phi]
+    st = fs.sweep_stats(tmp_path)[mu][phi]
     assert st[2] and st[1] == 1e9
     # each packing's row at its own rigid-rough k~
     assert sorted((int(float(r["seed"])), float(r["kappa"])) for r in st[3]) == sorted(
@@ -203,13 +205,13 @@ def test_the_search_table_shows_each_climb():
     found = {(0.2, 0.59): {3e7: {SEEDS[0]: row(3e7, 0.3, 900.0)}, 1e8: {SEEDS[0]: row(1e8, 0.003, 1200.0),
                                                                        SEEDS[1]: row(1e8, 0.0, 1100.0)}},
              (0.2, 0.40): {1e7: {SEEDS[0]: row(1e7, 0.0, 11.0)}}}
-    lines = f.ladder_lines(found, {(SEEDS[0], 1000, 1): 1.01})
+    lines = fr.ladder_lines(found, {(SEEDS[0], 1000, 1): 1.01})
     body = [ln for ln in lines if ln.startswith("| 0.2")]
     # only the packing that ran at two k~; its solid phi, fractions, eta_r, and over the last step
     # d ln f / d ln k~ = ln 0.01 / ln(10/3) = -3.82, d ln eta_r / d ln k~ = ln(4/3) / ln(10/3) = +0.24
     assert body == [f"| 0.2 | 0.59 | {SEEDS[0]} | 0.5959 | 0.3 (900) | 0.003 (1.2e+03) | -3.82, +0.24 |"]
-    assert f"| {SEEDS[0]} | — |" in f.ladder_lines(found)[-2]     # no measured ratio
-    assert f.ladder_lines({(0.2, 0.40): found[(0.2, 0.40)]}) == []
+    assert f"| {SEEDS[0]} | — |" in fr.ladder_lines(found)[-2]     # no measured ratio
+    assert fr.ladder_lines({(0.2, 0.40): found[(0.2, 0.40)]}) == []
 
 
 def test_a_phi_the_sweep_did_not_plan_takes_its_packings_to_the_first_ones_rigid_kappa(tmp_path):
@@ -256,14 +258,14 @@ def test_phim_and_collapse_at_the_solid_phi_of_each_packing(tmp_path):
         w = csv.DictWriter(fh, COLS)
         w.writeheader()
         w.writerows(rows)
-    stats = f.sweep_stats(tmp_path)
-    assert f.phim_of(stats[0.5]) == pytest.approx(0.60, abs=1e-9)
-    assert f.phim_of(stats[0.3]) == pytest.approx(0.62, abs=1e-9)
+    stats = fs.sweep_stats(tmp_path)
+    assert fs.phim_of(stats[0.5]) == pytest.approx(0.60, abs=1e-9)
+    assert fs.phim_of(stats[0.3]) == pytest.approx(0.62, abs=1e-9)
     mean = np.mean(list(ratio.values()))
     assert stats[0.5][0.50][0]["phi_solid"] == pytest.approx(0.50 * mean)
     # without the ratios (the nominal phi) the same rows give a phi_m lower by about the mean ratio
     (tmp_path / "packing_phi.csv").unlink()
-    nominal = f.phim_of(f.sweep_stats(tmp_path)[0.5])
+    nominal = fs.phim_of(fs.sweep_stats(tmp_path)[0.5])
     assert nominal == pytest.approx(0.60 / mean, abs=2e-3) and abs(nominal - 0.60) > 3e-3
 
 
@@ -283,9 +285,9 @@ def test_the_collapse_takes_rigid_rough_points_only():
     soft = sorted(st[0.3])[3]
     st[0.3] = stats(0.60, soft=soft)
     phims = {0.5: 0.58, 0.3: 0.60}
-    curves = f._curves(st, phims)
+    curves = fs._curves(st, phims)
     assert len(curves[0.3][1]) == 5 and soft not in curves[0.3][1]
-    assert f.collapse_rms(curves, 0.5, "eta22", reduced=True) == pytest.approx(0.0, abs=2e-2)
+    assert fs.collapse_rms(curves, 0.5, "eta22", reduced=True) == pytest.approx(0.0, abs=2e-2)
 
 
 def test_the_collapse_rms_error_follows_the_means_errors():
@@ -295,14 +297,14 @@ def test_the_collapse_rms_error_follows_the_means_errors():
     x, ph, ys, pm = curves[0.1]
     ys = {"eta22": ys["eta22"] * np.exp(0.2), "eta22_err": 0.1 * ys["eta22"] * np.exp(0.2)}
     curves[0.1] = (x, ph, ys, pm)
-    n = len(f._collapse_logs(curves, 0.5, "eta22", True))
+    n = len(fs._collapse_logs(curves, 0.5, "eta22", True))
     assert n > 10
-    assert f.collapse_rms(curves, 0.5, "eta22", True) == pytest.approx(0.2, abs=5e-3)
-    assert f.collapse_rms_err(curves, 0.5, "eta22", True) == pytest.approx(0.1 / np.sqrt(n), rel=0.03)
+    assert fs.collapse_rms(curves, 0.5, "eta22", True) == pytest.approx(0.2, abs=5e-3)
+    assert fs.collapse_rms_err(curves, 0.5, "eta22", True) == pytest.approx(0.1 / np.sqrt(n), rel=0.03)
     # the reference's own errors add in quadrature
     xr, pr, yr, pmr = curves[0.5]
     curves[0.5] = (xr, pr, dict(yr, eta22_err=0.1 * yr["eta22"]), pmr)
-    assert f.collapse_rms_err(curves, 0.5, "eta22", True) == pytest.approx(0.1 * np.sqrt(2.0 / n), rel=0.03)
+    assert fs.collapse_rms_err(curves, 0.5, "eta22", True) == pytest.approx(0.1 * np.sqrt(2.0 / n), rel=0.03)
 
 
 def test_the_rigid_rough_limit_is_bracketed_and_bisected(tmp_path):
@@ -331,17 +333,17 @@ def test_the_rigid_rough_limit_is_bracketed_and_bisected(tmp_path):
     assert limit["jammed"] == low and limit["next"] is None
     # the coverage table: while packings are left it names the next one; once they have run, 7
     # phi are rigid-rough with every packing (stage 1 and the midpoint) and the sweep is complete
-    stats = f.sweep_stats(tmp_path)
-    row = [ln for ln in f.coverage_lines(tmp_path, stats, {mu: f.phim_of(stats[mu])}) if ln.startswith("| 0.3")]
+    stats = fs.sweep_stats(tmp_path)
+    row = [ln for ln in fr.coverage_lines(tmp_path, stats, {mu: fs.phim_of(stats[mu])}) if ln.startswith("| 0.3")]
     k = f"{after[0]['kappa']:.0e}".replace("e+0", "e")         # 1e9, not 1e+09
     assert row[0].endswith(f"| {mid:g} to {low:g} (0.0100 wide) | {len(after)} points, first phi "
                            f"{after[0]['phi']:g} at k~ {k} (packing {after[0]['seed']}) |")
     while f.next_batch(tmp_path, (mu,)):
         write(tmp_path, f.next_batch(tmp_path, (mu,)))
-    stats = f.sweep_stats(tmp_path)
-    lines = f.coverage_lines(tmp_path, stats, {mu: f.phim_of(stats[mu])})
+    stats = fs.sweep_stats(tmp_path)
+    lines = fr.coverage_lines(tmp_path, stats, {mu: fs.phim_of(stats[mu])})
     row = [ln for ln in lines if ln.startswith("| 0.3")]
-    assert row == [f"| 0.3 | 7 | {mid:.4f} ({mid / f.phim_of(stats[mu]):.3f}) | {mid:g} to {low:g} (0.0100 wide) "
+    assert row == [f"| 0.3 | 7 | {mid:.4f} ({mid / fs.phim_of(stats[mu]):.3f}) | {mid:g} to {low:g} (0.0100 wide) "
                    "| none: complete |"]
     assert any("Every mu has at least 7 rigid-rough phi" in ln for ln in lines)
 
@@ -352,9 +354,9 @@ def test_the_densest_rigid_rough_point_gives_its_own_phi_m():
         s = {"etar": ((1.0 - phi / pm) ** -2, 0.1, 3), "phi_solid": phi}
         return (s, 1e7, rigid, [])
     stats = {0.50: entry(0.50, 0.62, True), 0.57: entry(0.57, 0.60, True), 0.59: entry(0.59, 0.66, False)}
-    x, eta, pm = f.densest_phim(stats)
+    x, eta, pm = fs.densest_phim(stats)
     assert (x, pm) == (0.57, pytest.approx(0.60, abs=1e-12))
-    assert f.densest_phim({0.59: entry(0.59, 0.66, False)}) is None
+    assert fs.densest_phim({0.59: entry(0.59, 0.66, False)}) is None
 
 
 def _scheduled(tmp_path, monkeypatch, offered, runner, jobs):
@@ -432,9 +434,9 @@ def test_where_contacts_dominate_counts_rigid_rough_points_only():
                  "szzC": -2.0, "szzL": -1.0}
         return ({"phi_solid": phi}, 1e7, rigid, [parts])
     stats = {0.40: entry(0.40, True, True), 0.50: entry(0.50, False, True), 0.60: entry(0.60, True, False)}
-    assert f.contact_dominance_limit(stats, 0.64) == pytest.approx(0.40 / 0.64)
+    assert fs.contact_dominance_limit(stats, 0.64) == pytest.approx(0.40 / 0.64)
     del stats[0.40]
-    assert f.contact_dominance_limit(stats, 0.64) is None
+    assert fs.contact_dominance_limit(stats, 0.64) is None
 
 
 def _runs(seed, steps):
@@ -504,7 +506,7 @@ def test_a_stiffness_bound_packing_of_a_rigid_rough_phi_climbs_no_further(tmp_pa
     runs = f.collect(tmp2)[(mu, phi)]
     assert f.stiffness_bound(runs, SEEDS[1])
     assert not [p for p in f.next_batch(tmp2, (mu,)) if p["phi"] == phi]
-    assert not f.sweep_stats(tmp2)[mu][phi][2]        # the point stays not rigid-rough
+    assert not fs.sweep_stats(tmp2)[mu][phi][2]        # the point stays not rigid-rough
 
 
 def test_a_core_that_would_wait_for_a_climbing_midpoint_runs_the_next_one_below_it(tmp_path):

@@ -34,7 +34,8 @@
 8. The friction sweep (part friction-sweep): homogeneous shear at N = 1000 for mu 0.1, 0.2, 0.3,
    0.5 and 0, phi 0.35 ... 0.995 phi_m(mu), 3 packings, each phi at its rigid-rough k~
    (lubrough.campaigns.friction): phi_m(mu), the collapse on phi/phi_m, lambda_1 and lambda_3 per
-   mu, the contact/lubrication split and where eta_22 and eta_33 vanish.
+   mu, the contact/lubrication split and where eta_22 and eta_33 vanish (friction_stats, and
+   friction_report for the section).
 9. Resuspension at the paper's N = 10^4 (part resusp-large, opt-in: hours per point on 2 ranks,
    resumable): both scenes at Sh 0.5 and 1, and a vorticity point still developing after 32 strain
    units continued from its last restart file to 64 (lubrough.campaigns.resusp_large).

@@ -16,6 +16,7 @@ import numpy as np
 from .. import correlations as corr
 from .. import sbm
 from . import convention, friction, packing, predicted, resusp_large
+from . import friction_stats as fstats
 from .common import BED_PHI0, PHIM, WINDOW, collapsed_fraction, finite_number, phim_fit, read_ratios
 
 TOL_VISC, TOL_PHIM, TOL_L3 = 0.25, 0.01, 0.05
@@ -34,7 +35,7 @@ def _in_window(phi, phim=PHIM):
 
 def rigid_rough(row):
     """Whether a point is rigid-rough (the issue's setting): its "rigid" flag where the caller
-    has one (friction.means: every packing), else fewer than 1 % of its contacts collapsed."""
+    has one (friction_stats.means: every packing), else fewer than 1 % of its contacts collapsed."""
     if "rigid" in row:
         return bool(row["rigid"])
     return "ncontact" not in row or collapsed_fraction(row) < convention.RIGID_MAX_COLLAPSED
@@ -161,7 +162,7 @@ def phim_mu_row(fr):
     if len(fr) < 2:
         return None
     known = sorted((mu, pm) for mu, (pm, _) in fr.items())
-    dec = friction.decreasing(known)
+    dec = fstats.decreasing(known)
     return ("phi_m(mu): " + ", ".join(f"{pm:.3f} at {mu:g}" for mu, pm in known)
             + (" (decreasing with mu)" if dec else " (not monotonic)"),
             "agree (decreasing; the 2019 curve is not available)" if dec else "disagree")
@@ -305,7 +306,7 @@ PAPER_LOWEST_PHI = 0.35
 
 
 def vanish_row(fr):
-    """Where each mu's eta_22 and eta_33 become indistinguishable from zero (friction.vanishing_phi).
+    """Where each mu's eta_22 and eta_33 become indistinguishable from zero (friction_stats.vanishing_phi).
     The paper shows them by their standard deviation at the dilute end of its range, whose lowest
     phi is PAPER_LOWEST_PHI: agree when some mean vanishes at or above that phi, disagree when
     every one is distinguishable from zero at every phi from it up."""
@@ -315,7 +316,7 @@ def vanish_row(fr):
     for mu, (pm, rows) in sorted(fr.items()):
         st = {p: ({q: (r[q], r.get(q + "_err", float("nan")), 0) for q in ("eta22", "eta33")},)
               for p, r in rows.items()}
-        v = [friction.vanishing_phi(st, q) for q in ("eta22", "eta33")]
+        v = [fstats.vanishing_phi(st, q) for q in ("eta22", "eta33")]
         vanished = vanished or any(x is not None and x >= PAPER_LOWEST_PHI - 1e-9 for x in v)
         low = min(rows)
         parts.append(f"mu {mu:g}: " + ", ".join(
@@ -343,7 +344,7 @@ def _label(label, pts):
 
 def figure_table(outdir, predicted_results=(), resusp10k=None, friction_stats=None):
     """The table's lines; ``resusp10k``: resusp_large.large_results(outdir), ``friction_stats``:
-    friction.sweep_stats(outdir), if the caller has them."""
+    fstats.sweep_stats(outdir), if the caller has them."""
     sets = packing.large_sets(outdir)
     large = solid_points(*sets["default"][1:])
     paper_large = solid_points(*sets["paper"][1:])
@@ -356,9 +357,9 @@ def figure_table(outdir, predicted_results=(), resusp10k=None, friction_stats=No
             paper_means[convention.phi_of(k[3], s)] = dict(
                 {q: s[q][0] for q in ("etar", "eta11", "eta22", "eta33")}, vs_paper=s["vs_paper"],
                 rigid=all(collapsed_fraction(r) < convention.RIGID_MAX_COLLAPSED for r in rows))
-    friction_stats = friction.sweep_stats(outdir) if friction_stats is None else friction_stats
+    friction_stats = fstats.sweep_stats(outdir) if friction_stats is None else friction_stats
     # the paper varies mu from 0.1 to 0.5: its claims are judged there, mu 0 is shown beside them
-    fr, ext = split_by_paper_mu(friction.means(friction_stats))
+    fr, ext = split_by_paper_mu(fstats.means(friction_stats))
     paper_stats = {mu: st for mu, st in friction_stats.items() if mu in friction.MUS}
     resusp10k = resusp_large.large_results(outdir) if resusp10k is None else resusp10k
     dlabel = _label("default c2_on, N 10^4", large)
@@ -383,7 +384,7 @@ def figure_table(outdir, predicted_results=(), resusp10k=None, friction_stats=No
         "25 % in 0.6 < phi/phi_m < 0.95 (each mu at its own phi_m)",
         "" if fr else "other mu: the friction sweep has not run")
     add("normal viscosities vs phi/phi_m", "the normal viscosities of every mu collapse on phi/phi_m, not on phi",
-        "validation/friction_viscosities.png", [collapse_row(friction.collapse_summary(paper_stats))],
+        "validation/friction_viscosities.png", [collapse_row(fstats.collapse_summary(paper_stats))],
         "RMS of ln ratios <= ln 1.25 at the same phi/phi_m, and below the one at the same phi",
         "" if fr else "the friction sweep has not run")
     add("normal viscosities vs phi/phi_m", "eta_11 > eta_22 > eta_33 for phi/phi_m > 0.5",
@@ -410,7 +411,7 @@ def figure_table(outdir, predicted_results=(), resusp10k=None, friction_stats=No
     add("where eta_22, eta_33 vanish", "in the dilute end of the range (from phi 0.35) eta_22 and eta_33 drop to "
         "zero, at different phi (shown by their std)", "validation/friction_viscosities.png" if fr else "—",
         [vanish_row(fr)] + extension([vanish_row(ext)]),
-        f"some mean within {friction.NONZERO_SIGMAS:g} standard errors of zero at a phi >= {PAPER_LOWEST_PHI:g}",
+        f"some mean within {fstats.NONZERO_SIGMAS:g} standard errors of zero at a phi >= {PAPER_LOWEST_PHI:g}",
         "" if fr else "the friction sweep has not run")
     add("profiles predicted from the fits", "integrating the balance with the fits gives the profiles",
         "validation/profiles_predicted_22.png, validation/profiles_predicted_33.png",

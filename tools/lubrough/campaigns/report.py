@@ -5,8 +5,9 @@ campaigns."""
 from pathlib import Path
 
 from .. import plots, sbm, sweep
-from . import (convention, figures, forcing, friction, hardest, packing, paper_inertia, paper_shear, predicted,
+from . import (convention, figures, forcing, friction_report, hardest, packing, paper_inertia, paper_shear, predicted,
                resusp, resusp_large, resusp_setting, shear, stress, yade, yade_authors)
+from . import friction_stats as fstats
 from .common import HEADLINE_TOL, PHIM, REPO, agreement
 
 
@@ -108,8 +109,8 @@ def write_report(outdir, c, elapsed, skip_resuspension=False):
     lines += paper_shear.shear_section(figs)
     lines += convention.convention_section(figs)
     lines += hardest.hardest_section(figs)
-    friction_stats = friction.sweep_stats(figs)
-    lines += friction.friction_section(figs, friction_stats)
+    friction_stats = fstats.sweep_stats(figs)
+    lines += friction_report.friction_section(figs, friction_stats)
     lines += packing.packing_section(figs)
     lines += yade_authors.authors_section(figs)
     lines += yade.yade_section(figs)
