@@ -226,7 +226,7 @@ def phis_of(found, mu):
     return known + more, pm
 
 
-def next_batch(outdir, mus, quick=False):
+def next_batch(outdir, mus, quick=False, found=None):
     """The points to run next for the friction coefficients ``mus`` (in priority order), from
     the finished ones, the softest k~ first (the cheapest: more points land in a session that is
     cut; within one k~ the points closest to rigid-rough first, by the collapsed fraction of the
@@ -234,10 +234,11 @@ def next_batch(outdir, mus, quick=False):
     packing at the same k~, then mu order); [] when the sweep of those mu is
     complete. Stages 3 and 4 run together: a phi whose rigid-rough k~ is known runs its other
     packings while the ladder of another phi climbs, so cheap packings do not wait behind the
-    stiffest ladder points. A bisection's "ahead" point (rigid_limit) comes after all of them."""
+    stiffest ladder points. A bisection's "ahead" point (rigid_limit) comes after all of them.
+    ``found``: collect(outdir), if the caller has it."""
     if quick:
         return [point(mus[0], 0.45, 1e7, SEEDS[0], quick=True)]
-    found = collect(outdir)
+    found = collect(outdir) if found is None else found
     stage, ahead = {1: [], 2: [], 3: [], 4: []}, []
     for mu in mus:
         phis, pm = phis_of(found, mu)

@@ -112,7 +112,7 @@ def coverage_lines(outdir, allstats, phims, found=None):
             lo = lim["below"]
             bracket = (f"below {lim['jammed']:g}" if lo is None else
                        f"{lo:g} to {lim['jammed']:g} ({lim['jammed'] - lo:.4f} wide)")
-        todo = next_batch(outdir, (mu,))
+        todo = next_batch(outdir, (mu,), found=found)
         left = ("none: complete" if not todo else f"{len(todo)} point{'s' if len(todo) > 1 else ''}, first phi "
                 f"{todo[0]['phi']:g} at k~ {_sci(todo[0]['kappa'])} (packing {todo[0]['seed']})")
         rows.append(f"| {mu:g} | {len(full)} | {top} | {bracket} | {left} |")
