@@ -2,11 +2,13 @@
 generation, and tiny real in.shear points (LAMMPS Python module and build/lmp)."""
 
 import ast
+import fcntl
 import json
 import math
 import os
 import subprocess
 import sys
+import threading
 from pathlib import Path
 
 import numpy as np
@@ -440,8 +442,6 @@ def test_a_rewrite_of_the_results_waits_for_an_append_and_keeps_its_row(tmp_path
     while a sweep holds it, the rewrite waits, and the row appended meanwhile is in the rewritten
     file (read before the append and written after it, as a rewrite without the lock does, the row
     is lost)."""
-    import fcntl
-    import threading
     out = tmp_path / "res.csv"
     w = sweep.ResultsWriter(out)
     w.append({"key": "a", "input": "/repo/in.fake", "phi": 0.4})

@@ -17,11 +17,11 @@ Each mu runs in stages, each decided from the finished points (so the sweep resu
    least dense such phi of a mu first (rigid_limit). A phi still collapsed at 1e9, or whose last
    step up was stiffness-bound (its collapsed fraction stays while eta_r grows as k~: it would
    stay collapsed at 1e9; stiffness_bound), lies beyond the rigid-rough phi_m: it and the denser
-   phi stop, and the sweep bisects between it and the
-   densest rigid-rough phi below it until that bracket is BRACKET wide, each new phi up its own
-   ladder (while a midpoint climbs, a core that would wait runs the next midpoint below it,
-   rigid_limit's "ahead"; near phi_m the Maron-Pierce phi_m of stage 1 can lie beyond where the contacts stay
-   rigid: at mu 0.1 the first packing stays 62 % collapsed at phi 0.6225 and k~ 1e9);
+   phi stop, and the sweep bisects between it and the densest rigid-rough phi below it until
+   that bracket is BRACKET wide, each new phi up its own ladder (while a midpoint climbs, a core
+   that would wait runs the next midpoint below it, rigid_limit's "ahead"). Near phi_m the
+   Maron-Pierce phi_m of stage 1 can lie beyond where the contacts stay rigid: at mu 0.1 the
+   first packing stays 62 % collapsed at phi 0.6225 and k~ 1e9;
 4. the other two packings of every rigid-rough phi, starting at the first packing's rigid-rough
    k~ of each phi (alongside stage 3 of the other phi); a packing with 1 % or more collapsed
    there climbs the ladder on its own (not beyond a stiffness-bound step), so that every packing
